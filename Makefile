@@ -1,0 +1,103 @@
+# camcal - plain C99 Makefile.
+#
+#   make            the binary ./camcal and the library libcamcal.a
+#   make check      install missing packages, build, run every test
+#   make demo       install missing packages, calibrate the bundled sample
+#   make sanitize   the tests built with AddressSanitizer + UBSan
+#   make valgrind   the CLI tests under valgrind's memcheck
+#   make bench      the benchmark (not part of check)
+#   make install    PREFIX=/usr/local DESTDIR= MANDIR=$(PREFIX)/share/man
+
+PREFIX  = /usr/local
+BINDIR  = $(PREFIX)/bin
+LIBDIR  = $(PREFIX)/lib
+INCDIR  = $(PREFIX)/include
+MANDIR  = $(PREFIX)/share/man
+PCDIR   = $(LIBDIR)/pkgconfig
+
+CC      = cc
+PKGS    = lapacke openblas yaml-0.1
+# Flags are expanded when used, so that `make check` can install the
+# packages first and then find them.
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+CHECK_CFLAGS = $(shell pkg-config --cflags check 2>/dev/null)
+CHECK_LIBS   = $(shell pkg-config --libs check 2>/dev/null)
+
+WARN    = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes
+CFLAGS  = -O2 -g
+ALL_CFLAGS = -std=c99 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) \
+             -Iinclude -Isrc $(PKG_CFLAGS)
+LDLIBS  = $(PKG_LIBS) -lm
+
+B = build
+
+LIB_SRC = src/status.c src/io.c src/dlt.c src/camera.c src/decompose.c \
+          src/model.c src/lm.c src/calib.c src/yaml_util.c \
+          src/yaml_camcal.c src/camfile.c src/svg.c
+CLI_SRC = src/main.c src/cli.c src/cmd_calibrate.c src/cmd_tools.c
+HDR     = include/camcal.h src/internal.h src/model.h src/yaml_util.h \
+          src/cli.h src/cmd.h
+
+LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/%.o)
+CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)
+
+TESTS   = test_io test_dlt test_decompose test_model test_calib test_nist
+TEST_BIN = $(TESTS:%=$(B)/tests/%)
+
+all: camcal libcamcal.a
+
+camcal: $(CLI_OBJ) $(B)/libcamcal.a
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) $(B)/libcamcal.a $(LDLIBS)
+
+libcamcal.a: $(B)/libcamcal.a
+	cp $(B)/libcamcal.a $@
+
+$(B)/libcamcal.a: $(LIB_OBJ)
+	rm -f $@
+	ar rcs $@ $(LIB_OBJ)
+
+$(B)/%.o: src/%.c $(HDR)
+	@mkdir -p $(B)
+	$(CC) $(ALL_CFLAGS) -c -o $@ $<
+
+$(B)/tests/%.o: tests/%.c $(HDR) tests/testutil.h tests/nist.h
+	@mkdir -p $(B)/tests
+	$(CC) $(ALL_CFLAGS) $(CHECK_CFLAGS) -Itests -c -o $@ $<
+
+$(B)/tests/test_nist: $(B)/tests/test_nist.o $(B)/tests/nist.o $(B)/libcamcal.a
+	$(CC) $(ALL_CFLAGS) -o $@ $^ $(CHECK_LIBS) $(LDLIBS)
+
+$(B)/tests/test_%: $(B)/tests/test_%.o $(B)/tests/testutil.o $(B)/libcamcal.a
+	$(CC) $(ALL_CFLAGS) -o $@ $^ $(CHECK_LIBS) $(LDLIBS)
+
+deps:
+	@sh tools/deps.sh
+
+check: deps
+	@$(MAKE) --no-print-directory test-run
+
+test-run: camcal $(TEST_BIN)
+	@set -e; for t in $(TEST_BIN); do echo "== $$t"; ./$$t; done
+	@echo "== tests/cli.sh"; sh tests/cli.sh ./camcal
+
+demo: deps
+	@$(MAKE) --no-print-directory camcal
+	@sh tools/demo.sh ./camcal data/sample.txt data/sample_truth.yaml
+
+# The sanitizer build lives in its own directory and runs every test.
+sanitize: deps
+	@$(MAKE) --no-print-directory B=build-san \
+	    CFLAGS="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
+	    LDFLAGS="-fsanitize=address,undefined" test-run
+
+valgrind: deps
+	@$(MAKE) --no-print-directory camcal
+	@command -v valgrind >/dev/null || { echo "valgrind is not installed"; exit 1; }
+	CAMCAL_WRAP="valgrind -q --error-exitcode=99 --leak-check=full" \
+	    sh tests/cli.sh ./camcal
+
+clean:
+	rm -rf build build-san camcal libcamcal.a camcal.pc
+
+.PHONY: all deps check test-run demo sanitize valgrind clean

@@ -1,0 +1,356 @@
+/*
+ * camcal.h - geometric camera calibration (Forsyth & Ponce, ch. 1).
+ *
+ * The one public header of libcamcal.  Equation numbers (1.x) refer to
+ * the chapter.  Conventions used throughout:
+ *   - small geometric matrices are C arrays, row-major: double M[3][4];
+ *     such arguments are never modified unless the comment says so (they
+ *     are not declared const: C99 cannot pass double[3][4] as const);
+ *   - work matrices handed to LAPACK are column-major (LAPACK_COL_MAJOR);
+ *   - every function returns a cc_status; details of a failure go into the
+ *     cc_error the caller passes (which may be NULL);
+ *   - nothing here prints, exits or keeps global state.
+ */
+#ifndef CAMCAL_H
+#define CAMCAL_H
+
+#include <stddef.h>
+#include <stdio.h>
+
+#define CAMCAL_VERSION "0.1.0"
+
+/* ------------------------------------------------------------------ */
+/* Status and errors                                                   */
+
+typedef enum {
+	CC_OK = 0,
+	CC_ERR_NOMEM,      /* out of memory */
+	CC_ERR_IO,         /* a read or write failed */
+	CC_ERR_PARSE,      /* a malformed input line */
+	CC_ERR_TOOFEW,     /* fewer points than the method needs */
+	CC_ERR_DEGENERATE, /* the points do not determine the camera */
+	CC_ERR_NUMERIC,    /* a numerical failure (LAPACK, non-finite) */
+	CC_ERR_NOCONV,     /* the solver did not converge */
+	CC_ERR_FORMAT,     /* a camera file is malformed */
+	CC_ERR_UNSUPPORTED,/* the camera cannot be written in that format */
+	CC_ERR_LIMIT,      /* the input exceeds a documented limit */
+	CC_ERR_INVAL       /* an invalid argument */
+} cc_status;
+
+/* A human-readable name of the status; never NULL. */
+const char *cc_strerror(cc_status s);
+
+/*
+ * Where and why something failed.  `where` is a file name (or "<stdin>"),
+ * `line` the 1-based line number or 0 when it does not apply, `msg` the
+ * explanation.  Warnings (non-fatal) accumulate in `warn`, '\n'-separated.
+ */
+typedef struct {
+	char where[256];
+	long line;
+	char msg[512];
+	char warn[1024];
+} cc_error;
+
+/* ------------------------------------------------------------------ */
+/* Correspondences (io.c)                                              */
+
+/* One correspondence: world point (X, Y, Z) and its pixel (x, y). */
+typedef struct {
+	double X, Y, Z;
+	double x, y;
+} cc_corr;
+
+/* A growable array of correspondences; zero-initialise before use. */
+typedef struct {
+	cc_corr *p;
+	size_t n, cap;
+} cc_points;
+
+/* Largest number of points accepted from one input (CC_ERR_LIMIT past it). */
+#define CC_MAX_POINTS ((size_t)50000000)
+
+/*
+ * Read `X Y Z x y` lines from f (SPEC §1) and append them to pts.  `name`
+ * is used in messages.  On error pts is left as it was before the call.
+ */
+cc_status cc_points_read(FILE *f, const char *name, cc_points *pts,
+                         cc_error *err);
+/* As cc_points_read on the file at path; "-" is standard input. */
+cc_status cc_points_load(const char *path, cc_points *pts, cc_error *err);
+/* Release the array; pts becomes empty.  NULL is a no-op. */
+void cc_points_free(cc_points *pts);
+
+/* ------------------------------------------------------------------ */
+/* Linear calibration: DLT (dlt.c)                                     */
+
+#define CC_DLT_NO_NORMALIZE 1u /* solve the chapter's raw system (1.24) */
+
+typedef struct {
+	double M[3][4];   /* projection matrix, scaled so that ||a3|| = 1 */
+	double sv[12];    /* singular values of the (reduced) system, desc. */
+	double cond;      /* sv[0] / sv[10]: conditioning of the solution */
+	double gap;       /* sv[11] / sv[10]: 0 for exact data */
+	double planarity; /* smallest / largest singular value of the
+	                     centred 3D points (0 = coplanar) */
+	int normalized;   /* 1 when Hartley normalisation was used */
+} cc_dlt_result;
+
+/*
+ * Estimate M from n >= 6 correspondences (§1.3.1).  Memory does not grow
+ * with n: the 2n x 12 system is reduced by blocks to a 12 x 12 triangle.
+ * Refuses coplanar, collinear, coincident and otherwise rank-deficient
+ * sets with CC_ERR_DEGENERATE and a reason in err.
+ */
+cc_status cc_dlt(const cc_corr *pts, size_t n, unsigned flags,
+                 cc_dlt_result *res, cc_error *err);
+
+/* ------------------------------------------------------------------ */
+/* Cameras (camera.c, decompose.c)                                     */
+
+typedef enum { CC_DIST_NONE = 0, CC_DIST_FP, CC_DIST_BROWN } cc_dist_model;
+
+/*
+ * Distortion.  fp (SPEC §3): k[0..nrad-1] are kappa_1..kappa_q.
+ * brown: k = (k1, k2, p1, p2, k3) in OpenCV's order; unused terms are 0.
+ */
+typedef struct {
+	cc_dist_model model;
+	int nrad;       /* radial terms in use, 0..3 */
+	int tangential; /* brown only: p1, p2 in use */
+	double k[5];
+} cc_distortion;
+
+/*
+ * Intrinsics of (1.14): magnifications in pixels (beta < 0 for mirrored
+ * axes), the angle between the image axes in degrees (90 exactly means no
+ * skew, and gives an exactly zero K[0][1]), the principal point in pixels.
+ */
+typedef struct {
+	double alpha, beta, theta_deg;
+	double x0, y0;
+} cc_intrinsics;
+
+typedef struct {
+	cc_intrinsics in;
+	cc_distortion dist;
+	double R[3][3]; /* world to camera, a proper rotation */
+	double t[3];    /* in world units */
+	int mirrored;   /* pixel frame mirrored relative to the world */
+	int width, height; /* image size in pixels, 0 when unknown */
+} cc_camera;
+
+/* Theorem 1 diagnostics of a 3x4 matrix, each scale-free. */
+typedef struct {
+	double det_a;      /* det A / (|a1||a2||a3|), in [-1, 1]: 0 = not a camera */
+	double skew_resid; /* (a1xa3).(a2xa3) / (|a1xa3||a2xa3|): 0 = no skew */
+	double aspect_resid; /* (|a1xa3|-|a2xa3|)/(|a1xa3|+|a2xa3|) when the
+	                        skew is 0: 0 = unit aspect */
+	size_t behind;     /* points behind the camera (0 when none given) */
+} cc_diag;
+
+/* The calibration matrix K of (1.14). */
+void cc_camera_K(const cc_intrinsics *in, double K[3][3]);
+/* The 3x4 matrix K (R t), scaled so that ||a3|| = 1. */
+void cc_camera_M(const cc_camera *cam, double M[3][4]);
+/* The camera centre O = -R^T t. */
+void cc_camera_center(const cc_camera *cam, double O[3]);
+/* Theorem 1 diagnostics of M. */
+void cc_diagnose(double M[3][4], cc_diag *d);
+
+/*
+ * Decompose M into K, R, t by (1.27)-(1.30).  When pts is not NULL, the
+ * sign epsilon puts the majority of the points in front of the camera and
+ * d->behind counts the others; otherwise the world origin is taken to be
+ * in front (t3 > 0).  A mirrored pixel frame gives beta < 0 and
+ * mirrored = 1, with a camera that reproduces M.  Distortion is none.
+ */
+cc_status cc_decompose(double M[3][4], const cc_corr *pts, size_t n,
+                       cc_camera *cam, cc_diag *d, cc_error *err);
+
+/*
+ * Project world point P through cam, distortion included.  Returns
+ * CC_ERR_NUMERIC when P is on the camera plane or the distortion cannot be
+ * inverted there (fp model).
+ */
+cc_status cc_project(const cc_camera *cam, const double P[3], double p[2]);
+
+/*
+ * The residual observed - predicted pixel of one correspondence under cam.
+ * For fp cameras lambda comes from the observed pixel (SPEC §3), as in the
+ * refinement.  CC_ERR_NUMERIC when the point is not in front of cam.
+ */
+cc_status cc_residual(const cc_camera *cam, const cc_corr *c, double r[2]);
+
+/* Rotation vector (axis times angle) <-> rotation matrix. */
+void cc_rodrigues(const double w[3], double R[3][3]);
+/* R: 9 entries, row-major (&R[0][0] of a double[3][3]). */
+void cc_rotation_log(const double *R, double w[3]);
+
+/* Reprojection errors (SPEC §5) of cam, distortion included. */
+typedef struct {
+	size_t n;
+	double rms, max; /* pixels */
+	double sse;      /* sum of squared errors, pixels^2 */
+	size_t failed;   /* points that could not be projected */
+} cc_reproj;
+void cc_reprojection(const cc_camera *cam, const cc_corr *pts, size_t n,
+                     cc_reproj *out);
+/* Reprojection errors of a plain projection matrix. */
+void cc_reprojection_M(double M[3][4], const cc_corr *pts, size_t n,
+                       cc_reproj *out);
+
+/* ------------------------------------------------------------------ */
+/* Levenberg-Marquardt (lm.c) - generic, knows nothing of cameras      */
+
+/*
+ * Dense form: fill r (m residuals) at p and, when J is not NULL, the m x n
+ * Jacobian dr/dp, column-major (J[i + m*j]).  Return 0, or non-zero when p
+ * is outside the model's domain (the step is then rejected).
+ */
+typedef int (*cc_lm_residual_fn)(const double *p, double *r, double *J,
+                                 void *ctx);
+/*
+ * Normal-equation form, for problems too large for a stored Jacobian:
+ * set *sse = sum r^2 at p and, when JtJ is not NULL, accumulate the n x n
+ * matrix J^T J (column-major, both triangles) and Jtr = J^T r.  Same return
+ * convention.
+ */
+typedef int (*cc_lm_normal_fn)(const double *p, double *sse, double *JtJ,
+                               double *Jtr, void *ctx);
+
+typedef struct {
+	int n;                      /* parameters */
+	int m;                      /* residuals (>= n) */
+	cc_lm_residual_fn residual; /* exactly one of residual / normal */
+	cc_lm_normal_fn normal;
+	void *ctx;
+} cc_lm_problem;
+
+typedef struct {
+	int max_iter; /* trial steps, accepted or not (default 200) */
+	double xtol;  /* relative step ||D dp|| <= xtol (||D p|| + xtol) (1e-10) */
+	double ftol;  /* relative SSE change, actual and predicted (1e-14) */
+	double gtol;  /* max cosine between r and a column of J (1e-12) */
+	double tau;   /* initial damping, relative to the scaled J^T J (1e-3) */
+} cc_lm_params;
+
+typedef enum {
+	CC_LM_SMALL_STEP = 0,
+	CC_LM_SMALL_COST_CHANGE,
+	CC_LM_SMALL_GRADIENT,
+	CC_LM_ZERO_RESIDUAL,
+	CC_LM_MAX_ITER,
+	CC_LM_NO_PROGRESS, /* damping overflowed: no step reduces the cost */
+	CC_LM_BAD_START,   /* the callback failed at the starting point */
+	CC_LM_NUMERIC      /* a LAPACK failure or a non-finite value */
+} cc_lm_reason;
+
+typedef struct {
+	cc_lm_reason reason;
+	int converged;   /* reason is one of the first four */
+	int iterations;  /* trial steps taken */
+	int jacobians;   /* Jacobian evaluations */
+	double sse0;     /* sum of squares at the start */
+	double sse;      /* and at the solution */
+	int cov_ok;      /* the covariance was computed (J^T J invertible) */
+} cc_lm_info;
+
+/* The documented defaults above. */
+cc_lm_params cc_lm_default_params(void);
+/* Short, stable name of a reason, e.g. "small_step". */
+const char *cc_lm_reason_str(cc_lm_reason r);
+/* Bytes of workspace cc_lm_solve needs for this problem. */
+size_t cc_lm_worksize(const cc_lm_problem *pb);
+/*
+ * Minimise sum r(p)^2 from p (n values, overwritten by the solution).
+ * work: cc_lm_worksize() bytes aligned for double, or NULL to let the
+ * solver allocate it once.  cov: NULL, or n x n column-major, receives
+ * sigma^2 (J^T J)^-1 with sigma^2 = SSE / (m - n) at the solution.
+ * Returns CC_OK when the run ended (see info->converged), or an error for
+ * invalid arguments or memory.
+ */
+cc_status cc_lm_solve(const cc_lm_problem *pb, double *p,
+                      const cc_lm_params *par, void *work, double *cov,
+                      cc_lm_info *info);
+
+/* ------------------------------------------------------------------ */
+/* Calibration (calib.c)                                               */
+
+#define CC_FIX_SKEW   1u /* theta = 90 degrees */
+#define CC_FIX_ASPECT 2u /* alpha = |beta| */
+#define CC_FIX_CENTER 4u /* x0, y0 stay at their initial values */
+
+typedef struct {
+	unsigned dlt_flags;       /* CC_DLT_* */
+	int nonlinear;            /* 0: linear only */
+	cc_dist_model dist;       /* model refined (nonlinear only) */
+	int nrad;                 /* radial terms 0..3 */
+	int tangential;           /* brown only */
+	unsigned fix;             /* CC_FIX_* */
+	cc_lm_params lm;
+} cc_calib_opts;
+
+/* Parameters that can carry a 1-sigma; the index into cc_calib.sigma. */
+enum {
+	CC_P_ALPHA, CC_P_BETA, CC_P_THETA, CC_P_X0, CC_P_Y0,
+	CC_P_D0, CC_P_D1, CC_P_D2, CC_P_D3, CC_P_D4,
+	CC_P_COUNT
+};
+
+typedef struct {
+	cc_camera cam;
+	cc_dlt_result dlt;
+	cc_diag diag;          /* Theorem 1 diagnostics of the DLT's M */
+	cc_reproj linear;      /* reprojection of the linear camera */
+	cc_reproj final;       /* and of the returned camera */
+	int nonlinear;
+	cc_lm_info lm;
+	double sigma[CC_P_COUNT]; /* 1 sigma (theta in radians); < 0: fixed */
+	double sigma_fy;       /* 1 sigma of K[1][1] = beta / sin(theta) */
+	double sigma_hat;      /* sqrt(SSE / (2n - p)) in pixels */
+	int nfree;             /* free parameters p */
+} cc_calib;
+
+/* Defaults: normalised DLT, nonlinear with fp, 2 radial terms. */
+cc_calib_opts cc_calib_default_opts(void);
+/*
+ * Calibrate from n correspondences: DLT, decomposition and (if asked) LM
+ * refinement.  Fails with CC_ERR_NOCONV when the refinement does not
+ * converge rather than return an unrefined camera as refined.
+ */
+cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
+                       cc_calib *out, cc_error *err);
+
+/* ------------------------------------------------------------------ */
+/* Camera files (camfile.c, yaml_camcal.c, yaml_opencv.c, yaml_ros.c)  */
+
+typedef enum { CC_FMT_CAMCAL = 0, CC_FMT_OPENCV, CC_FMT_ROS } cc_format;
+
+/* "camcal", "opencv" or "ros" to a format; CC_ERR_INVAL otherwise. */
+cc_status cc_format_parse(const char *s, cc_format *fmt);
+const char *cc_format_name(cc_format fmt);
+
+/*
+ * Write a calibration result as a camera file.  camera_name is used by the
+ * ROS layout (NULL: "camera").  CC_ERR_UNSUPPORTED, with a message saying
+ * how to get a compatible camera, when the format cannot hold the camera
+ * exactly (skew or the fp model in OpenCV or ROS): terms are never dropped.
+ */
+cc_status cc_camera_write(FILE *f, const cc_calib *c, cc_format fmt,
+                          const char *camera_name, cc_error *err);
+/* The camcal YAML of SPEC §7. */
+cc_status cc_yaml_write_camcal(FILE *f, const cc_calib *c, cc_error *err);
+
+/* ------------------------------------------------------------------ */
+/* Residual plot (svg.c)                                               */
+
+/*
+ * An SVG picture like the chapter's Figures 1.18-1.19: the image frame,
+ * observed points as circles, reprojected points as dots, residual vectors
+ * magnified by a stated factor, the RMS in the title.
+ */
+cc_status cc_svg_write(FILE *f, const cc_camera *cam, const cc_corr *pts,
+                       size_t n, cc_error *err);
+
+#endif

@@ -1,0 +1,194 @@
+/*
+ * cli.c - messages, option parsing and atomic output for the CLI.
+ */
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+
+const char *cli_prog = "camcal";
+
+void cli_msg(const char *fmt, ...)
+{
+	va_list ap;
+
+	fprintf(stderr, "%s: ", cli_prog);
+	va_start(ap, fmt);
+	vfprintf(stderr, fmt, ap);
+	va_end(ap);
+	fputc('\n', stderr);
+}
+
+void cli_warnings(const cc_error *e)
+{
+	const char *s = e->warn;
+
+	while (*s) {
+		const char *nl = strchr(s, '\n');
+		int len = nl ? (int)(nl - s) : (int)strlen(s);
+		fprintf(stderr, "%s: warning: %.*s\n", cli_prog, len, s);
+		s += len + (nl != NULL);
+	}
+}
+
+void cli_error(const cc_error *e, cc_status s, const char *fallback)
+{
+	const char *where = e->where[0] ? e->where : fallback;
+	const char *msg = e->msg[0] ? e->msg : cc_strerror(s);
+
+	cli_warnings(e);
+	if (where && e->line > 0)
+		cli_msg("%s:%ld: %s", where, e->line, msg);
+	else if (where)
+		cli_msg("%s: %s", where, msg);
+	else
+		cli_msg("%s", msg);
+}
+
+int cli_long(const char *s, long lo, long hi, long *v)
+{
+	char *end;
+	long x;
+
+	if (s == NULL || *s == '\0')
+		return -1;
+	errno = 0;
+	x = strtol(s, &end, 10);
+	if (*end != '\0' || errno == ERANGE || x < lo || x > hi)
+		return -1;
+	*v = x;
+	return 0;
+}
+
+int cli_double(const char *s, double *v)
+{
+	char *end;
+
+	if (s == NULL || *s == '\0')
+		return -1;
+	errno = 0;
+	*v = strtod(s, &end);
+	if (*end != '\0' || errno == ERANGE || !isfinite(*v))
+		return -1;
+	return 0;
+}
+
+int cli_size(const char *s, double *w, double *h, int ints)
+{
+	char buf[64], *x;
+
+	if (s == NULL || strlen(s) >= sizeof buf)
+		return -1;
+	strcpy(buf, s);
+	x = strchr(buf, 'x');
+	if (x == NULL)
+		return -1;
+	*x = '\0';
+	if (cli_double(buf, w) != 0 || cli_double(x + 1, h) != 0 ||
+	    !(*w > 0) || !(*h > 0))
+		return -1;
+	if (ints && (*w != floor(*w) || *h != floor(*h) || *w > 1e6 || *h > 1e6))
+		return -1;
+	return 0;
+}
+
+int cli_out_open(cli_out *o, const char *path)
+{
+	const char *slash;
+	size_t dirlen;
+	int fd;
+
+	memset(o, 0, sizeof *o);
+	if (path == NULL || strcmp(path, "-") == 0) {
+		o->f = open_memstream(&o->mem, &o->memlen);
+		if (o->f == NULL) {
+			cli_msg("out of memory");
+			return -1;
+		}
+		return 0;
+	}
+	slash = strrchr(path, '/');
+	dirlen = slash ? (size_t)(slash - path) + 1 : 0;
+	o->path = strdup(path);
+	o->tmp = malloc(dirlen + strlen(path) + 16);
+	if (o->path == NULL || o->tmp == NULL) {
+		cli_msg("%s: out of memory", path);
+		goto fail;
+	}
+	sprintf(o->tmp, "%.*s.%s.XXXXXX", (int)dirlen, path, path + dirlen);
+	fd = mkstemp(o->tmp);
+	if (fd < 0) {
+		cli_msg("%s: cannot create a file there: %s", path,
+		        strerror(errno));
+		goto fail;
+	}
+	o->f = fdopen(fd, "w");
+	if (o->f == NULL) {
+		cli_msg("%s: %s", path, strerror(errno));
+		close(fd);
+		unlink(o->tmp);
+		goto fail;
+	}
+	return 0;
+fail:
+	free(o->path);
+	free(o->tmp);
+	memset(o, 0, sizeof *o);
+	return -1;
+}
+
+int cli_out_commit(cli_out *o)
+{
+	int bad;
+
+	if (o->path == NULL) {
+		bad = fclose(o->f) != 0;
+		o->f = NULL;
+		if (!bad)
+			bad = fwrite(o->mem, 1, o->memlen, stdout) != o->memlen;
+		if (fflush(stdout) != 0 || ferror(stdout))
+			bad = 1;
+		if (bad)
+			cli_msg("standard output: write error: %s",
+			        strerror(errno));
+		free(o->mem);
+		o->mem = NULL;
+		return bad ? -1 : 0;
+	}
+	bad = fflush(o->f) != 0 || ferror(o->f);
+	if (!bad)
+		bad = fsync(fileno(o->f)) != 0 && errno != EINVAL;
+	if (fclose(o->f) != 0)
+		bad = 1;
+	o->f = NULL;
+	if (!bad && rename(o->tmp, o->path) != 0)
+		bad = 1;
+	if (bad) {
+		cli_msg("%s: write error: %s", o->path, strerror(errno));
+		unlink(o->tmp);
+	}
+	free(o->path);
+	free(o->tmp);
+	o->path = o->tmp = NULL;
+	return bad ? -1 : 0;
+}
+
+void cli_out_abort(cli_out *o)
+{
+	if (o->path == NULL && o->f != NULL) {
+		fclose(o->f);
+		free(o->mem);
+	}
+	if (o->path != NULL) {
+		if (o->f != NULL)
+			fclose(o->f);
+		unlink(o->tmp);
+		free(o->path);
+		free(o->tmp);
+	}
+	memset(o, 0, sizeof *o);
+}

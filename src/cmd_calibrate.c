@@ -1,0 +1,352 @@
+/*
+ * cmd_calibrate.c - `camcal calibrate`: one input to one camera file, or
+ * a batch (-O DIR) of inputs to a directory with a summary on stdout.
+ */
+#include <getopt.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "cli.h"
+#include "cmd.h"
+#include "internal.h"
+
+typedef struct {
+	cc_calib_opts co;
+	int verbose;
+	cc_format format;
+	int width, height;
+	const char *camera_name;
+	const char *output, *outdir, *residuals, *plot;
+} options;
+
+enum {
+	O_LINEAR = 256, O_NONORM, O_DIST, O_RADIAL, O_TANG, O_ZSKEW, O_UASP,
+	O_FIXC, O_MAXIT, O_XTOL, O_FTOL, O_GTOL, O_FORMAT, O_SIZE, O_NAME,
+	O_RESID, O_PLOT
+};
+
+static const struct option longopts[] = {
+	{ "help", no_argument, NULL, 'h' },
+	{ "verbose", no_argument, NULL, 'v' },
+	{ "output", required_argument, NULL, 'o' },
+	{ "output-dir", required_argument, NULL, 'O' },
+	{ "linear", no_argument, NULL, O_LINEAR },
+	{ "no-normalize", no_argument, NULL, O_NONORM },
+	{ "distortion", required_argument, NULL, O_DIST },
+	{ "radial", required_argument, NULL, O_RADIAL },
+	{ "tangential", no_argument, NULL, O_TANG },
+	{ "zero-skew", no_argument, NULL, O_ZSKEW },
+	{ "unit-aspect", no_argument, NULL, O_UASP },
+	{ "fix-center", no_argument, NULL, O_FIXC },
+	{ "max-iter", required_argument, NULL, O_MAXIT },
+	{ "xtol", required_argument, NULL, O_XTOL },
+	{ "ftol", required_argument, NULL, O_FTOL },
+	{ "gtol", required_argument, NULL, O_GTOL },
+	{ "format", required_argument, NULL, O_FORMAT },
+	{ "image-size", required_argument, NULL, O_SIZE },
+	{ "camera-name", required_argument, NULL, O_NAME },
+	{ "residuals", required_argument, NULL, O_RESID },
+	{ "plot", required_argument, NULL, O_PLOT },
+	{ NULL, 0, NULL, 0 }
+};
+
+static int bad_arg(const char *opt, const char *arg)
+{
+	cli_msg("invalid argument for %s: '%s'", opt, arg);
+	cmd_usage(CMD_CALIBRATE_USAGE, stderr);
+	return EXIT_USAGE;
+}
+
+static int tolerance(const char *opt, const char *arg, double *v)
+{
+	return cli_double(arg, v) != 0 || !(*v >= 0) ? bad_arg(opt, arg) : 0;
+}
+
+/* One option; returns 0, or the exit status to leave with. */
+static int option(options *o, int c, const char *arg)
+{
+	long l;
+	double w, h;
+
+	switch (c) {
+	case 'v': o->verbose = 1; return 0;
+	case 'o': o->output = arg; return 0;
+	case 'O': o->outdir = arg; return 0;
+	case O_LINEAR: o->co.nonlinear = 0; return 0;
+	case O_NONORM: o->co.dlt_flags |= CC_DLT_NO_NORMALIZE; return 0;
+	case O_DIST:
+		if (strcmp(arg, "fp") == 0)
+			o->co.dist = CC_DIST_FP;
+		else if (strcmp(arg, "brown") == 0)
+			o->co.dist = CC_DIST_BROWN;
+		else
+			return bad_arg("--distortion", arg);
+		return 0;
+	case O_RADIAL:
+		if (cli_long(arg, 0, 3, &l) != 0)
+			return bad_arg("--radial", arg);
+		o->co.nrad = (int)l;
+		return 0;
+	case O_TANG: o->co.tangential = 1; return 0;
+	case O_ZSKEW: o->co.fix |= CC_FIX_SKEW; return 0;
+	case O_UASP: o->co.fix |= CC_FIX_ASPECT; return 0;
+	case O_FIXC: o->co.fix |= CC_FIX_CENTER; return 0;
+	case O_MAXIT:
+		if (cli_long(arg, 1, 1000000, &l) != 0)
+			return bad_arg("--max-iter", arg);
+		o->co.lm.max_iter = (int)l;
+		return 0;
+	case O_XTOL: return tolerance("--xtol", arg, &o->co.lm.xtol);
+	case O_FTOL: return tolerance("--ftol", arg, &o->co.lm.ftol);
+	case O_GTOL: return tolerance("--gtol", arg, &o->co.lm.gtol);
+	case O_FORMAT:
+		if (cc_format_parse(arg, &o->format) != CC_OK)
+			return bad_arg("--format", arg);
+		return 0;
+	case O_SIZE:
+		if (cli_size(arg, &w, &h, 1) != 0)
+			return bad_arg("--image-size", arg);
+		o->width = (int)w, o->height = (int)h;
+		return 0;
+	case O_NAME: o->camera_name = arg; return 0;
+	case O_RESID: o->residuals = arg; return 0;
+	case O_PLOT: o->plot = arg; return 0;
+	}
+	cmd_usage(CMD_CALIBRATE_USAGE, stderr);
+	return EXIT_USAGE;
+}
+
+static void summary(const char *name, const cc_calib *c)
+{
+	double K[3][3], O[3];
+
+	cc_camera_K(&c->cam.in, K);
+	cc_camera_center(&c->cam, O);
+	fprintf(stderr, "%s: %zu points, %s fit\n", name, c->final.n,
+	        c->nonlinear ? "nonlinear" : "linear");
+	for (int r = 0; r < 3; r++)
+		fprintf(stderr, "  K %s [%12.4f %10.4f %10.4f]\n",
+		        r == 0 ? "=" : " ", K[r][0], K[r][1], K[r][2]);
+	fprintf(stderr, "  aspect ratio %.6f, skew angle %.6f deg%s\n",
+	        c->cam.in.alpha / c->cam.in.beta,
+	        fabs(c->cam.in.theta_deg - 90),
+	        c->cam.mirrored ? ", mirrored axes" : "");
+	fprintf(stderr, "  camera centre (%.4f, %.4f, %.4f)\n", O[0], O[1], O[2]);
+	if (c->nonlinear)
+		fprintf(stderr, "  linear RMS %.4f px; refined in %d iterations "
+		        "(%s)\n", c->linear.rms, c->lm.iterations,
+		        cc_lm_reason_str(c->lm.reason));
+	fprintf(stderr, "  RMS %.4f px, max %.4f px\n", c->final.rms,
+	        c->final.max);
+}
+
+/* Write the camera to path (stdout for NULL or "-"); 0 on success. */
+static int write_camera(const options *o, const cc_calib *c, const char *path)
+{
+	cli_out out;
+	cc_error err;
+	cc_status s;
+
+	memset(&err, 0, sizeof err);
+	if (cli_out_open(&out, path) != 0)
+		return -1;
+	s = cc_camera_write(out.f, c, o->format, o->camera_name, &err);
+	if (s != CC_OK) {
+		cli_out_abort(&out);
+		cli_error(&err, s, path);
+		return -1;
+	}
+	return cli_out_commit(&out);
+}
+
+/* Residual table: index, observed x y, predicted x y, error. */
+static int write_residuals(const char *path, const cc_calib *c,
+                           const cc_points *pts)
+{
+	cli_out out;
+
+	if (cli_out_open(&out, path) != 0)
+		return -1;
+	fprintf(out.f, "# index x y x_pred y_pred error_px\n");
+	for (size_t i = 0; i < pts->n; i++) {
+		double r[2], e;
+		const cc_corr *p = &pts->p[i];
+		if (cc_residual(&c->cam, p, r) != CC_OK) {
+			fprintf(out.f, "%zu %.17g %.17g nan nan nan\n", i, p->x,
+			        p->y);
+			continue;
+		}
+		e = hypot(r[0], r[1]);
+		fprintf(out.f, "%zu %.17g %.17g %.17g %.17g %.17g\n", i, p->x,
+		        p->y, p->x - r[0], p->y - r[1], e);
+	}
+	return cli_out_commit(&out);
+}
+
+static int write_plot(const char *path, const cc_calib *c,
+                      const cc_points *pts)
+{
+	cli_out out;
+	cc_error err;
+	cc_status s;
+
+	memset(&err, 0, sizeof err);
+	if (cli_out_open(&out, path) != 0)
+		return -1;
+	s = cc_svg_write(out.f, &c->cam, pts->p, pts->n, &err);
+	if (s != CC_OK) {
+		cli_out_abort(&out);
+		cli_error(&err, s, path);
+		return -1;
+	}
+	return cli_out_commit(&out);
+}
+
+/* Read and calibrate one input; prints its own errors. */
+static int run_one(const options *o, const char *path, cc_points *pts,
+                   cc_calib *c)
+{
+	cc_error err;
+	cc_status s;
+	const char *name = strcmp(path, "-") == 0 ? "<stdin>" : path;
+
+	memset(&err, 0, sizeof err);
+	pts->n = 0;
+	s = cc_points_load(path, pts, &err);
+	if (s == CC_OK)
+		s = cc_calibrate(pts->p, pts->n, &o->co, c, &err);
+	if (s != CC_OK) {
+		cli_error(&err, s, name);
+		return -1;
+	}
+	cli_warnings(&err);
+	c->cam.width = o->width;
+	c->cam.height = o->height;
+	if (o->verbose)
+		summary(name, c);
+	return 0;
+}
+
+static int single(const options *o, const char *path)
+{
+	cc_points pts = { 0 };
+	cc_calib *c = malloc(sizeof *c);
+	int rc = EXIT_FAIL;
+
+	if (c == NULL) {
+		cli_msg("out of memory");
+		return EXIT_FAIL;
+	}
+	if (run_one(o, path, &pts, c) != 0)
+		goto out;
+	if (o->residuals && write_residuals(o->residuals, c, &pts) != 0)
+		goto out;
+	if (o->plot && write_plot(o->plot, c, &pts) != 0)
+		goto out;
+	if (write_camera(o, c, o->output) != 0)
+		goto out;
+	rc = EXIT_OK;
+out:
+	cc_points_free(&pts);
+	free(c);
+	return rc;
+}
+
+/* DIR/NAME.yaml, NAME the base name of path without its extension. */
+static char *batch_path(const char *dir, const char *path)
+{
+	const char *base = strrchr(path, '/'), *dot;
+	size_t len;
+	char *out;
+
+	base = base ? base + 1 : path;
+	dot = strrchr(base, '.');
+	len = dot && dot != base ? (size_t)(dot - base) : strlen(base);
+	out = malloc(strlen(dir) + len + 8);
+	if (out != NULL)
+		sprintf(out, "%s/%.*s.yaml", dir, (int)len, base);
+	return out;
+}
+
+static int batch(const options *o, int nfiles, char **files)
+{
+	cc_points pts = { 0 };
+	cc_calib *c = malloc(sizeof *c);
+	int failed = 0, tty = isatty(STDERR_FILENO);
+
+	if (c == NULL) {
+		cli_msg("out of memory");
+		return EXIT_FAIL;
+	}
+	printf("file\tpoints\trms_px\tmax_px\tfx\tfy\tcx\tcy\tstatus\n");
+	for (int i = 0; i < nfiles; i++) {
+		char *dst = batch_path(o->outdir, files[i]);
+		double K[3][3];
+		int ok;
+
+		if (tty)
+			fprintf(stderr, "\r[%d/%d] %s\033[K", i + 1, nfiles,
+			        files[i]);
+		ok = dst != NULL && run_one(o, files[i], &pts, c) == 0 &&
+		     write_camera(o, c, dst) == 0;
+		free(dst);
+		if (!ok) {
+			failed++;
+			printf("%s\t%zu\t\t\t\t\t\t\tfailed\n", files[i], pts.n);
+			continue;
+		}
+		cc_camera_K(&c->cam.in, K);
+		printf("%s\t%zu\t%.6f\t%.6f\t%.6f\t%.6f\t%.6f\t%.6f\tok\n",
+		       files[i], c->final.n, c->final.rms, c->final.max, K[0][0],
+		       K[1][1], K[0][2], K[1][2]);
+	}
+	if (tty)
+		fprintf(stderr, "\r\033[K");
+	cc_points_free(&pts);
+	free(c);
+	if (fflush(stdout) != 0 || ferror(stdout)) {
+		cli_msg("standard output: write error");
+		return EXIT_FAIL;
+	}
+	if (failed)
+		cli_msg("%d of %d inputs failed", failed, nfiles);
+	return failed ? EXIT_FAIL : EXIT_OK;
+}
+
+int cmd_calibrate(int argc, char **argv)
+{
+	options o;
+	int c, rc;
+
+	memset(&o, 0, sizeof o);
+	o.co = cc_calib_default_opts();
+	optind = 1;
+	while ((c = getopt_long(argc, argv, "hvo:O:", longopts, NULL)) != -1) {
+		if (c == 'h') {
+			cmd_usage(CMD_CALIBRATE_USAGE, stdout);
+			return EXIT_OK;
+		}
+		if ((rc = option(&o, c, optarg)) != 0)
+			return rc;
+	}
+	argc -= optind, argv += optind;
+	if (o.co.tangential && o.co.dist != CC_DIST_BROWN) {
+		cli_msg("--tangential needs --distortion brown");
+		return EXIT_USAGE;
+	}
+	if (o.outdir != NULL) {
+		if (o.output || o.residuals || o.plot || argc == 0) {
+			cli_msg("-O DIR takes one or more input files, and no "
+			        "-o, --residuals or --plot");
+			return EXIT_USAGE;
+		}
+		return batch(&o, argc, argv);
+	}
+	if (argc > 1) {
+		cli_msg("one input at a time (use -O DIR for a batch)");
+		return EXIT_USAGE;
+	}
+	return single(&o, argc == 1 ? argv[0] : "-");
+}

@@ -1,0 +1,166 @@
+/*
+ * decompose.c - intrinsic and extrinsic parameters from a projection
+ * matrix, (1.27)-(1.30), with Theorem 1's diagnostics.
+ *
+ * The chapter takes alpha, beta > 0.  When the pixel frame is mirrored
+ * against the world (image y up, say) no proper rotation with both
+ * positive reproduces M; then sign(beta) = epsilon sign(det A) is negative,
+ * r1 takes that sign, and cos(theta) flips with it.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "internal.h"
+
+static double det3(const double a[3], const double b[3], const double c[3])
+{
+	double x[3];
+
+	cc_cross3(b, c, x);
+	return cc_dot3(a, x);
+}
+
+void cc_diagnose(double M[3][4], cc_diag *d)
+{
+	double c13[3], c23[3], n3 = sqrt(cc_dot3(M[2], M[2])), n13, n23;
+
+	memset(d, 0, sizeof *d);
+	if (!(n3 > 0))
+		return;
+	cc_cross3(M[0], M[2], c13);
+	cc_cross3(M[1], M[2], c23);
+	n13 = sqrt(cc_dot3(c13, c13));
+	n23 = sqrt(cc_dot3(c23, c23));
+	d->det_a = det3(M[0], M[1], M[2]) /
+	           (n3 * sqrt(cc_dot3(M[0], M[0])) * sqrt(cc_dot3(M[1], M[1])));
+	if (n13 > 0 && n23 > 0) {
+		d->skew_resid = cc_dot3(c13, c23) / (n13 * n23);
+		d->aspect_resid = (n13 - n23) / (n13 + n23);
+	}
+}
+
+/* Largest |entry| of a 3x4 matrix. */
+static double maxabs(double M[3][4])
+{
+	double m = 0;
+
+	for (int r = 0; r < 3; r++)
+		for (int c = 0; c < 4; c++)
+			m = fmax(m, fabs(M[r][c]));
+	return m;
+}
+
+/* epsilon: the points (or, without points, the world origin) in front. */
+static double choose_epsilon(double M[3][4], const cc_corr *pts,
+                             size_t n)
+{
+	size_t front = 0;
+
+	if (pts == NULL || n == 0)
+		return M[2][3] >= 0 ? 1 : -1;
+	for (size_t i = 0; i < n; i++)
+		front += M[2][0] * pts[i].X + M[2][1] * pts[i].Y +
+		         M[2][2] * pts[i].Z + M[2][3] > 0;
+	return 2 * front >= n ? 1 : -1;
+}
+
+/* t = rho K^-1 b for the upper-triangular K. */
+static void solve_t(double K[3][3], const double b[3], double rho,
+                    double t[3])
+{
+	t[2] = rho * b[2];
+	t[1] = (rho * b[1] - K[1][2] * t[2]) / K[1][1];
+	t[0] = (rho * b[0] - K[0][1] * t[1] - K[0][2] * t[2]) / K[0][0];
+}
+
+/* The camera must give back M (to rounding): never emit another one. */
+static cc_status verify(const cc_camera *cam, double M[3][4],
+                        double rho, cc_error *err)
+{
+	double Mc[3][4], scale = maxabs(M), worst = 0;
+
+	cc_camera_M(cam, Mc);
+	for (int r = 0; r < 3; r++)
+		for (int c = 0; c < 4; c++)
+			worst = fmax(worst, fabs(Mc[r][c] - rho * M[r][c]));
+	if (!(worst <= 1e-9 * scale))
+		return cc_fail(err, CC_ERR_NUMERIC, NULL, 0,
+		               "the decomposition does not reproduce the "
+		               "projection matrix (relative error %.3g)",
+		               worst / scale);
+	return CC_OK;
+}
+
+static void rotation_rows(const double r3[3], const double c23[3],
+                          double n23, double sb, double R[3][3])
+{
+	double d;
+
+	for (int c = 0; c < 3; c++) {
+		R[2][c] = r3[c];
+		R[0][c] = sb * c23[c] / n23;
+	}
+	/* c23 is orthogonal to a3 in exact arithmetic; make it so in floating */
+	d = cc_dot3(R[0], R[2]);
+	for (int c = 0; c < 3; c++)
+		R[0][c] -= d * R[2][c];
+	d = sqrt(cc_dot3(R[0], R[0]));
+	for (int c = 0; c < 3; c++)
+		R[0][c] /= d;
+	cc_cross3(R[2], R[0], R[1]);
+}
+
+cc_status cc_decompose(double Min[3][4], const cc_corr *pts, size_t n,
+                       cc_camera *cam, cc_diag *d, cc_error *err)
+{
+	double M[3][4], K[3][3], c13[3], c23[3], n13, n23, eps, rho, sb, cth;
+	double n3 = sqrt(cc_dot3(Min[2], Min[2])), det, b[3];
+	cc_diag dd;
+
+	if (d == NULL)
+		d = &dd;
+	memset(cam, 0, sizeof *cam);
+	if (!(n3 > 0) || !isfinite(n3))
+		return cc_fail(err, CC_ERR_DEGENERATE, NULL, 0,
+		               "not a camera: the first three entries of the "
+		               "third row are zero");
+	for (int r = 0; r < 3; r++)
+		for (int c = 0; c < 4; c++)
+			M[r][c] = Min[r][c] / n3;
+	cc_diagnose(M, d);
+	det = det3(M[0], M[1], M[2]);
+	cc_cross3(M[0], M[2], c13);
+	cc_cross3(M[1], M[2], c23);
+	n13 = sqrt(cc_dot3(c13, c13));
+	n23 = sqrt(cc_dot3(c23, c23));
+	if (!(fabs(d->det_a) > 1e-12) || !(n13 > 0) || !(n23 > 0))
+		return cc_fail(err, CC_ERR_DEGENERATE, NULL, 0,
+		               "not a perspective camera: det A = %.3g "
+		               "(Theorem 1)", d->det_a);
+	eps = choose_epsilon(M, pts, n);
+	rho = eps; /* eps / ||a3|| with ||a3|| = 1 */
+	sb = eps * det > 0 ? 1 : -1;
+	cth = -sb * cc_dot3(c13, c23) / (n13 * n23);
+	cth = cth > 1 ? 1 : cth < -1 ? -1 : cth;
+	cam->in.theta_deg = cc_deg(acos(cth));
+	cam->in.alpha = n13 * sqrt(1 - cth * cth);
+	cam->in.beta = sb * n23 * sqrt(1 - cth * cth);
+	cam->in.x0 = cc_dot3(M[0], M[2]);
+	cam->in.y0 = cc_dot3(M[1], M[2]);
+	{
+		double r3[3] = { rho * M[2][0], rho * M[2][1], rho * M[2][2] };
+		rotation_rows(r3, c23, n23, sb, cam->R);
+	}
+	cc_camera_K(&cam->in, K);
+	for (int r = 0; r < 3; r++)
+		b[r] = M[r][3];
+	solve_t(K, b, rho, cam->t);
+	cam->mirrored = sb < 0;
+	cam->dist.model = CC_DIST_NONE;
+	if (pts != NULL)
+		for (size_t i = 0; i < n; i++) {
+			double P[3] = { pts[i].X, pts[i].Y, pts[i].Z };
+			d->behind += cc_dot3(cam->R[2], P) + cam->t[2] <= 0;
+		}
+	return verify(cam, M, rho, err);
+}

@@ -1,0 +1,422 @@
+/*
+ * lm.c - a generic Levenberg-Marquardt least-squares solver.
+ *
+ * Minimises sum r(p)^2.  The damped step solves
+ *     (J^T J + mu D^2) dp = -J^T r
+ * with Marquardt's scaling D = max over iterations of the column norms of J
+ * (as MINPACK's lmder does), which makes the solver invariant to the units
+ * of the parameters.  The damping follows Nielsen's rule (Madsen, Nielsen
+ * and Tingleff, "Methods for non-linear least squares problems", 2004):
+ * on a successful step mu *= max(1/3, 1 - (2 rho - 1)^3), on a failed one
+ * mu *= nu, nu *= 2.
+ *
+ * Two problem forms share the iteration:
+ *   dense:  the caller fills J (m x n); the step comes from a QR of J and
+ *           a QR of the small augmented system [R; sqrt(mu) D], so the
+ *           conditioning of J is never squared (the hard NIST problems
+ *           need this);
+ *   normal: the caller accumulates J^T J and J^T r itself (no stored J,
+ *           memory independent of m); the step is a Cholesky solve.
+ *
+ * All memory is one workspace sized up front; the loop allocates nothing.
+ */
+#include <float.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "internal.h"
+
+enum { NB = 64 }; /* LAPACK work per column: generous block size */
+
+typedef struct {
+	const cc_lm_problem *pb;
+	int n, m, dense;
+	double *pnew, *dp, *D, *g, *A, *F, *lwork;
+	lapack_int *iwork;
+	size_t lw;
+	/* dense only */
+	double *r, *rnew, *J, *tau, *qtr, *aug, *rhs, *tau2;
+} lm_ws;
+
+cc_lm_params cc_lm_default_params(void)
+{
+	cc_lm_params p;
+
+	p.max_iter = 200;
+	p.xtol = 1e-10;
+	p.ftol = 1e-14;
+	p.gtol = 1e-12;
+	p.tau = 1e-3;
+	return p;
+}
+
+const char *cc_lm_reason_str(cc_lm_reason r)
+{
+	switch (r) {
+	case CC_LM_SMALL_STEP: return "small_step";
+	case CC_LM_SMALL_COST_CHANGE: return "small_cost_change";
+	case CC_LM_SMALL_GRADIENT: return "small_gradient";
+	case CC_LM_ZERO_RESIDUAL: return "zero_residual";
+	case CC_LM_MAX_ITER: return "max_iterations";
+	case CC_LM_NO_PROGRESS: return "no_progress";
+	case CC_LM_BAD_START: return "bad_start";
+	case CC_LM_NUMERIC: return "numerical_failure";
+	}
+	return "unknown";
+}
+
+static size_t ws_doubles(int n, int m, int dense, size_t *lw)
+{
+	size_t nn = (size_t)n * (size_t)n, d;
+
+	*lw = (size_t)NB * (size_t)n + 3 * (size_t)n + 1;
+	d = 4 * (size_t)n + 2 * nn + *lw + (size_t)n; /* + iwork */
+	if (dense)
+		d += 2 * (size_t)m + (size_t)m * (size_t)n + 5 * (size_t)n +
+		     2 * nn;
+	return d;
+}
+
+size_t cc_lm_worksize(const cc_lm_problem *pb)
+{
+	size_t lw;
+
+	if (pb == NULL || pb->n <= 0 || pb->m < pb->n)
+		return 0;
+	return ws_doubles(pb->n, pb->m, pb->residual != NULL, &lw) *
+	       sizeof(double);
+}
+
+static void ws_carve(lm_ws *w, const cc_lm_problem *pb, double *base)
+{
+	size_t n = (size_t)pb->n, m = (size_t)pb->m, nn = n * n;
+
+	w->pb = pb;
+	w->n = pb->n;
+	w->m = pb->m;
+	w->dense = pb->residual != NULL;
+	ws_doubles(w->n, w->m, w->dense, &w->lw);
+	w->pnew = base, base += n;
+	w->dp = base, base += n;
+	w->D = base, base += n;
+	w->g = base, base += n;
+	w->A = base, base += nn;
+	w->F = base, base += nn;
+	w->lwork = base, base += w->lw;
+	w->iwork = (lapack_int *)(void *)base, base += n;
+	if (!w->dense)
+		return;
+	w->r = base, base += m;
+	w->rnew = base, base += m;
+	w->J = base, base += m * n;
+	w->tau = base, base += n;
+	w->qtr = base, base += n;
+	w->rhs = base, base += 2 * n;
+	w->tau2 = base, base += n;
+	w->aug = base; /* 2n x n */
+}
+
+static double sumsq(const double *v, int n)
+{
+	double s = 0;
+
+	for (int i = 0; i < n; i++)
+		s += v[i] * v[i];
+	return s;
+}
+
+/* SSE at p; returns 0 on success. */
+static int eval_sse(lm_ws *w, const double *p, double *r, double *sse)
+{
+	if (w->dense) {
+		if (w->pb->residual(p, r, NULL, w->pb->ctx) != 0)
+			return 1;
+		*sse = sumsq(r, w->m);
+	} else if (w->pb->normal(p, sse, NULL, NULL, w->pb->ctx) != 0) {
+		return 1;
+	}
+	return isfinite(*sse) ? 0 : 1;
+}
+
+/*
+ * Linearise at p: g = J^T r, diag(A) (and A itself in normal form; in
+ * dense form the QR of J is kept in w->J / w->tau with qtr = Q^T r).
+ */
+static int linearise(lm_ws *w, const double *p, double *sse)
+{
+	int n = w->n, m = w->m;
+
+	if (!w->dense) {
+		memset(w->A, 0, sizeof(double) * (size_t)n * (size_t)n);
+		memset(w->g, 0, sizeof(double) * (size_t)n);
+		if (w->pb->normal(p, sse, w->A, w->g, w->pb->ctx) != 0)
+			return 1;
+		return isfinite(*sse) ? 0 : 1;
+	}
+	if (w->pb->residual(p, w->r, w->J, w->pb->ctx) != 0)
+		return 1;
+	*sse = sumsq(w->r, m);
+	for (size_t i = 0; i < (size_t)m * (size_t)n; i++)
+		if (!isfinite(w->J[i]))
+			return 1;
+	memcpy(w->rnew, w->r, sizeof(double) * (size_t)m);
+	if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, m, n, w->J, m, w->tau,
+	                        w->lwork, (lapack_int)w->lw) != 0)
+		return 1;
+	if (LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', m, 1, n, w->J, m,
+	                        w->tau, w->rnew, m, w->lwork,
+	                        (lapack_int)w->lw) != 0)
+		return 1;
+	memcpy(w->qtr, w->rnew, sizeof(double) * (size_t)n);
+	/* g = R^T qtr and A = R^T R (only used for its diagonal and dp^T A dp) */
+	for (int j = 0; j < n; j++) {
+		double s = 0;
+		for (int i = 0; i <= j; i++)
+			s += CM(w->J, m, i, j) * w->qtr[i];
+		w->g[j] = s;
+	}
+	for (int j = 0; j < n; j++)
+		for (int k = 0; k < n; k++) {
+			double s = 0;
+			int top = j < k ? j : k;
+			for (int i = 0; i <= top; i++)
+				s += CM(w->J, m, i, j) * CM(w->J, m, i, k);
+			CM(w->A, n, j, k) = s;
+		}
+	return isfinite(*sse) ? 0 : 1;
+}
+
+/* Solve (A + mu D^2) dp = -g; returns 0 on success. */
+static int solve_step(lm_ws *w, double mu)
+{
+	int n = w->n, m = w->m;
+	double smu = sqrt(mu);
+
+	if (!w->dense) {
+		memcpy(w->F, w->A, sizeof(double) * (size_t)n * (size_t)n);
+		for (int j = 0; j < n; j++) {
+			CM(w->F, n, j, j) += mu * w->D[j] * w->D[j];
+			w->dp[j] = -w->g[j];
+		}
+		if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', n, w->F, n) != 0)
+			return 1;
+		return LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', n, 1, w->F, n,
+		                           w->dp, n) != 0;
+	}
+	/* min || [R; sqrt(mu) D] dp + [qtr; 0] || by a QR of the 2n x n stack */
+	memset(w->aug, 0, sizeof(double) * 2 * (size_t)n * (size_t)n);
+	for (int j = 0; j < n; j++) {
+		for (int i = 0; i <= j; i++)
+			CM(w->aug, 2 * n, i, j) = CM(w->J, m, i, j);
+		CM(w->aug, 2 * n, n + j, j) = smu * w->D[j];
+		w->rhs[j] = -w->qtr[j];
+		w->rhs[n + j] = 0;
+	}
+	if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, 2 * n, n, w->aug, 2 * n,
+	                        w->tau2, w->lwork, (lapack_int)w->lw) != 0)
+		return 1;
+	if (LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', 2 * n, 1, n, w->aug,
+	                        2 * n, w->tau2, w->rhs, 2 * n, w->lwork,
+	                        (lapack_int)w->lw) != 0)
+		return 1;
+	if (LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'U', 'N', 'N', n, 1, w->aug,
+	                        2 * n, w->rhs, 2 * n) != 0)
+		return 1;
+	memcpy(w->dp, w->rhs, sizeof(double) * (size_t)n);
+	return 0;
+}
+
+/* Scaled norm ||D v||. */
+static double dnorm(const double *D, const double *v, int n)
+{
+	double s = 0;
+
+	for (int j = 0; j < n; j++)
+		s += (D[j] * v[j]) * (D[j] * v[j]);
+	return sqrt(s);
+}
+
+/* Predicted reduction of the SSE for the step dp: -2 dp.g - dp^T A dp. */
+static double predicted(const lm_ws *w)
+{
+	int n = w->n;
+	double lin = 0, quad = 0;
+
+	for (int j = 0; j < n; j++) {
+		double s = 0;
+		lin += w->dp[j] * w->g[j];
+		for (int k = 0; k < n; k++)
+			s += CM(w->A, n, j, k) * w->dp[k];
+		quad += w->dp[j] * s;
+	}
+	return -2 * lin - quad;
+}
+
+/* MINPACK's gradient test: the largest cosine between r and a column. */
+static double grad_cosine(const lm_ws *w, double sse)
+{
+	double worst = 0;
+
+	for (int j = 0; j < w->n; j++) {
+		double cn = sqrt(CM(w->A, w->n, j, j));
+		if (cn > 0) {
+			double c = fabs(w->g[j]) / (cn * sqrt(sse));
+			if (c > worst)
+				worst = c;
+		}
+	}
+	return worst;
+}
+
+/*
+ * cov = s2 A^-1, A = J^T J at p, through a Jacobi-scaled Cholesky so that
+ * badly scaled but well-posed problems still invert.
+ */
+static int covariance(lm_ws *w, const double *p, double *cov, double s2)
+{
+	int n = w->n;
+	double sse, anorm = 0, rcond = 0;
+
+	if (linearise(w, p, &sse) != 0)
+		return 1;
+	for (int j = 0; j < n; j++) {
+		double d = CM(w->A, n, j, j);
+		if (!(d > 0))
+			return 1;
+		w->pnew[j] = 1 / sqrt(d);
+	}
+	for (int j = 0; j < n; j++) {
+		double col = 0;
+		for (int i = 0; i < n; i++) {
+			CM(w->F, n, i, j) =
+				CM(w->A, n, i, j) * w->pnew[i] * w->pnew[j];
+			col += fabs(CM(w->F, n, i, j));
+		}
+		if (col > anorm)
+			anorm = col;
+	}
+	if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', n, w->F, n) != 0)
+		return 1;
+	if (LAPACKE_dpocon_work(LAPACK_COL_MAJOR, 'U', n, w->F, n, anorm,
+	                        &rcond, w->lwork, w->iwork) != 0 ||
+	    rcond < 1e3 * DBL_EPSILON)
+		return 1;
+	if (LAPACKE_dpotri_work(LAPACK_COL_MAJOR, 'U', n, w->F, n) != 0)
+		return 1;
+	for (int j = 0; j < n; j++)
+		for (int i = 0; i < n; i++) {
+			double f = i <= j ? CM(w->F, n, i, j) : CM(w->F, n, j, i);
+			CM(cov, n, i, j) = s2 * f * w->pnew[i] * w->pnew[j];
+		}
+	return 0;
+}
+
+static void update_scale(lm_ws *w)
+{
+	for (int j = 0; j < w->n; j++) {
+		double c = sqrt(CM(w->A, w->n, j, j));
+		if (c > w->D[j])
+			w->D[j] = c;
+		if (w->D[j] == 0)
+			w->D[j] = 1;
+	}
+}
+
+static int is_converged(cc_lm_reason r)
+{
+	return r == CC_LM_SMALL_STEP || r == CC_LM_SMALL_COST_CHANGE ||
+	       r == CC_LM_SMALL_GRADIENT || r == CC_LM_ZERO_RESIDUAL;
+}
+
+/* The iteration proper; returns the reason for stopping. */
+static cc_lm_reason iterate(lm_ws *w, double *p, const cc_lm_params *par,
+                            cc_lm_info *info)
+{
+	int n = w->n;
+	double sse, mu = par->tau, nu = 2;
+
+	if (linearise(w, p, &sse) != 0)
+		return CC_LM_BAD_START;
+	info->jacobians = 1;
+	info->sse0 = info->sse = sse;
+	memset(w->D, 0, sizeof(double) * (size_t)n);
+	update_scale(w);
+	for (;;) {
+		double sse_new, pred, act, rho, step, pn;
+
+		if (sse <= DBL_MIN)
+			return CC_LM_ZERO_RESIDUAL;
+		if (grad_cosine(w, sse) <= par->gtol)
+			return CC_LM_SMALL_GRADIENT;
+		if (info->iterations >= par->max_iter)
+			return CC_LM_MAX_ITER;
+		info->iterations++;
+		if (solve_step(w, mu) != 0)
+			return CC_LM_NUMERIC;
+		for (int j = 0; j < n; j++)
+			w->pnew[j] = p[j] + w->dp[j];
+		step = dnorm(w->D, w->dp, n);
+		pn = dnorm(w->D, p, n);
+		pred = predicted(w);
+		if (eval_sse(w, w->pnew, w->dense ? w->rnew : NULL, &sse_new))
+			sse_new = HUGE_VAL;
+		act = sse - sse_new;
+		rho = pred > 0 ? act / pred : -1;
+		if (rho > 1e-4) {
+			double c = 2 * rho - 1;
+			memcpy(p, w->pnew, sizeof(double) * (size_t)n);
+			mu *= fmax(1.0 / 3, 1 - c * c * c);
+			nu = 2;
+			info->sse = sse_new;
+			if (linearise(w, p, &sse) != 0)
+				return CC_LM_NUMERIC;
+			info->jacobians++;
+			update_scale(w);
+		} else {
+			mu *= nu;
+			nu *= 2;
+			if (!isfinite(mu) || mu > 1e100)
+				return CC_LM_NO_PROGRESS;
+		}
+		if (fabs(act) <= par->ftol * info->sse &&
+		    pred <= par->ftol * info->sse && rho <= 2)
+			return CC_LM_SMALL_COST_CHANGE;
+		if (step <= par->xtol * (pn + par->xtol))
+			return CC_LM_SMALL_STEP;
+	}
+}
+
+cc_status cc_lm_solve(const cc_lm_problem *pb, double *p,
+                      const cc_lm_params *par, void *work, double *cov,
+                      cc_lm_info *info)
+{
+	cc_lm_params def = cc_lm_default_params();
+	cc_lm_info dummy;
+	void *own = NULL;
+	lm_ws w;
+
+	if (info == NULL)
+		info = &dummy;
+	memset(info, 0, sizeof *info);
+	if (pb == NULL || p == NULL || pb->n <= 0 || pb->m < pb->n ||
+	    (pb->residual == NULL) == (pb->normal == NULL))
+		return CC_ERR_INVAL;
+	if (par == NULL)
+		par = &def;
+	if (work == NULL) {
+		own = work = malloc(cc_lm_worksize(pb));
+		if (own == NULL)
+			return CC_ERR_NOMEM;
+	}
+	ws_carve(&w, pb, work);
+	info->reason = iterate(&w, p, par, info);
+	info->converged = is_converged(info->reason);
+	if (cov != NULL && info->reason != CC_LM_BAD_START) {
+		double s2 = pb->m > pb->n ? info->sse / (pb->m - pb->n) : 0;
+		info->cov_ok = covariance(&w, p, cov, s2) == 0;
+	}
+	free(own);
+	return CC_OK;
+}

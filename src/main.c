@@ -1,0 +1,76 @@
+/*
+ * main.c - the camcal command: dispatch to the subcommands.
+ */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli.h"
+#include "cmd.h"
+
+static const cmd_def commands[] = {
+	{ "calibrate", cmd_calibrate, CMD_CALIBRATE_USAGE },
+	{ "project", cmd_project, CMD_PROJECT_USAGE },
+	{ "decompose", cmd_decompose, CMD_DECOMPOSE_USAGE },
+	{ "convert", cmd_convert, CMD_CONVERT_USAGE },
+	{ "info", cmd_info, CMD_INFO_USAGE },
+};
+enum { NCMD = sizeof commands / sizeof commands[0] };
+
+static const cmd_def *find(const char *name)
+{
+	for (int i = 0; i < NCMD; i++)
+		if (strcmp(commands[i].name, name) == 0)
+			return &commands[i];
+	return NULL;
+}
+
+static void usage_all(FILE *f)
+{
+	fprintf(f, "usage:\n");
+	for (int i = 0; i < NCMD; i++)
+		fprintf(f, "%s", commands[i].usage);
+	fprintf(f, "       camcal help [COMMAND]\n"
+	           "       camcal --version\n");
+}
+
+static int help(int argc, char **argv)
+{
+	const cmd_def *c;
+
+	if (argc < 2) {
+		usage_all(stdout);
+		return EXIT_OK;
+	}
+	c = find(argv[1]);
+	if (c == NULL) {
+		cli_msg("no such command: %s", argv[1]);
+		usage_all(stderr);
+		return EXIT_USAGE;
+	}
+	cmd_usage(c->usage, stdout);
+	return EXIT_OK;
+}
+
+int main(int argc, char **argv)
+{
+	const cmd_def *c;
+
+	if (argc < 2) {
+		usage_all(stderr);
+		return EXIT_USAGE;
+	}
+	if (strcmp(argv[1], "help") == 0 || strcmp(argv[1], "--help") == 0 ||
+	    strcmp(argv[1], "-h") == 0)
+		return help(argc - 1, argv + 1);
+	if (strcmp(argv[1], "--version") == 0) {
+		printf("camcal %s\n", CAMCAL_VERSION);
+		return EXIT_OK;
+	}
+	c = find(argv[1]);
+	if (c == NULL) {
+		cli_msg("no such command: %s", argv[1]);
+		usage_all(stderr);
+		return EXIT_USAGE;
+	}
+	return c->fn(argc - 1, argv + 1);
+}

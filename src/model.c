@@ -1,0 +1,304 @@
+/*
+ * model.c - projection, distortion and the analytic Jacobian of one
+ * correspondence's residual (SPEC §3, the chapter's (1.31)-(1.33)).
+ *
+ * The chain, for a point P observed at pixel (x, y):
+ *   Y  = R0 P,  Xc = exp([w]x) Y + t                     (pose)
+ *   n  = (Xc0 / Xc2, Xc1 / Xc2)                           (ideal, normalised)
+ *   d  = D(n; k)                                          (distortion)
+ *   p^ = (fx d0 + s d1 + cx, fy d1 + cy)                  (K, (1.14))
+ * with fx = alpha, s = -alpha cot(theta), fy = beta / sin(theta).  In the
+ * fp model d = n / lambda and lambda = 1 + sum kappa_k d2^k, where d2 is
+ * the squared normalised radius of the OBSERVED pixel, K^-1 (x, y, 1): so
+ * lambda depends on K, and that dependence is part of the Jacobian.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "model.h"
+#include "internal.h"
+
+/* Derivatives are first taken w.r.t. k5 = (fx, s, fy, cx, cy). */
+enum { FX, SK, FY, CX, CY };
+
+typedef struct {
+	double xd[2];        /* distorted normalised point */
+	double dxd_dn[2][2]; /* d xd / d n */
+	double dxd_dk[2][CC_ND];
+	double dxd_dk5[2][5]; /* through lambda (fp only), else 0 */
+} distorted;
+
+void cc_brown_distort(const double k[CC_ND], const double xn[2],
+                      double xd[2])
+{
+	double x = xn[0], y = xn[1], r2 = x * x + y * y;
+	double rad = 1 + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
+
+	xd[0] = x * rad + 2 * k[2] * x * y + k[3] * (r2 + 2 * x * x);
+	xd[1] = y * rad + k[2] * (r2 + 2 * y * y) + 2 * k[3] * x * y;
+}
+
+static void brown(const double k[CC_ND], const double n[2], distorted *o)
+{
+	double x = n[0], y = n[1], r2 = x * x + y * y;
+	double rad = 1 + r2 * (k[0] + r2 * (k[1] + r2 * k[4]));
+	double drad = k[0] + r2 * (2 * k[1] + 3 * r2 * k[4]);
+
+	cc_brown_distort(k, n, o->xd);
+	o->dxd_dn[0][0] = rad + 2 * x * x * drad + 2 * k[2] * y + 6 * k[3] * x;
+	o->dxd_dn[0][1] = 2 * x * y * drad + 2 * k[2] * x + 2 * k[3] * y;
+	o->dxd_dn[1][0] = o->dxd_dn[0][1];
+	o->dxd_dn[1][1] = rad + 2 * y * y * drad + 6 * k[2] * y + 2 * k[3] * x;
+	o->dxd_dk[0][0] = x * r2;
+	o->dxd_dk[0][1] = x * r2 * r2;
+	o->dxd_dk[0][2] = 2 * x * y;
+	o->dxd_dk[0][3] = r2 + 2 * x * x;
+	o->dxd_dk[0][4] = x * r2 * r2 * r2;
+	o->dxd_dk[1][0] = y * r2;
+	o->dxd_dk[1][1] = y * r2 * r2;
+	o->dxd_dk[1][2] = r2 + 2 * y * y;
+	o->dxd_dk[1][3] = 2 * x * y;
+	o->dxd_dk[1][4] = y * r2 * r2 * r2;
+	memset(o->dxd_dk5, 0, sizeof o->dxd_dk5);
+}
+
+/* The observed pixel in normalised coordinates, K^-1 p, and d(u,v)/dk5. */
+static void observed_normalised(const double k5[5], const cc_corr *c,
+                                double uv[2], double duv[2][5])
+{
+	double v = (c->y - k5[CY]) / k5[FY];
+	double u = (c->x - k5[CX] - k5[SK] * v) / k5[FX];
+
+	uv[0] = u, uv[1] = v;
+	memset(duv, 0, sizeof(double) * 10);
+	duv[1][FY] = -v / k5[FY];
+	duv[1][CY] = -1 / k5[FY];
+	duv[0][FX] = -u / k5[FX];
+	duv[0][SK] = -v / k5[FX];
+	duv[0][CX] = -1 / k5[FX];
+	duv[0][FY] = -k5[SK] / k5[FX] * duv[1][FY];
+	duv[0][CY] = -k5[SK] / k5[FX] * duv[1][CY];
+}
+
+static void fp(const double kap[CC_ND], const double k5[5], const cc_corr *c,
+               const double n[2], distorted *o)
+{
+	double uv[2], duv[2][5], d2, lam, dlam;
+
+	observed_normalised(k5, c, uv, duv);
+	d2 = uv[0] * uv[0] + uv[1] * uv[1];
+	lam = 1 + d2 * (kap[0] + d2 * (kap[1] + d2 * kap[2]));
+	dlam = kap[0] + d2 * (2 * kap[1] + 3 * d2 * kap[2]);
+	memset(o, 0, sizeof *o);
+	for (int i = 0; i < 2; i++) {
+		o->xd[i] = n[i] / lam;
+		o->dxd_dn[i][i] = 1 / lam;
+		/* d xd / d lambda = -xd / lambda */
+		o->dxd_dk[i][0] = -o->xd[i] / lam * d2;
+		o->dxd_dk[i][1] = -o->xd[i] / lam * d2 * d2;
+		o->dxd_dk[i][2] = -o->xd[i] / lam * d2 * d2 * d2;
+	}
+	for (int j = 0; j < 5; j++) {
+		double dl = dlam * 2 * (uv[0] * duv[0][j] + uv[1] * duv[1][j]);
+		o->dxd_dk5[0][j] = -o->xd[0] / lam * dl;
+		o->dxd_dk5[1][j] = -o->xd[1] / lam * dl;
+	}
+}
+
+static void none(const double n[2], distorted *o)
+{
+	memset(o, 0, sizeof *o);
+	o->xd[0] = n[0], o->xd[1] = n[1];
+	o->dxd_dn[0][0] = o->dxd_dn[1][1] = 1;
+}
+
+/* The left Jacobian of SO(3): exp([w + dw]) ~ exp([Jl dw]) exp([w]). */
+static void left_jacobian(const double w[3], double Jl[3][3])
+{
+	double th2 = cc_dot3(w, w), th = sqrt(th2), a, b;
+	double W[3][3] = { { 0, -w[2], w[1] }, { w[2], 0, -w[0] },
+	                   { -w[1], w[0], 0 } };
+
+	if (th < 1e-4) {
+		a = 0.5 - th2 / 24;
+		b = 1.0 / 6 - th2 / 120;
+	} else {
+		a = (1 - cos(th)) / th2;
+		b = (th - sin(th)) / (th2 * th);
+	}
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++) {
+			double w2 = W[i][0] * W[0][j] + W[i][1] * W[1][j] +
+			            W[i][2] * W[2][j];
+			Jl[i][j] = (i == j) + a * W[i][j] + b * w2;
+		}
+}
+
+/* Camera point and d Xc / d pose (3 x 6). */
+static void pose_point(const double pose[CC_NPOSE], const double *R0,
+                       const cc_corr *c, double Xc[3], double dX[3][6])
+{
+	double R[3][3], Y[3], RY[3], Jl[3][3];
+	double P[3] = { c->X, c->Y, c->Z };
+
+	for (int i = 0; i < 3; i++)
+		Y[i] = cc_dot3(R0 + 3 * i, P);
+	cc_rodrigues(pose, R);
+	for (int i = 0; i < 3; i++) {
+		RY[i] = cc_dot3(R[i], Y);
+		Xc[i] = RY[i] + pose[3 + i];
+	}
+	if (dX == NULL)
+		return;
+	/* d(R Y) = -[RY]x Jl dw */
+	left_jacobian(pose, Jl);
+	{
+		double S[3][3] = { { 0, RY[2], -RY[1] }, { -RY[2], 0, RY[0] },
+		                   { RY[1], -RY[0], 0 } }; /* -[RY]x */
+		for (int i = 0; i < 3; i++)
+			for (int j = 0; j < 3; j++) {
+				dX[i][j] = S[i][0] * Jl[0][j] + S[i][1] * Jl[1][j] +
+				           S[i][2] * Jl[2][j];
+				dX[i][3 + j] = i == j;
+			}
+	}
+}
+
+static void intrinsics_k5(const double in[CC_NI], double k5[5],
+                          double dk5[5][3])
+{
+	double s, c;
+
+	cc_sincos(in[2], &s, &c);
+
+	k5[FX] = in[0];
+	k5[SK] = -in[0] * c / s;
+	k5[FY] = in[1] / s;
+	k5[CX] = in[3];
+	k5[CY] = in[4];
+	if (dk5 == NULL)
+		return;
+	memset(dk5, 0, sizeof(double) * 15);
+	dk5[FX][0] = 1;
+	dk5[SK][0] = -c / s;
+	dk5[SK][2] = in[0] / (s * s);
+	dk5[FY][1] = 1 / s;
+	dk5[FY][2] = -in[1] * c / (s * s);
+}
+
+static void jacobian(const double k5[5], double dk5[5][3],
+                     const distorted *o, const double Xc[3],
+                     double dX[3][6], double J[2][CC_NVIEW])
+{
+	double dp_dxd[2][2] = { { k5[FX], k5[SK] }, { 0, k5[FY] } };
+	double dp_dk5[2][5] = { { o->xd[0], o->xd[1], 0, 1, 0 },
+	                        { 0, 0, o->xd[1], 0, 1 } };
+	double iz = 1 / Xc[2], dn_dX[2][3] = {
+		{ iz, 0, -Xc[0] * iz * iz }, { 0, iz, -Xc[1] * iz * iz } };
+
+	for (int i = 0; i < 2; i++) {
+		double g[5], dn[2];
+		for (int j = 0; j < 5; j++)
+			g[j] = dp_dk5[i][j] + dp_dxd[i][0] * o->dxd_dk5[0][j] +
+			       dp_dxd[i][1] * o->dxd_dk5[1][j];
+		J[i][CC_J_IN + 0] = -(g[FX] * dk5[FX][0] + g[SK] * dk5[SK][0]);
+		J[i][CC_J_IN + 1] = -(g[FY] * dk5[FY][1]);
+		J[i][CC_J_IN + 2] = -(g[SK] * dk5[SK][2] + g[FY] * dk5[FY][2]);
+		J[i][CC_J_IN + 3] = -g[CX];
+		J[i][CC_J_IN + 4] = -g[CY];
+		for (int j = 0; j < CC_ND; j++)
+			J[i][CC_J_DIST + j] = -(dp_dxd[i][0] * o->dxd_dk[0][j] +
+			                        dp_dxd[i][1] * o->dxd_dk[1][j]);
+		for (int a = 0; a < 2; a++)
+			dn[a] = dp_dxd[i][0] * o->dxd_dn[0][a] +
+			        dp_dxd[i][1] * o->dxd_dn[1][a];
+		for (int j = 0; j < CC_NPOSE; j++) {
+			double s = 0;
+			for (int b = 0; b < 3; b++)
+				s += (dn[0] * dn_dX[0][b] + dn[1] * dn_dX[1][b]) *
+				     dX[b][j];
+			J[i][CC_J_POSE + j] = -s;
+		}
+	}
+}
+
+int cc_model_residual(cc_dist_model dm, const double intr[CC_NI],
+                      const double dist[CC_ND], const double pose[CC_NPOSE],
+                      const double *R0, const cc_corr *c, double r[2],
+                      double J[2][CC_NVIEW])
+{
+	double Xc[3], dX[3][6], k5[5], dk5[5][3], n[2];
+	distorted o;
+
+	pose_point(pose, R0, c, Xc, J ? dX : NULL);
+	if (!(Xc[2] > 0))
+		return -1;
+	intrinsics_k5(intr, k5, J ? dk5 : NULL);
+	n[0] = Xc[0] / Xc[2];
+	n[1] = Xc[1] / Xc[2];
+	if (dm == CC_DIST_BROWN)
+		brown(dist, n, &o);
+	else if (dm == CC_DIST_FP)
+		fp(dist, k5, c, n, &o);
+	else
+		none(n, &o);
+	r[0] = c->x - (k5[FX] * o.xd[0] + k5[SK] * o.xd[1] + k5[CX]);
+	r[1] = c->y - (k5[FY] * o.xd[1] + k5[CY]);
+	if (J != NULL)
+		jacobian(k5, dk5, &o, Xc, dX, J);
+	return 0;
+}
+
+int cc_fp_undistort_radius(const double kappa[3], double r_ideal,
+                           double *r_d)
+{
+	double r = r_ideal;
+
+	for (int it = 0; it < 100; it++) {
+		double r2 = r * r;
+		double f = r * (1 + r2 * (kappa[0] + r2 * (kappa[1] +
+		                r2 * kappa[2]))) - r_ideal;
+		double df = 1 + r2 * (3 * kappa[0] + r2 * (5 * kappa[1] +
+		                7 * r2 * kappa[2]));
+		double step;
+		if (!(df > 0))
+			return -1;
+		step = f / df;
+		r -= step;
+		if (!(r >= 0) || !isfinite(r))
+			return -1;
+		if (fabs(step) <= 1e-15 * (r + 1e-300)) {
+			*r_d = r;
+			return 0;
+		}
+	}
+	return -1;
+}
+
+cc_status cc_project(const cc_camera *cam, const double P[3], double p[2])
+{
+	double Xc[3], n[2], xd[2], K[3][3];
+
+	for (int i = 0; i < 3; i++)
+		Xc[i] = cc_dot3(cam->R[i], P) + cam->t[i];
+	if (!(Xc[2] > 0))
+		return CC_ERR_NUMERIC;
+	n[0] = Xc[0] / Xc[2];
+	n[1] = Xc[1] / Xc[2];
+	xd[0] = n[0], xd[1] = n[1];
+	if (cam->dist.model == CC_DIST_BROWN) {
+		cc_brown_distort(cam->dist.k, n, xd);
+	} else if (cam->dist.model == CC_DIST_FP) {
+		double ri = hypot(n[0], n[1]), rd;
+		if (ri > 0) {
+			if (cc_fp_undistort_radius(cam->dist.k, ri, &rd) != 0)
+				return CC_ERR_NUMERIC;
+			xd[0] = n[0] * rd / ri;
+			xd[1] = n[1] * rd / ri;
+		}
+	}
+	cc_camera_K(&cam->in, K);
+	p[0] = K[0][0] * xd[0] + K[0][1] * xd[1] + K[0][2];
+	p[1] = K[1][1] * xd[1] + K[1][2];
+	return CC_OK;
+}

@@ -1,0 +1,47 @@
+/*
+ * model.h - the camera model as parameter blocks, its residuals and their
+ * analytic Jacobian (SPEC §3).  Internal: used by calib.c and the tests.
+ *
+ * A view's parameters are three blocks:
+ *   intrinsics  [alpha, beta, theta, x0, y0]              CC_NI = 5
+ *   distortion  fp: [kappa1, kappa2, kappa3, -, -]        CC_ND = 5
+ *               brown: [k1, k2, p1, p2, k3]
+ *   pose        [w (3), t (3)]: camera point = exp([w]x) R0 P + t,
+ *               with R0 a reference rotation (the linear estimate), so
+ *               that w stays small and far from the rotation vector's
+ *               singularities                             CC_NPOSE = 6
+ * Several views share the first two blocks and each has its own pose.
+ */
+#ifndef CC_MODEL_H
+#define CC_MODEL_H
+
+#include "camcal.h"
+
+enum { CC_NI = 5, CC_ND = 5, CC_NPOSE = 6, CC_NVIEW = CC_NI + CC_ND + CC_NPOSE };
+
+/* Column offsets in a point's Jacobian row. */
+enum { CC_J_IN = 0, CC_J_DIST = CC_NI, CC_J_POSE = CC_NI + CC_ND };
+
+/*
+ * R0 is the reference rotation, 9 entries row-major.
+ * Residual r = observed - predicted pixel of one correspondence, and when
+ * J is not NULL its 2 x CC_NVIEW Jacobian dr/d(intr, dist, pose), row-major.
+ * Returns 0, or -1 when the point is not in front of the camera.
+ */
+int cc_model_residual(cc_dist_model dm, const double intr[CC_NI],
+                      const double dist[CC_ND], const double pose[CC_NPOSE],
+                      const double *R0, const cc_corr *c, double r[2],
+                      double J[2][CC_NVIEW]);
+
+/* Apply the distortion to the ideal normalised point (brown, forward). */
+void cc_brown_distort(const double k[CC_ND], const double xn[2],
+                      double xd[2]);
+/*
+ * fp, projecting a new point: the distorted normalised radius r_d with
+ * lambda(r_d^2) r_d = r_ideal, by Newton.  Returns 0, or -1 when there is
+ * no root on the monotone branch of the polynomial.
+ */
+int cc_fp_undistort_radius(const double kappa[3], double r_ideal,
+                           double *r_d);
+
+#endif

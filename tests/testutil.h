@@ -1,0 +1,44 @@
+/*
+ * testutil.h - synthetic cameras and correspondences for the tests.
+ * Everything is driven by a seeded generator: the same seed, the same data.
+ */
+#ifndef CC_TESTUTIL_H
+#define CC_TESTUTIL_H
+
+#include <stdint.h>
+
+#include "camcal.h"
+
+typedef struct {
+	uint64_t s;
+} tu_rng;
+
+void tu_seed(tu_rng *r, uint64_t seed);
+double tu_uniform(tu_rng *r, double lo, double hi);
+double tu_gauss(tu_rng *r);
+
+/* A random proper rotation. */
+void tu_rotation(tu_rng *r, double R[3][3]);
+
+#define TU_SKEW   1u /* theta away from 90 degrees */
+#define TU_MIRROR 2u /* beta < 0 (pixel y up) */
+
+/*
+ * A random camera looking at the box [-1, 1]^3 * size centred on the world
+ * origin from a distance of about 4 * size: focal lengths 300-3000 px,
+ * aspect 0.8-1.25, principal point near (320, 240).  No distortion.
+ */
+void tu_camera(tu_rng *r, unsigned flags, double size, cc_camera *cam);
+
+/*
+ * n points spread in the box [-1, 1]^3 * size, projected through cam
+ * (distortion included) with Gaussian pixel noise of sigma px.  Returns 0,
+ * or -1 if a point could not be projected.
+ */
+int tu_points(tu_rng *r, const cc_camera *cam, double size, size_t n,
+              double sigma, cc_corr *out);
+
+/* Largest relative difference |a - b| / max(|b|, floor) over n entries. */
+double tu_reldiff(const double *a, const double *b, int n, double floor);
+
+#endif
