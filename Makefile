@@ -34,15 +34,18 @@ B = build
 
 LIB_SRC = src/status.c src/io.c src/dlt.c src/camera.c src/decompose.c \
           src/model.c src/lm.c src/calib.c src/yaml_util.c \
-          src/yaml_camcal.c src/camfile.c src/svg.c
-CLI_SRC = src/main.c src/cli.c src/cmd_calibrate.c src/cmd_tools.c
+          src/yaml_camcal.c src/yaml_opencv.c src/yaml_ros.c src/camfile.c \
+          src/svg.c
+CLI_SRC = src/main.c src/cli.c src/cmd_calibrate.c src/cmd_tools.c \
+          src/cmd_camera.c
 HDR     = include/camcal.h src/internal.h src/model.h src/yaml_util.h \
           src/cli.h src/cmd.h
 
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/%.o)
 CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)
 
-TESTS   = test_io test_dlt test_decompose test_model test_calib test_nist
+TESTS   = test_io test_dlt test_decompose test_model test_lm test_calib \
+          test_yaml test_nist
 TEST_BIN = $(TESTS:%=$(B)/tests/%)
 
 all: camcal libcamcal.a
@@ -80,6 +83,7 @@ check: deps
 test-run: camcal $(TEST_BIN)
 	@set -e; for t in $(TEST_BIN); do echo "== $$t"; ./$$t; done
 	@echo "== tests/cli.sh"; sh tests/cli.sh ./camcal
+	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh ./camcal
 
 demo: deps
 	@$(MAKE) --no-print-directory camcal

@@ -310,6 +310,8 @@ typedef struct {
 	double sigma_fy;       /* 1 sigma of K[1][1] = beta / sin(theta) */
 	double sigma_hat;      /* sqrt(SSE / (2n - p)) in pixels */
 	int nfree;             /* free parameters p */
+	int has_pose;          /* R, t are known (not for files without) */
+	char camera_name[64];  /* from a ROS file, else empty */
 } cc_calib;
 
 /* Defaults: normalised DLT, nonlinear with fp, 2 radial terms. */

@@ -253,6 +253,7 @@ cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
 	if (pts == NULL || o == NULL || out == NULL)
 		return CC_ERR_INVAL;
 	memset(out, 0, sizeof *out);
+	out->has_pose = 1;
 	for (int i = 0; i < CC_P_COUNT; i++)
 		out->sigma[i] = -1;
 	if ((s = check_opts(o, err)) != CC_OK)

@@ -12,8 +12,6 @@ static int todo(const char *name)
 
 int cmd_project(int argc, char **argv) { (void)argc; return todo(argv[0]); }
 int cmd_decompose(int argc, char **argv) { (void)argc; return todo(argv[0]); }
-int cmd_convert(int argc, char **argv) { (void)argc; return todo(argv[0]); }
-int cmd_info(int argc, char **argv) { (void)argc; return todo(argv[0]); }
 
 void cmd_usage(const char *usage, FILE *f)
 {

@@ -38,7 +38,7 @@ static void put_intrinsics(cc_ye *y, const cc_intrinsics *in)
 	cc_ye_map_end(y);
 }
 
-static void put_geometry(cc_ye *y, const cc_camera *cam)
+static void put_geometry(cc_ye *y, const cc_camera *cam, int pose)
 {
 	double K[3][3], M[3][4], w[3], O[3];
 
@@ -48,11 +48,13 @@ static void put_geometry(cc_ye *y, const cc_camera *cam)
 	cc_camera_center(cam, O);
 	cc_ye_str(y, "K"), cc_ye_mat(y, &K[0][0], 3, 3);
 	put_intrinsics(y, &cam->in);
-	cc_ye_str(y, "R"), cc_ye_mat(y, &cam->R[0][0], 3, 3);
-	cc_ye_str(y, "rvec"), cc_ye_vec(y, w, 3);
-	cc_ye_str(y, "t"), cc_ye_vec(y, cam->t, 3);
-	cc_ye_str(y, "camera_center"), cc_ye_vec(y, O, 3);
-	cc_ye_str(y, "projection_matrix"), cc_ye_mat(y, &M[0][0], 3, 4);
+	if (pose) { /* a camera read from an OpenCV or ROS file has none */
+		cc_ye_str(y, "R"), cc_ye_mat(y, &cam->R[0][0], 3, 3);
+		cc_ye_str(y, "rvec"), cc_ye_vec(y, w, 3);
+		cc_ye_str(y, "t"), cc_ye_vec(y, cam->t, 3);
+		cc_ye_str(y, "camera_center"), cc_ye_vec(y, O, 3);
+		cc_ye_str(y, "projection_matrix"), cc_ye_mat(y, &M[0][0], 3, 4);
+	}
 	cc_ye_str(y, "distortion");
 	cc_ye_map(y, 0);
 	cc_ye_str(y, "model"), cc_ye_str(y, dist_name(cam->dist.model));
@@ -146,7 +148,7 @@ cc_status cc_yaml_write_camcal(FILE *f, const cc_calib *c, cc_error *err)
 		double sz[2] = { c->cam.width, c->cam.height };
 		cc_ye_str(&y, "image_size"), cc_ye_vec(&y, sz, 2);
 	}
-	put_geometry(&y, &c->cam);
+	put_geometry(&y, &c->cam, c->has_pose);
 	put_fit(&y, c);
 	if (c->nonlinear)
 		put_uncertainty(&y, c);
