@@ -96,7 +96,8 @@ void cc_rotation_log(const double *Rm, double w[3])
 			w[i] = v[i] * th / (2 * sin(th));
 		return;
 	}
-	/* near pi: the axis from the symmetric part, R + I = 2 u u^T (approx) */
+	/* near pi: the axis from the symmetric part,
+	   (R + R^T) / 2 - c I = (1 - c) u u^T */
 	{
 		int k = 0;
 		double u[3], nu;
@@ -104,7 +105,7 @@ void cc_rotation_log(const double *Rm, double w[3])
 			if (R[i][i] > R[k][k])
 				k = i;
 		for (int i = 0; i < 3; i++)
-			u[i] = (R[i][k] + R[k][i]) / 2 + (i == k) * (1 - c);
+			u[i] = (R[i][k] + R[k][i]) / 2 - (i == k) * c;
 		nu = sqrt(cc_dot3(u, u));
 		if (cc_dot3(u, v) < 0)
 			nu = -nu;

@@ -1,0 +1,340 @@
+/*
+ * test_calib.c - calibration end to end: linear then LM, with distortion,
+ * fixed parameters, uncertainty against Monte Carlo, failure reporting.
+ */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+
+static double rel(double a, double b)
+{
+	return fabs(a - b) / fmax(fabs(b), 1e-300);
+}
+
+/* A synthetic rig of n points seen by cam (distortion set by caller). */
+static cc_corr *rig(tu_rng *r, const cc_camera *cam, size_t n, double sigma)
+{
+	cc_corr *p = malloc(n * sizeof *p);
+
+	ck_assert_int_eq(tu_points(r, cam, 1, n, sigma, p), 0);
+	return p;
+}
+
+static void fp_camera(tu_rng *r, unsigned flags, cc_camera *cam)
+{
+	tu_camera(r, flags, 1, cam);
+	cam->dist.model = CC_DIST_FP;
+	cam->dist.nrad = 2;
+	cam->dist.k[0] = 0.12;
+	cam->dist.k[1] = -0.03;
+}
+
+static void brown_camera(tu_rng *r, cc_camera *cam)
+{
+	tu_camera(r, 0, 1, cam);
+	cam->dist.model = CC_DIST_BROWN;
+	cam->dist.nrad = 3;
+	cam->dist.tangential = 1;
+	cam->dist.k[0] = -0.2, cam->dist.k[1] = 0.08, cam->dist.k[4] = -0.01;
+	cam->dist.k[2] = 0.001, cam->dist.k[3] = -0.0015;
+}
+
+static void assert_intrinsics(const cc_camera *a, const cc_camera *b,
+                              double tol)
+{
+	ck_assert_msg(rel(a->in.alpha, b->in.alpha) < tol, "alpha %.17g %.17g",
+	              a->in.alpha, b->in.alpha);
+	ck_assert_msg(rel(a->in.beta, b->in.beta) < tol, "beta");
+	ck_assert_msg(rel(a->in.theta_deg, b->in.theta_deg) < tol, "theta");
+	ck_assert_msg(rel(a->in.x0, b->in.x0) < tol, "x0");
+	ck_assert_msg(rel(a->in.y0, b->in.y0) < tol, "y0");
+}
+
+/* Noise-free with distortion: the LM reaches the truth (1e-7 relative). */
+START_TEST(test_exact_fp)
+{
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_error err;
+
+	tu_seed(&r, 600 + (unsigned)_i);
+	fp_camera(&r, _i % 2 ? TU_SKEW : 0, &cam);
+	p = rig(&r, &cam, 300, 0);
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, 300, &o, c, &err) == CC_OK, "%s", err.msg);
+	ck_assert(c->lm.converged);
+	assert_intrinsics(&c->cam, &cam, 1e-7);
+	ck_assert_double_lt(rel(c->cam.dist.k[0], cam.dist.k[0]), 1e-7);
+	ck_assert_double_lt(rel(c->cam.dist.k[1], cam.dist.k[1]), 1e-7);
+	ck_assert_double_lt(c->final.rms, 1e-6);
+	free(p);
+	free(c);
+}
+END_TEST
+
+START_TEST(test_exact_brown)
+{
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+
+	tu_seed(&r, 700 + (unsigned)_i);
+	brown_camera(&r, &cam);
+	p = rig(&r, &cam, 400, 0);
+	o.dist = CC_DIST_BROWN;
+	o.nrad = 3;
+	o.tangential = 1;
+	ck_assert_int_eq(cc_calibrate(p, 400, &o, c, NULL), CC_OK);
+	assert_intrinsics(&c->cam, &cam, 1e-7);
+	for (int j = 0; j < 5; j++)
+		ck_assert_msg(rel(c->cam.dist.k[j], cam.dist.k[j]) < 1e-6,
+		              "k[%d] %.17g vs %.17g", j, c->cam.dist.k[j],
+		              cam.dist.k[j]);
+	free(p);
+	free(c);
+}
+END_TEST
+
+/* Linear only, noise-free, many cameras: K, R, t to 1e-8. */
+START_TEST(test_exact_linear)
+{
+	unsigned flags = (_i % 2 ? TU_SKEW : 0) | (_i % 5 == 0 ? TU_MIRROR : 0);
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+
+	tu_seed(&r, 800 + (unsigned)_i);
+	tu_camera(&r, flags, 1, &cam);
+	p = rig(&r, &cam, 50, 0);
+	o.nonlinear = 0;
+	ck_assert_int_eq(cc_calibrate(p, 50, &o, c, NULL), CC_OK);
+	assert_intrinsics(&c->cam, &cam, 1e-8);
+	ck_assert_int_eq(c->cam.mirrored, cam.mirrored);
+	for (int i = 0; i < 9; i++)
+		ck_assert_double_lt(fabs(c->cam.R[i / 3][i % 3] -
+		                         cam.R[i / 3][i % 3]), 1e-8);
+	for (int i = 0; i < 3; i++)
+		ck_assert_double_lt(rel(c->cam.t[i], cam.t[i]), 1e-8);
+	ck_assert_int_eq(c->nonlinear, 0);
+	free(p);
+	free(c);
+}
+END_TEST
+
+/* Noisy: the truth lies within 3 reported sigma; RMS never worse. */
+START_TEST(test_noisy_within_sigma)
+{
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	const cc_intrinsics *e;
+
+	tu_seed(&r, 900 + (unsigned)_i);
+	fp_camera(&r, 0, &cam);
+	p = rig(&r, &cam, 500, 0.3);
+	ck_assert_int_eq(cc_calibrate(p, 500, &o, c, NULL), CC_OK);
+	e = &c->cam.in;
+	ck_assert_double_lt(fabs(e->alpha - cam.in.alpha), 3 * c->sigma[CC_P_ALPHA]);
+	ck_assert_double_lt(fabs(e->beta - cam.in.beta), 3 * c->sigma[CC_P_BETA]);
+	ck_assert_double_lt(fabs(e->x0 - cam.in.x0), 3 * c->sigma[CC_P_X0]);
+	ck_assert_double_lt(fabs(e->y0 - cam.in.y0), 3 * c->sigma[CC_P_Y0]);
+	ck_assert_double_lt(fabs(c->cam.dist.k[0] - cam.dist.k[0]),
+	                    3 * c->sigma[CC_P_D0]);
+	ck_assert_double_le(c->final.rms, c->linear.rms);
+	/* per coordinate sigma 0.3: sigma_hat estimates it */
+	ck_assert_double_eq_tol(c->sigma_hat, 0.3, 0.03);
+	free(p);
+	free(c);
+}
+END_TEST
+
+/*
+ * Monte Carlo: one camera and rig, 150 noise draws.  The spread of the
+ * estimated focal lengths matches the mean reported 1 sigma within 20%
+ * (the spread of a 150-sample standard deviation is about 6%).
+ */
+START_TEST(test_monte_carlo)
+{
+	enum { TRIALS = 150, N = 300 };
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *clean, *p = malloc(N * sizeof *p);
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	double sa = 0, sa2 = 0, sb = 0, sb2 = 0, rep_a = 0, rep_b = 0;
+
+	tu_seed(&r, 42);
+	fp_camera(&r, 0, &cam);
+	clean = rig(&r, &cam, N, 0);
+	for (int k = 0; k < TRIALS; k++) {
+		for (int i = 0; i < N; i++) {
+			p[i] = clean[i];
+			p[i].x += 0.5 * tu_gauss(&r);
+			p[i].y += 0.5 * tu_gauss(&r);
+		}
+		ck_assert_int_eq(cc_calibrate(p, N, &o, c, NULL), CC_OK);
+		sa += c->cam.in.alpha, sa2 += c->cam.in.alpha * c->cam.in.alpha;
+		sb += c->cam.in.beta, sb2 += c->cam.in.beta * c->cam.in.beta;
+		rep_a += c->sigma[CC_P_ALPHA] / TRIALS;
+		rep_b += c->sigma[CC_P_BETA] / TRIALS;
+	}
+	{
+		double va = (sa2 - sa * sa / TRIALS) / (TRIALS - 1);
+		double vb = (sb2 - sb * sb / TRIALS) / (TRIALS - 1);
+		double ra = sqrt(va) / rep_a, rb = sqrt(vb) / rep_b;
+		printf("monte carlo (%d trials): alpha spread/sigma %.3f, "
+		       "beta %.3f\n", TRIALS, ra, rb);
+		ck_assert_double_gt(ra, 0.8);
+		ck_assert_double_lt(ra, 1.2);
+		ck_assert_double_gt(rb, 0.8);
+		ck_assert_double_lt(rb, 1.2);
+	}
+	free(clean);
+	free(p);
+	free(c);
+}
+END_TEST
+
+/* Fixed parameters stay exactly fixed; tied ones stay exactly tied. */
+START_TEST(test_fixed)
+{
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *lin = malloc(sizeof *lin), *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	double K[3][3];
+
+	tu_seed(&r, 31);
+	fp_camera(&r, TU_SKEW, &cam);
+	p = rig(&r, &cam, 200, 0.2);
+	o.nonlinear = 0;
+	ck_assert_int_eq(cc_calibrate(p, 200, &o, lin, NULL), CC_OK);
+	o = cc_calib_default_opts();
+	o.fix = CC_FIX_SKEW | CC_FIX_CENTER;
+	ck_assert_int_eq(cc_calibrate(p, 200, &o, c, NULL), CC_OK);
+	ck_assert(c->cam.in.theta_deg == 90);
+	cc_camera_K(&c->cam.in, K);
+	ck_assert(K[0][1] == 0);
+	ck_assert(c->cam.in.x0 == lin->cam.in.x0);
+	ck_assert(c->cam.in.y0 == lin->cam.in.y0);
+	ck_assert(c->sigma[CC_P_THETA] < 0 && c->sigma[CC_P_X0] < 0);
+	ck_assert(c->sigma[CC_P_ALPHA] > 0);
+	o.fix = CC_FIX_ASPECT;
+	ck_assert_int_eq(cc_calibrate(p, 200, &o, c, NULL), CC_OK);
+	ck_assert(c->cam.in.alpha == fabs(c->cam.in.beta));
+	ck_assert(c->sigma[CC_P_ALPHA] == c->sigma[CC_P_BETA]);
+	ck_assert_int_eq(c->nfree, 5 - 1 + 2 + 6);
+	/* no distortion at all: radial 0 */
+	o = cc_calib_default_opts();
+	o.nrad = 0;
+	ck_assert_int_eq(cc_calibrate(p, 200, &o, c, NULL), CC_OK);
+	ck_assert(c->cam.dist.k[0] == 0 && c->cam.dist.k[1] == 0);
+	free(p);
+	free(lin);
+	free(c);
+}
+END_TEST
+
+START_TEST(test_no_convergence)
+{
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_error err;
+
+	tu_seed(&r, 32);
+	fp_camera(&r, 0, &cam);
+	p = rig(&r, &cam, 200, 0.2);
+	o.lm.max_iter = 1;
+	memset(&err, 0, sizeof err);
+	ck_assert_int_eq(cc_calibrate(p, 200, &o, c, &err), CC_ERR_NOCONV);
+	ck_assert_ptr_nonnull(strstr(err.msg, "did not converge"));
+	ck_assert(!c->lm.converged);
+	free(p);
+	free(c);
+}
+END_TEST
+
+/* A mirrored pixel frame refines like any other. */
+START_TEST(test_mirrored_nonlinear)
+{
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_error err;
+
+	tu_seed(&r, 33);
+	fp_camera(&r, TU_MIRROR, &cam);
+	p = rig(&r, &cam, 300, 0);
+	memset(&err, 0, sizeof err);
+	ck_assert_int_eq(cc_calibrate(p, 300, &o, c, &err), CC_OK);
+	ck_assert(c->cam.mirrored && c->cam.in.beta < 0);
+	ck_assert_ptr_nonnull(strstr(err.warn, "mirrored"));
+	assert_intrinsics(&c->cam, &cam, 1e-7);
+	free(p);
+	free(c);
+}
+END_TEST
+
+START_TEST(test_options_checked)
+{
+	cc_corr p[6] = { { 0 } };
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+
+	o.nrad = 4;
+	ck_assert_int_eq(cc_calibrate(p, 6, &o, c, NULL), CC_ERR_INVAL);
+	o = cc_calib_default_opts();
+	o.tangential = 1;
+	ck_assert_int_eq(cc_calibrate(p, 6, &o, c, NULL), CC_ERR_INVAL);
+	free(c);
+}
+END_TEST
+
+static Suite *calib_suite(void)
+{
+	Suite *s = suite_create("calib");
+	TCase *t = tcase_create("calib");
+
+	tcase_add_loop_test(t, test_exact_fp, 0, 6);
+	tcase_add_loop_test(t, test_exact_brown, 0, 4);
+	tcase_add_loop_test(t, test_exact_linear, 0, 20);
+	tcase_add_loop_test(t, test_noisy_within_sigma, 0, 6);
+	tcase_add_test(t, test_monte_carlo);
+	tcase_add_test(t, test_fixed);
+	tcase_add_test(t, test_no_convergence);
+	tcase_add_test(t, test_mirrored_nonlinear);
+	tcase_add_test(t, test_options_checked);
+	tcase_set_timeout(t, 60);
+	suite_add_tcase(s, t);
+	return s;
+}
+
+int main(void)
+{
+	SRunner *sr = srunner_create(calib_suite());
+	int failed;
+
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}

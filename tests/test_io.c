@@ -1,0 +1,215 @@
+/*
+ * test_io.c - the correspondence parser (SPEC §1).
+ */
+#include <check.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+
+/* Parse text; returns the status, fills pts and err. */
+static cc_status parse(const char *text, size_t len, cc_points *pts,
+                       cc_error *err)
+{
+	FILE *f = fmemopen((void *)text, len, "r");
+	cc_status s;
+
+	ck_assert_ptr_nonnull(f);
+	memset(err, 0, sizeof *err);
+	s = cc_points_read(f, "in.txt", pts, err);
+	fclose(f);
+	return s;
+}
+
+static size_t parse_ok(const char *text)
+{
+	cc_points pts = { 0 };
+	cc_error err;
+	size_t n;
+
+	ck_assert_msg(parse(text, strlen(text), &pts, &err) == CC_OK,
+	              "unexpected error: %s:%ld: %s", err.where, err.line,
+	              err.msg);
+	n = pts.n;
+	cc_points_free(&pts);
+	return n;
+}
+
+/* Expect a parse error at a line with a message containing `word`. */
+static void parse_bad(const char *text, size_t len, long line,
+                      const char *word)
+{
+	cc_points pts = { 0 };
+	cc_error err;
+	cc_status s = parse(text, len, &pts, &err);
+
+	ck_assert_msg(s != CC_OK, "accepted: %s", text);
+	ck_assert_int_eq(err.line, line);
+	ck_assert_str_eq(err.where, "in.txt");
+	ck_assert_msg(strstr(err.msg, word) != NULL, "message '%s' lacks '%s'",
+	              err.msg, word);
+	ck_assert_uint_eq(pts.n, 0);
+	cc_points_free(&pts);
+}
+
+#define BAD(text, line, word) parse_bad(text, sizeof(text) - 1, line, word)
+
+START_TEST(test_basic_values)
+{
+	const char *t = "1 2 3 4 5\n-1.5e2\t0.25 7 8.125 9\n";
+	cc_points pts = { 0 };
+	cc_error err;
+
+	ck_assert_int_eq(parse(t, strlen(t), &pts, &err), CC_OK);
+	ck_assert_uint_eq(pts.n, 2);
+	ck_assert(pts.p[1].X == -150 && pts.p[1].Y == 0.25 && pts.p[1].Z == 7 &&
+	          pts.p[1].x == 8.125 && pts.p[1].y == 9);
+	cc_points_free(&pts);
+}
+END_TEST
+
+START_TEST(test_accepted_forms)
+{
+	ck_assert_uint_eq(parse_ok(""), 0);
+	ck_assert_uint_eq(parse_ok("# only a comment\n\n   \n"), 0);
+	ck_assert_uint_eq(parse_ok("1 2 3 4 5 # trailing comment\n"), 1);
+	ck_assert_uint_eq(parse_ok("1,2,3,4,5\n1, 2 ,3 , 4,5\n"), 2);
+	ck_assert_uint_eq(parse_ok("1 2 3 4 5\r\n6 7 8 9 10\r\n"), 2);
+	ck_assert_uint_eq(parse_ok("X Y Z x y\n1 2 3 4 5\n"), 1);
+	ck_assert_uint_eq(parse_ok("# c\n\nX,Y,Z,x,y\n1 2 3 4 5\n"), 1);
+	ck_assert_uint_eq(parse_ok("1 2 3 4 5"), 1); /* no final newline */
+	ck_assert_uint_eq(parse_ok("\xEF\xBB\xBF" "1 2 3 4 5\n"), 1); /* BOM */
+	ck_assert_uint_eq(parse_ok("1e-310 2 3 4 5\n"), 1); /* denormal */
+	ck_assert_uint_eq(parse_ok("+1 .5 5. -0 1E3\n"), 1);
+}
+END_TEST
+
+START_TEST(test_rejected_forms)
+{
+	BAD("1 2 3 4\n", 1, "too few columns");
+	BAD("1 2 3 4 5\n1 2 3 4 5 6\n", 2, "too many columns");
+	BAD("1 2 3 4 5\nX Y Z x y\n", 2, "not a number");
+	BAD("1 2 3 4 nan\n", 1, "NaN");
+	BAD("1 2 inf 4 5\n", 1, "NaN or infinity");
+	BAD("1 2 3 4 1e400\n", 1, "out of range");
+	BAD("1 2 3 4 -1e400\n", 1, "out of range");
+	BAD("1 2 3 4 0x1p3\n", 1, "hexadecimal");
+	BAD("1 2 3 4 5x\n", 1, "not a number");
+	BAD("1 2 3 4 5 junk\n", 1, "not a number");
+	BAD("1,,2,3,4,5\n", 1, "empty field");
+	BAD(",1,2,3,4,5\n", 1, "empty field");
+	BAD("# c\n1 2 3 4 5\n1 2 3 4 \x01\n", 3, "not a number");
+	BAD("1 2 3 4 5\n1 2 3\0 4 5\n", 2, "NUL");
+	BAD("1 2 3 4 5\n\n\n1 2 3 4 5 6\n", 4, "too many");
+}
+END_TEST
+
+/* A failed read leaves the points from earlier reads untouched. */
+START_TEST(test_error_keeps_previous)
+{
+	const char *good = "1 2 3 4 5\n", *bad = "1 2 3 4 5\n1 2 3\n";
+	cc_points pts = { 0 };
+	cc_error err;
+
+	ck_assert_int_eq(parse(good, strlen(good), &pts, &err), CC_OK);
+	ck_assert_int_ne(parse(bad, strlen(bad), &pts, &err), CC_OK);
+	ck_assert_uint_eq(pts.n, 1);
+	cc_points_free(&pts);
+	cc_points_free(&pts); /* a second free is harmless */
+	cc_points_free(NULL);
+}
+END_TEST
+
+START_TEST(test_long_line)
+{
+	size_t len = 200000;
+	char *t = malloc(len + 1);
+	cc_points pts = { 0 };
+	cc_error err;
+
+	memset(t, '1', len);
+	t[len] = '\0';
+	ck_assert_int_eq(parse(t, len, &pts, &err), CC_ERR_LIMIT);
+	ck_assert_int_eq(err.line, 1);
+	ck_assert_ptr_nonnull(strstr(err.msg, "longer"));
+	free(t);
+	cc_points_free(&pts);
+}
+END_TEST
+
+/* Streaming: many lines, each value exactly what strtod gives. */
+START_TEST(test_stream_exact)
+{
+	FILE *f = tmpfile();
+	cc_points pts = { 0 };
+	cc_error err;
+	tu_rng r;
+	size_t n = 200000;
+
+	tu_seed(&r, 3);
+	for (size_t i = 0; i < n; i++) {
+		double v[5]; /* in order: argument evaluation order is not */
+		v[0] = tu_uniform(&r, -1e3, 1e3);
+		v[1] = tu_uniform(&r, -1, 1);
+		v[2] = tu_uniform(&r, 0, 1e-3);
+		v[3] = tu_uniform(&r, 0, 768);
+		v[4] = tu_uniform(&r, 0, 576);
+		fprintf(f, "%.17g %.17g %.17g %.17g %.17g\n", v[0], v[1], v[2],
+		        v[3], v[4]);
+	}
+	rewind(f);
+	memset(&err, 0, sizeof err);
+	ck_assert_int_eq(cc_points_read(f, "big", &pts, &err), CC_OK);
+	ck_assert_uint_eq(pts.n, n);
+	tu_seed(&r, 3);
+	for (size_t i = 0; i < n; i++) {
+		ck_assert(pts.p[i].X == tu_uniform(&r, -1e3, 1e3));
+		ck_assert(pts.p[i].Y == tu_uniform(&r, -1, 1));
+		ck_assert(pts.p[i].Z == tu_uniform(&r, 0, 1e-3));
+		ck_assert(pts.p[i].x == tu_uniform(&r, 0, 768));
+		ck_assert(pts.p[i].y == tu_uniform(&r, 0, 576));
+	}
+	fclose(f);
+	cc_points_free(&pts);
+}
+END_TEST
+
+START_TEST(test_load_missing)
+{
+	cc_points pts = { 0 };
+	cc_error err;
+
+	memset(&err, 0, sizeof err);
+	ck_assert_int_eq(cc_points_load("/nonexistent/x.txt", &pts, &err),
+	                 CC_ERR_IO);
+	ck_assert_str_eq(err.where, "/nonexistent/x.txt");
+	ck_assert_int_eq(cc_points_load("/", &pts, &err), CC_ERR_IO);
+}
+END_TEST
+
+static Suite *io_suite(void)
+{
+	Suite *s = suite_create("io");
+	TCase *t = tcase_create("parse");
+
+	tcase_add_test(t, test_basic_values);
+	tcase_add_test(t, test_accepted_forms);
+	tcase_add_test(t, test_rejected_forms);
+	tcase_add_test(t, test_error_keeps_previous);
+	tcase_add_test(t, test_long_line);
+	tcase_add_test(t, test_stream_exact);
+	tcase_add_test(t, test_load_missing);
+	suite_add_tcase(s, t);
+	return s;
+}
+
+int main(void)
+{
+	SRunner *sr = srunner_create(io_suite());
+	int failed;
+
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}

@@ -1,0 +1,208 @@
+/*
+ * test_lm.c - the generic LM solver beyond the NIST exam: both problem
+ * forms, stopping reasons, covariance, failure reporting.
+ */
+#include <check.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+
+/* Rosenbrock as least squares: r = (10 (p1 - p0^2), 1 - p0). */
+static int rosen(const double *p, double *r, double *J, void *ctx)
+{
+	(void)ctx;
+	r[0] = 10 * (p[1] - p[0] * p[0]);
+	r[1] = 1 - p[0];
+	if (J) {
+		J[0] = -20 * p[0], J[1] = -1;
+		J[2] = 10, J[3] = 0;
+	}
+	return 0;
+}
+
+/* The same problem in normal-equation form. */
+static int rosen_normal(const double *p, double *sse, double *JtJ,
+                        double *Jtr, void *ctx)
+{
+	double r[2], J[4];
+
+	rosen(p, r, J, ctx);
+	*sse = r[0] * r[0] + r[1] * r[1];
+	if (JtJ) {
+		for (int a = 0; a < 2; a++) {
+			Jtr[a] += J[2 * a] * r[0] + J[2 * a + 1] * r[1];
+			for (int b = 0; b < 2; b++)
+				JtJ[a + 2 * b] += J[2 * a] * J[2 * b] +
+				                  J[2 * a + 1] * J[2 * b + 1];
+		}
+	}
+	return 0;
+}
+
+START_TEST(test_rosenbrock_both_forms)
+{
+	cc_lm_problem dense = { 2, 2, rosen, NULL, NULL };
+	cc_lm_problem normal = { 2, 2, NULL, rosen_normal, NULL };
+	double p[2] = { -1.2, 1 }, q[2] = { -1.2, 1 };
+	cc_lm_info a, b;
+
+	ck_assert_int_eq(cc_lm_solve(&dense, p, NULL, NULL, NULL, &a), CC_OK);
+	ck_assert_int_eq(cc_lm_solve(&normal, q, NULL, NULL, NULL, &b), CC_OK);
+	ck_assert(a.converged && b.converged);
+	ck_assert_double_eq_tol(p[0], 1, 1e-10);
+	ck_assert_double_eq_tol(p[1], 1, 1e-10);
+	ck_assert_double_eq_tol(q[0], 1, 1e-10);
+	ck_assert_double_eq_tol(q[1], 1, 1e-10);
+	ck_assert_double_le(a.sse, a.sse0);
+}
+END_TEST
+
+/*
+ * Straight-line regression y = b0 + b1 x: one step is exact, and the
+ * covariance must equal sigma^2 (X^T X)^-1 in closed form.
+ */
+typedef struct {
+	double x[20], y[20];
+} line_data;
+
+static int line(const double *p, double *r, double *J, void *ctx)
+{
+	const line_data *d = ctx;
+
+	for (int i = 0; i < 20; i++) {
+		r[i] = d->y[i] - (p[0] + p[1] * d->x[i]);
+		if (J) {
+			J[i] = -1;
+			J[i + 20] = -d->x[i];
+		}
+	}
+	return 0;
+}
+
+START_TEST(test_line_covariance)
+{
+	line_data d;
+	tu_rng r;
+	double p[2] = { 0, 0 }, cov[4], sx = 0, sxx = 0, det, s2;
+	cc_lm_problem pb = { 2, 20, line, NULL, &d };
+	cc_lm_info info;
+
+	tu_seed(&r, 4);
+	for (int i = 0; i < 20; i++) {
+		d.x[i] = i;
+		d.y[i] = 3 + 0.5 * i + 0.1 * tu_gauss(&r);
+		sx += d.x[i];
+		sxx += d.x[i] * d.x[i];
+	}
+	ck_assert_int_eq(cc_lm_solve(&pb, p, NULL, NULL, cov, &info), CC_OK);
+	ck_assert(info.converged && info.cov_ok);
+	s2 = info.sse / 18;
+	det = 20 * sxx - sx * sx;
+	ck_assert_double_eq_tol(cov[0], s2 * sxx / det, 1e-12 * cov[0]);
+	ck_assert_double_eq_tol(cov[3], s2 * 20 / det, 1e-12 * cov[3]);
+	ck_assert_double_eq_tol(cov[1], -s2 * sx / det, 1e-12 * fabs(cov[1]));
+}
+END_TEST
+
+/* An iteration cap reached is reported, not called convergence. */
+START_TEST(test_max_iter)
+{
+	cc_lm_problem pb = { 2, 2, rosen, NULL, NULL };
+	cc_lm_params par = cc_lm_default_params();
+	double p[2] = { -1.2, 1 };
+	cc_lm_info info;
+
+	par.max_iter = 3;
+	ck_assert_int_eq(cc_lm_solve(&pb, p, &par, NULL, NULL, &info), CC_OK);
+	ck_assert(!info.converged);
+	ck_assert_int_eq(info.reason, CC_LM_MAX_ITER);
+	ck_assert_int_eq(info.iterations, 3);
+	ck_assert_str_eq(cc_lm_reason_str(info.reason), "max_iterations");
+}
+END_TEST
+
+static int fails(const double *p, double *r, double *J, void *ctx)
+{
+	(void)p, (void)r, (void)J, (void)ctx;
+	return -1;
+}
+
+/* Outside the model's domain past x = 0.5: steps there are rejected. */
+static int domain(const double *p, double *r, double *J, void *ctx)
+{
+	(void)ctx;
+	if (p[0] > 0.5)
+		return -1;
+	r[0] = p[0] - 2;
+	r[1] = 0.1 * (p[0] - 2);
+	if (J)
+		J[0] = 1, J[1] = 0.1;
+	return 0;
+}
+
+START_TEST(test_failures)
+{
+	cc_lm_problem bad = { 1, 2, fails, NULL, NULL };
+	cc_lm_problem dom = { 1, 2, domain, NULL, NULL };
+	cc_lm_problem inval = { 3, 2, rosen, NULL, NULL };
+	double p[3] = { 0, 0, 0 };
+	cc_lm_info info;
+
+	ck_assert_int_eq(cc_lm_solve(&bad, p, NULL, NULL, NULL, &info), CC_OK);
+	ck_assert_int_eq(info.reason, CC_LM_BAD_START);
+	ck_assert(!info.converged);
+	/* the minimum is outside the domain: the solver must stop at its
+	   edge without ever accepting a point outside */
+	p[0] = 0;
+	ck_assert_int_eq(cc_lm_solve(&dom, p, NULL, NULL, NULL, &info), CC_OK);
+	ck_assert_double_le(p[0], 0.5);
+	ck_assert_int_eq(cc_lm_solve(&inval, p, NULL, NULL, NULL, &info),
+	                 CC_ERR_INVAL);
+	ck_assert_uint_eq(cc_lm_worksize(&inval), 0);
+}
+END_TEST
+
+/* A caller-owned workspace gives the same answer as the solver's own. */
+START_TEST(test_workspace)
+{
+	cc_lm_problem pb = { 2, 2, rosen, NULL, NULL };
+	double p[2] = { -1.2, 1 }, q[2] = { -1.2, 1 };
+	size_t sz = cc_lm_worksize(&pb);
+	double *w = malloc(sz);
+	cc_lm_info a, b;
+
+	ck_assert_uint_gt(sz, 0);
+	cc_lm_solve(&pb, p, NULL, w, NULL, &a);
+	cc_lm_solve(&pb, q, NULL, NULL, NULL, &b);
+	ck_assert(p[0] == q[0] && p[1] == q[1]);
+	ck_assert_int_eq(a.iterations, b.iterations);
+	free(w);
+}
+END_TEST
+
+static Suite *lm_suite(void)
+{
+	Suite *s = suite_create("lm");
+	TCase *t = tcase_create("lm");
+
+	tcase_add_test(t, test_rosenbrock_both_forms);
+	tcase_add_test(t, test_line_covariance);
+	tcase_add_test(t, test_max_iter);
+	tcase_add_test(t, test_failures);
+	tcase_add_test(t, test_workspace);
+	suite_add_tcase(s, t);
+	return s;
+}
+
+int main(void)
+{
+	SRunner *sr = srunner_create(lm_suite());
+	int failed;
+
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}

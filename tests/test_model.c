@@ -1,0 +1,280 @@
+/*
+ * test_model.c - the camera model: analytic Jacobians against central
+ * differences, projection against residuals, rotations.
+ */
+#include <check.h>
+#include <math.h>
+#include <stdlib.h>
+
+#include "model.h"
+#include "testutil.h"
+
+/* A random parameter set: intrinsics, distortion and pose. */
+static void random_params(tu_rng *r, cc_dist_model dm, double in[CC_NI],
+                          double d[CC_ND], double pose[CC_NPOSE], double R0[9],
+                          int mirrored)
+{
+	double R[3][3];
+
+	in[0] = tu_uniform(r, 400, 2000);
+	in[1] = in[0] * tu_uniform(r, 0.8, 1.25) * (mirrored ? -1 : 1);
+	in[2] = tu_uniform(r, 80, 100) * 3.14159265358979323846 / 180;
+	in[3] = tu_uniform(r, 250, 400);
+	in[4] = tu_uniform(r, 200, 300);
+	for (int j = 0; j < CC_ND; j++)
+		d[j] = 0;
+	if (dm == CC_DIST_FP)
+		for (int j = 0; j < 3; j++)
+			d[j] = tu_uniform(r, -0.2, 0.2);
+	if (dm == CC_DIST_BROWN)
+		for (int j = 0; j < 5; j++)
+			d[j] = tu_uniform(r, -0.2, 0.2) * (j == 2 || j == 3 ? 0.05 : 1);
+	for (int j = 0; j < 3; j++) {
+		pose[j] = tu_uniform(r, -0.5, 0.5);
+		pose[3 + j] = tu_uniform(r, -0.2, 0.2);
+	}
+	pose[5] = tu_uniform(r, 4, 8);
+	tu_rotation(r, R);
+	for (int i = 0; i < 9; i++)
+		R0[i] = R[i / 3][i % 3];
+}
+
+/* A point in front of the camera (camera frame depth 2-10), observed
+   near its projection. */
+static int random_point(tu_rng *r, cc_dist_model dm, const double *in,
+                        const double *d, const double *pose, const double *R0,
+                        cc_corr *c)
+{
+	double res[2];
+
+	for (int tries = 0; tries < 100; tries++) {
+		c->X = tu_uniform(r, -1, 1);
+		c->Y = tu_uniform(r, -1, 1);
+		c->Z = tu_uniform(r, -1, 1);
+		c->x = c->y = 0;
+		if (cc_model_residual(dm, in, d, pose, R0, c, res, NULL) != 0)
+			continue;
+		/* observed = predicted + a few pixels */
+		c->x = -res[0] + tu_uniform(r, -3, 3);
+		c->y = -res[1] + tu_uniform(r, -3, 3);
+		return 0;
+	}
+	return -1;
+}
+
+/*
+ * Step for parameter j: relative for the scales (pixels, translation),
+ * absolute for the dimensionless ones (angles, distortion).
+ */
+static double step(const double *v, int j)
+{
+	if (j >= CC_J_DIST && j < CC_J_POSE)
+		return 1e-4; /* small coefficients: a larger step, less noise */
+	if (j == 2 || (j >= CC_J_POSE && j < CC_J_POSE + 3))
+		return 1e-6;
+	return 1e-6 * fmax(fabs(v[j]), 1);
+}
+
+/* Central difference of the residual w.r.t. parameter j of the view. */
+static void numeric_column(cc_dist_model dm, double *v, const double *R0,
+                           const cc_corr *c, int j, double col[2])
+{
+	double save = v[j], h = step(v, j), rp[2], rm[2];
+
+	v[j] = save + h;
+	cc_model_residual(dm, v, v + CC_NI, v + CC_NI + CC_ND, R0, c, rp, NULL);
+	v[j] = save - h;
+	cc_model_residual(dm, v, v + CC_NI, v + CC_NI + CC_ND, R0, c, rm, NULL);
+	v[j] = save;
+	col[0] = (rp[0] - rm[0]) / (2 * h);
+	col[1] = (rp[1] - rm[1]) / (2 * h);
+}
+
+/*
+ * Worst ratio of |analytic - numeric| to the tolerance 1e-6 |numeric| +
+ * the rounding noise of the difference, 100 eps |pixel| / h (the residual
+ * is pixels of hundreds, so each evaluation carries that much rounding).
+ * A ratio below 1 passes; a wrong term gives ratios of 1e3 and more.
+ */
+static double jacobian_error(cc_dist_model dm, unsigned seed, int mirrored)
+{
+	tu_rng r;
+	double v[CC_NVIEW], R0[9], worst = 0;
+
+	tu_seed(&r, seed);
+	random_params(&r, dm, v, v + CC_NI, v + CC_NI + CC_ND, R0, mirrored);
+	for (int k = 0; k < 20; k++) {
+		cc_corr c;
+		double res[2], J[2][CC_NVIEW];
+		ck_assert_int_eq(random_point(&r, dm, v, v + CC_NI,
+		                              v + CC_NI + CC_ND, R0, &c), 0);
+		ck_assert_int_eq(cc_model_residual(dm, v, v + CC_NI,
+		                 v + CC_NI + CC_ND, R0, &c, res, J), 0);
+		for (int j = 0; j < CC_NVIEW; j++) {
+			double col[2];
+			double noise = 100 * 2.2e-16 * (fabs(c.x) + fabs(c.y) + 1) /
+			               step(v, j);
+			numeric_column(dm, v, R0, &c, j, col);
+			for (int i = 0; i < 2; i++) {
+				double tol = 1e-6 * fabs(col[i]) + noise;
+				worst = fmax(worst, fabs(J[i][j] - col[i]) / tol);
+			}
+		}
+	}
+	return worst;
+}
+
+START_TEST(test_jacobian_fp)
+{
+	double e = jacobian_error(CC_DIST_FP, 100 + (unsigned)_i, _i % 2);
+	ck_assert_msg(e < 1, "fp Jacobian error ratio %.3g (seed %d)", e, _i);
+}
+END_TEST
+
+START_TEST(test_jacobian_brown)
+{
+	double e = jacobian_error(CC_DIST_BROWN, 200 + (unsigned)_i, _i % 2);
+	ck_assert_msg(e < 1, "brown Jacobian error ratio %.3g (seed %d)", e, _i);
+}
+END_TEST
+
+START_TEST(test_jacobian_none)
+{
+	double e = jacobian_error(CC_DIST_NONE, 300 + (unsigned)_i, _i % 2);
+	ck_assert_msg(e < 1, "pinhole Jacobian error ratio %.3g (seed %d)", e,
+	              _i);
+}
+END_TEST
+
+/* At w = 0 exactly the rotation Jacobian takes its Taylor branch. */
+START_TEST(test_jacobian_zero_rotation)
+{
+	tu_rng r;
+	double v[CC_NVIEW], R0[9], res[2], J[2][CC_NVIEW];
+	cc_corr c;
+
+	tu_seed(&r, 7);
+	random_params(&r, CC_DIST_FP, v, v + CC_NI, v + CC_NI + CC_ND, R0, 0);
+	v[CC_J_POSE] = v[CC_J_POSE + 1] = v[CC_J_POSE + 2] = 0;
+	ck_assert_int_eq(random_point(&r, CC_DIST_FP, v, v + CC_NI,
+	                              v + CC_J_POSE, R0, &c), 0);
+	cc_model_residual(CC_DIST_FP, v, v + CC_NI, v + CC_J_POSE, R0, &c, res, J);
+	for (int j = CC_J_POSE; j < CC_J_POSE + 3; j++) {
+		double col[2];
+		numeric_column(CC_DIST_FP, v, R0, &c, j, col);
+		for (int i = 0; i < 2; i++)
+			ck_assert_double_eq_tol(J[i][j], col[i],
+			                        1e-6 * (fabs(col[i]) + 10));
+	}
+}
+END_TEST
+
+/* Points behind the camera are outside the model's domain. */
+START_TEST(test_behind)
+{
+	double in[CC_NI] = { 1000, 1000, 3.14159265358979323846 / 2, 320, 240 };
+	double d[CC_ND] = { 0 }, pose[CC_NPOSE] = { 0, 0, 0, 0, 0, -5 };
+	double R0[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 }, r[2];
+	cc_corr c = { 0, 0, 1, 320, 240 };
+
+	ck_assert_int_ne(cc_model_residual(CC_DIST_NONE, in, d, pose, R0, &c, r,
+	                                   NULL), 0);
+}
+END_TEST
+
+/* Projecting with cc_project and observing there gives a zero residual:
+   the fp inverse (Newton on the radius) matches the forward model. */
+START_TEST(test_project_consistent)
+{
+	tu_rng r;
+	cc_camera cam;
+
+	tu_seed(&r, 11 + (unsigned)_i);
+	tu_camera(&r, _i % 2 ? TU_SKEW : 0, 1, &cam);
+	cam.dist.model = _i < 4 ? CC_DIST_FP : CC_DIST_BROWN;
+	cam.dist.nrad = 3;
+	cam.dist.k[0] = 0.15, cam.dist.k[1] = -0.05, cam.dist.k[2] = 0.01;
+	if (cam.dist.model == CC_DIST_BROWN)
+		cam.dist.k[2] = 0.001, cam.dist.k[3] = -0.002, cam.dist.k[4] = 0.01;
+	for (int k = 0; k < 50; k++) {
+		double P[3], p[2], res[2];
+		cc_corr c;
+		for (int j = 0; j < 3; j++)
+			P[j] = tu_uniform(&r, -1, 1);
+		ck_assert_int_eq(cc_project(&cam, P, p), CC_OK);
+		c.X = P[0], c.Y = P[1], c.Z = P[2], c.x = p[0], c.y = p[1];
+		ck_assert_int_eq(cc_residual(&cam, &c, res), CC_OK);
+		ck_assert_double_lt(hypot(res[0], res[1]), 1e-9);
+	}
+}
+END_TEST
+
+/* Strong pincushion in the fp model has no inverse past its fold. */
+START_TEST(test_fp_no_inverse)
+{
+	double kap[3] = { -1, 0, 0 }, rd;
+
+	/* r (1 - r^2) peaks at 2 / (3 sqrt 3) ~ 0.385 */
+	ck_assert_int_eq(cc_fp_undistort_radius(kap, 0.3, &rd), 0);
+	ck_assert_double_eq_tol(rd * (1 - rd * rd), 0.3, 1e-14);
+	ck_assert_int_ne(cc_fp_undistort_radius(kap, 0.5, &rd), 0);
+}
+END_TEST
+
+START_TEST(test_rotation_roundtrip)
+{
+	tu_rng r;
+	/* angles near 0, ordinary, and near pi, where log() changes branch */
+	double angles[] = { 0, 1e-9, 1e-5, 0.3, 2, 3.0, 3.1, 3.14, 3.1415926 };
+
+	tu_seed(&r, 5);
+	for (size_t a = 0; a < sizeof angles / sizeof angles[0]; a++)
+		for (int k = 0; k < 10; k++) {
+			double w[3], w2[3], R[3][3], R2[3][3], n;
+			for (int j = 0; j < 3; j++)
+				w[j] = tu_gauss(&r);
+			n = sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
+			for (int j = 0; j < 3; j++)
+				w[j] *= angles[a] / n;
+			cc_rodrigues(w, R);
+			cc_rotation_log(&R[0][0], w2);
+			cc_rodrigues(w2, R2);
+			for (int i = 0; i < 9; i++)
+				ck_assert_double_eq_tol(R[i / 3][i % 3],
+				                        R2[i / 3][i % 3], 1e-12);
+			if (angles[a] < 3.1)
+				for (int j = 0; j < 3; j++)
+					ck_assert_double_eq_tol(w[j], w2[j], 1e-9);
+		}
+}
+END_TEST
+
+static Suite *model_suite(void)
+{
+	Suite *s = suite_create("model");
+	TCase *j = tcase_create("jacobian");
+	TCase *p = tcase_create("projection");
+
+	tcase_add_loop_test(j, test_jacobian_fp, 0, 20);
+	tcase_add_loop_test(j, test_jacobian_brown, 0, 20);
+	tcase_add_loop_test(j, test_jacobian_none, 0, 6);
+	tcase_add_test(j, test_jacobian_zero_rotation);
+	tcase_add_test(p, test_behind);
+	tcase_add_loop_test(p, test_project_consistent, 0, 8);
+	tcase_add_test(p, test_fp_no_inverse);
+	tcase_add_test(p, test_rotation_roundtrip);
+	suite_add_tcase(s, j);
+	suite_add_tcase(s, p);
+	return s;
+}
+
+int main(void)
+{
+	SRunner *sr = srunner_create(model_suite());
+	int failed;
+
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
