@@ -78,6 +78,20 @@ cc_status cc_points_read(FILE *f, const char *name, cc_points *pts,
                          cc_error *err);
 /* As cc_points_read on the file at path; "-" is standard input. */
 cc_status cc_points_load(const char *path, cc_points *pts, cc_error *err);
+/*
+ * The reader underneath: a table of numbers, a row a line, with the same
+ * rules (comments, separators, header, CRLF).  ncol > 0 requires exactly
+ * that many columns (cols names them in messages); 0 accepts any number up
+ * to CC_TABLE_MAXCOL.  fn is called for every data row with its k values
+ * and line number; a status other than CC_OK stops the read and is
+ * returned (fn fills err).
+ */
+#define CC_TABLE_MAXCOL 64
+typedef cc_status (*cc_row_fn)(const double *v, int k, long line, void *ctx,
+                               cc_error *err);
+cc_status cc_table_read(FILE *f, const char *name, int ncol,
+                        const char *cols, cc_row_fn fn, void *ctx,
+                        cc_error *err);
 /* Release the array; pts becomes empty.  NULL is a no-op. */
 void cc_points_free(cc_points *pts);
 

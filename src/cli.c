@@ -6,6 +6,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "cli.h"
@@ -98,6 +99,8 @@ int cli_size(const char *s, double *w, double *h, int ints)
 
 int cli_out_open(cli_out *o, const char *path)
 {
+	struct stat st;
+	mode_t mask;
 	const char *slash;
 	size_t dirlen;
 	int fd;
@@ -109,6 +112,16 @@ int cli_out_open(cli_out *o, const char *path)
 			cli_msg("out of memory");
 			return -1;
 		}
+		return 0;
+	}
+	/* a device or a FIFO (/dev/null, /dev/stdout) is written directly */
+	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+		o->f = fopen(path, "w");
+		if (o->f == NULL) {
+			cli_msg("%s: %s", path, strerror(errno));
+			return -1;
+		}
+		o->direct = 1;
 		return 0;
 	}
 	slash = strrchr(path, '/');
@@ -126,6 +139,10 @@ int cli_out_open(cli_out *o, const char *path)
 		        strerror(errno));
 		goto fail;
 	}
+	/* mkstemp makes 0600 files: give the usual 0666 less the umask */
+	mask = umask(0);
+	umask(mask);
+	fchmod(fd, 0666 & ~mask);
 	o->f = fdopen(fd, "w");
 	if (o->f == NULL) {
 		cli_msg("%s: %s", path, strerror(errno));
@@ -145,6 +162,13 @@ int cli_out_commit(cli_out *o)
 {
 	int bad;
 
+	if (o->direct) {
+		bad = fclose(o->f) != 0;
+		if (bad)
+			cli_msg("write error: %s", strerror(errno));
+		memset(o, 0, sizeof *o);
+		return bad ? -1 : 0;
+	}
 	if (o->path == NULL) {
 		bad = fclose(o->f) != 0;
 		o->f = NULL;
@@ -179,6 +203,11 @@ int cli_out_commit(cli_out *o)
 
 void cli_out_abort(cli_out *o)
 {
+	if (o->direct) {
+		fclose(o->f);
+		memset(o, 0, sizeof *o);
+		return;
+	}
 	if (o->path == NULL && o->f != NULL) {
 		fclose(o->f);
 		free(o->mem);

@@ -31,15 +31,17 @@ int cli_double(const char *s, double *v);
 int cli_size(const char *s, double *w, double *h, int ints);
 
 /*
- * Output to a path ("-" or NULL is stdout).  A file is written to a
- * temporary file in its directory and renamed into place by
- * cli_out_commit; cli_out_abort removes it.  Either way the target is
- * never left half-written.
+ * Output to a path ("-" or NULL is stdout).  A regular file is written to
+ * a temporary file in its directory and renamed into place by
+ * cli_out_commit; cli_out_abort removes it; either way the target is never
+ * left half-written.  Standard output is held in memory and written at the
+ * commit.  A device or FIFO is written directly.
  */
 typedef struct {
 	FILE *f;
 	char *path; /* target, NULL for stdout */
 	char *tmp;  /* temporary file */
+	int direct; /* a device or FIFO, written in place */
 	char *mem;  /* stdout: the output is held here until the commit */
 	size_t memlen;
 } cli_out;

@@ -12,7 +12,7 @@
 
 #include "internal.h"
 
-enum { CC_LINE_MAX = 1 << 16, NCOL = 5 };
+enum { CC_LINE_MAX = 1 << 16 };
 
 enum { BLOCK = 1 << 16 };
 
@@ -147,13 +147,16 @@ static int skip_sep(char **s)
 
 typedef enum { LINE_BLANK, LINE_DATA, LINE_HEADER, LINE_BAD } line_kind;
 
-/* Classify and parse a line; on LINE_BAD *why says what is wrong. */
-static line_kind parse_line(char *s, double v[NCOL], int header_ok,
+/*
+ * Classify and parse a line into at most CC_TABLE_MAXCOL numbers, *k of
+ * them; on LINE_BAD *why says what is wrong.
+ */
+static line_kind parse_line(char *s, double *v, int *k, int header_ok,
                             const char **why)
 {
 	char *hash = strchr(s, '#');
-	int k = 0;
 
+	*k = 0;
 	if (hash != NULL)
 		*hash = '\0';
 	while (is_sep(*s))
@@ -169,39 +172,125 @@ static line_kind parse_line(char *s, double v[NCOL], int header_ok,
 		const char *e = parse_number(&s, &x);
 		if (e != NULL) {
 			*why = e;
-			return k == 0 && header_ok && strcmp(e, "not a number") == 0
+			return *k == 0 && header_ok && strcmp(e, "not a number") == 0
 			               ? LINE_HEADER : LINE_BAD;
 		}
 		if (*s != '\0' && !is_sep(*s) && *s != ',') {
 			*why = "not a number";
 			return LINE_BAD;
 		}
-		if (k < NCOL)
-			v[k] = x;
-		k++;
+		if (*k == CC_TABLE_MAXCOL) {
+			*why = "too many columns";
+			return LINE_BAD;
+		}
+		v[(*k)++] = x;
 		if (skip_sep(&s) != 0) {
 			*why = "empty field";
 			return LINE_BAD;
 		}
 	}
-	if (k != NCOL) {
-		*why = k < NCOL ? "too few columns (expected 5: X Y Z x y)"
-		                : "too many columns (expected 5: X Y Z x y)";
-		return LINE_BAD;
-	}
 	return LINE_DATA;
 }
 
-static cc_status push(cc_points *pts, const double v[NCOL])
+typedef struct {
+	const char *name;
+	int ncol;          /* exact column count, or 0 for any */
+	const char *cols;  /* their names, for messages */
+	cc_row_fn fn;
+	void *ctx;
+} table;
+
+static cc_status bad_count(const table *t, long line, int k, cc_error *err)
 {
+	return cc_fail(err, CC_ERR_PARSE, t->name, line,
+	               "too %s columns (%d; expected %d: %s)",
+	               k < t->ncol ? "few" : "many", k, t->ncol, t->cols);
+}
+
+static cc_status read_lines(line_reader *r, const table *t, cc_error *err)
+{
+	long len, lineno = 0;
+	int seen_content = 0;
+	cc_status s;
+
+	while ((len = read_line(r)) >= 0) {
+		double v[CC_TABLE_MAXCOL];
+		const char *why = NULL;
+		char *b = r->buf;
+		int k;
+		line_kind kind;
+
+		lineno++;
+		if (memchr(b, '\0', (size_t)len) != NULL)
+			return cc_fail(err, CC_ERR_PARSE, t->name, lineno,
+			               "binary data (a NUL byte)");
+		if (lineno == 1 && len >= 3 && (unsigned char)b[0] == 0xEF &&
+		    (unsigned char)b[1] == 0xBB && (unsigned char)b[2] == 0xBF)
+			b += 3; /* a UTF-8 byte-order mark */
+		kind = parse_line(b, v, &k, !seen_content, &why);
+		if (kind == LINE_BAD)
+			return cc_fail(err, CC_ERR_PARSE, t->name, lineno, "%s", why);
+		if (kind == LINE_BLANK)
+			continue;
+		seen_content = 1;
+		if (kind == LINE_HEADER)
+			continue;
+		if (t->ncol > 0 && k != t->ncol)
+			return bad_count(t, lineno, k, err);
+		if ((s = t->fn(v, k, lineno, t->ctx, err)) != CC_OK)
+			return s;
+	}
+	if (len == -2)
+		return cc_fail(err, CC_ERR_IO, t->name, 0, "read error: %s",
+		               strerror(errno));
+	if (len == -3)
+		return cc_fail(err, CC_ERR_LIMIT, t->name, lineno + 1,
+		               "line longer than %d bytes", CC_LINE_MAX);
+	if (len == -4)
+		return cc_fail(err, CC_ERR_NOMEM, t->name, lineno + 1,
+		               "out of memory");
+	return CC_OK;
+}
+
+cc_status cc_table_read(FILE *f, const char *name, int ncol,
+                        const char *cols, cc_row_fn fn, void *ctx,
+                        cc_error *err)
+{
+	table t = { name ? name : "<input>", ncol, cols ? cols : "", fn, ctx };
+	line_reader r;
+	cc_status s;
+
+	if (f == NULL || fn == NULL || ncol < 0 || ncol > CC_TABLE_MAXCOL)
+		return CC_ERR_INVAL;
+	memset(&r, 0, sizeof r);
+	r.f = f;
+	r.blk = malloc(BLOCK);
+	if (r.blk == NULL)
+		return cc_fail(err, CC_ERR_NOMEM, t.name, 0, "out of memory");
+	s = read_lines(&r, &t, err);
+	free(r.blk);
+	free(r.buf);
+	return s;
+}
+
+static cc_status push(const double *v, int k, long line, void *ctx,
+                      cc_error *err)
+{
+	cc_points *pts = ctx;
+
+	(void)k;
 	if (pts->n == pts->cap) {
 		size_t nc = pts->cap ? 2 * pts->cap : 1024;
 		cc_corr *np;
+		if (pts->n >= CC_MAX_POINTS)
+			return cc_fail(err, CC_ERR_LIMIT, err ? err->where : NULL,
+			               line, "more than %zu points", CC_MAX_POINTS);
 		if (nc > CC_MAX_POINTS)
 			nc = CC_MAX_POINTS;
 		np = realloc(pts->p, nc * sizeof *np);
 		if (np == NULL)
-			return CC_ERR_NOMEM;
+			return cc_fail(err, CC_ERR_NOMEM, NULL, line,
+			               "out of memory");
 		pts->p = np;
 		pts->cap = nc;
 	}
@@ -214,72 +303,22 @@ static cc_status push(cc_points *pts, const double v[NCOL])
 	return CC_OK;
 }
 
-static cc_status read_all(line_reader *r, const char *name, cc_points *pts,
-                          cc_error *err)
-{
-	long len, lineno = 0;
-	int seen_content = 0;
-
-	while ((len = read_line(r)) >= 0) {
-		double v[NCOL];
-		const char *why = NULL;
-		char *s = r->buf;
-		line_kind k;
-
-		lineno++;
-		if (memchr(s, '\0', (size_t)len) != NULL)
-			return cc_fail(err, CC_ERR_PARSE, name, lineno,
-			               "binary data (a NUL byte)");
-		if (lineno == 1 && len >= 3 && (unsigned char)s[0] == 0xEF &&
-		    (unsigned char)s[1] == 0xBB && (unsigned char)s[2] == 0xBF)
-			s += 3; /* a UTF-8 byte-order mark */
-		k = parse_line(s, v, !seen_content, &why);
-		if (k == LINE_BAD)
-			return cc_fail(err, CC_ERR_PARSE, name, lineno, "%s", why);
-		if (k == LINE_BLANK)
-			continue;
-		seen_content = 1;
-		if (k == LINE_HEADER)
-			continue;
-		if (pts->n >= CC_MAX_POINTS)
-			return cc_fail(err, CC_ERR_LIMIT, name, lineno,
-			               "more than %zu points", CC_MAX_POINTS);
-		if (push(pts, v) != CC_OK)
-			return cc_fail(err, CC_ERR_NOMEM, name, lineno,
-			               "out of memory");
-	}
-	if (len == -2)
-		return cc_fail(err, CC_ERR_IO, name, lineno + 1, "read error: %s",
-		               strerror(errno));
-	if (len == -3)
-		return cc_fail(err, CC_ERR_LIMIT, name, lineno + 1,
-		               "line longer than %d bytes", CC_LINE_MAX);
-	if (len == -4)
-		return cc_fail(err, CC_ERR_NOMEM, name, lineno + 1,
-		               "out of memory");
-	return CC_OK;
-}
-
 cc_status cc_points_read(FILE *f, const char *name, cc_points *pts,
                          cc_error *err)
 {
-	line_reader r;
 	size_t n0;
 	cc_status s;
 
 	if (f == NULL || pts == NULL)
 		return CC_ERR_INVAL;
-	memset(&r, 0, sizeof r);
-	r.f = f;
-	r.blk = malloc(BLOCK);
-	if (r.blk == NULL)
-		return cc_fail(err, CC_ERR_NOMEM, name, 0, "out of memory");
 	n0 = pts->n;
-	s = read_all(&r, name ? name : "<input>", pts, err);
-	free(r.blk);
-	free(r.buf);
-	if (s != CC_OK)
+	s = cc_table_read(f, name, 5, "X Y Z x y", push, pts, err);
+	if (s != CC_OK) {
 		pts->n = n0;
+		if (err != NULL && err->where[0] == '\0')
+			snprintf(err->where, sizeof err->where, "%s",
+			         name ? name : "<input>");
+	}
 	return s;
 }
 
