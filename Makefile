@@ -33,12 +33,14 @@ LDLIBS  = $(PKG_LIBS) -lm
 B = build
 
 LIB_SRC = src/status.c src/io.c src/dlt.c src/camera.c src/decompose.c \
-          src/model.c src/lm.c src/calib.c src/yaml_util.c \
+          src/model.c src/lm.c src/refine.c src/robust.c src/calib.c \
+          src/yaml_util.c \
           src/yaml_camcal.c src/yaml_opencv.c src/yaml_ros.c src/camfile.c \
           src/svg.c
 CLI_SRC = src/main.c src/cli.c src/cmd_calibrate.c src/cmd_tools.c \
           src/cmd_camera.c
-HDR     = include/camcal.h src/internal.h src/model.h src/yaml_util.h \
+HDR     = include/camcal.h src/internal.h src/model.h src/refine.h \
+          src/robust.h src/yaml_util.h \
           src/cli.h src/cmd.h
 
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/%.o)

@@ -295,6 +295,8 @@ cc_status cc_lm_solve(const cc_lm_problem *pb, double *p,
 #define CC_FIX_ASPECT 2u /* alpha = |beta| */
 #define CC_FIX_CENTER 4u /* x0, y0 stay at their initial values */
 
+typedef enum { CC_LOSS_NONE = 0, CC_LOSS_HUBER, CC_LOSS_CAUCHY } cc_loss;
+
 typedef struct {
 	unsigned dlt_flags;       /* CC_DLT_* */
 	int nonlinear;            /* 0: linear only */
@@ -303,6 +305,19 @@ typedef struct {
 	int tangential;           /* brown only */
 	unsigned fix;             /* CC_FIX_* */
 	cc_lm_params lm;
+	/* robustness (all off by default) */
+	cc_loss loss;             /* robust loss on each point's error */
+	double loss_scale;        /* its scale in pixels (default 1) */
+	double reject;            /* > 0: drop errors over reject * sigma_hat,
+	                             refit, until none is dropped */
+	int ransac;               /* RANSAC DLT over 6-point samples first */
+	unsigned long seed;       /* its generator's seed (default 1) */
+	double ransac_threshold;  /* its inlier threshold in pixels (2) */
+	/*
+	 * NULL, or n bytes that receive 1 for each point kept and 0 for each
+	 * rejected (reject, ransac); cc_calib.inliers then points here.
+	 */
+	unsigned char *inliers;
 } cc_calib_opts;
 
 /* Parameters that can carry a 1-sigma; the index into cc_calib.sigma. */
@@ -325,15 +340,20 @@ typedef struct {
 	double sigma_hat;      /* sqrt(SSE / (2n - p)) in pixels */
 	int nfree;             /* free parameters p */
 	int has_pose;          /* R, t are known (not for files without) */
+	size_t nrejected;      /* points dropped by reject / ransac */
+	const unsigned char *inliers; /* opts.inliers, when given */
+	int ransac_iterations; /* samples drawn */
 	char camera_name[64];  /* from a ROS file, else empty */
 } cc_calib;
 
 /* Defaults: normalised DLT, nonlinear with fp, 2 radial terms. */
 cc_calib_opts cc_calib_default_opts(void);
 /*
- * Calibrate from n correspondences: DLT, decomposition and (if asked) LM
- * refinement.  Fails with CC_ERR_NOCONV when the refinement does not
- * converge rather than return an unrefined camera as refined.
+ * Calibrate from n correspondences: DLT (or RANSAC over DLTs),
+ * decomposition and (if asked) LM refinement, with outlier rejection when
+ * asked.  The fit figures are over the points kept.  Fails with
+ * CC_ERR_NOCONV when the refinement does not converge rather than return
+ * an unrefined camera as refined.
  */
 cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
                        cc_calib *out, cc_error *err);
@@ -347,16 +367,62 @@ typedef enum { CC_FMT_CAMCAL = 0, CC_FMT_OPENCV, CC_FMT_ROS } cc_format;
 cc_status cc_format_parse(const char *s, cc_format *fmt);
 const char *cc_format_name(cc_format fmt);
 
+/* Largest image width or height accepted from a camera file, in pixels. */
+#define CC_MAX_SIDE 1000000
+
 /*
  * Write a calibration result as a camera file.  camera_name is used by the
- * ROS layout (NULL: "camera").  CC_ERR_UNSUPPORTED, with a message saying
- * how to get a compatible camera, when the format cannot hold the camera
- * exactly (skew or the fp model in OpenCV or ROS): terms are never dropped.
+ * ROS layout (NULL: c->camera_name, or "camera" when that is empty).
+ * CC_ERR_UNSUPPORTED, with a message saying how to get a compatible
+ * camera, when the format cannot hold the camera exactly (skew or the fp
+ * model in OpenCV or ROS): terms are never dropped.  Numbers are written
+ * with %.17g, so that reading them back gives the same doubles.
  */
 cc_status cc_camera_write(FILE *f, const cc_calib *c, cc_format fmt,
                           const char *camera_name, cc_error *err);
 /* The camcal YAML of SPEC §7. */
 cc_status cc_yaml_write_camcal(FILE *f, const cc_calib *c, cc_error *err);
+/*
+ * OpenCV FileStorage YAML, as OpenCV's calibration sample writes it:
+ * image_width and image_height (when known), camera_matrix and
+ * distortion_coefficients (k1 k2 p1 p2 k3; none is five zeros) as
+ * !!opencv-matrix, avg_reprojection_error (when known).
+ */
+cc_status cc_yaml_write_opencv(FILE *f, const cc_calib *c, cc_error *err);
+/*
+ * ROS camera_info YAML (plumb_bob, rectification I, projection [K | 0]).
+ * CC_ERR_INVAL when the image size is unknown: ROS needs it.
+ */
+cc_status cc_yaml_write_ros(FILE *f, const cc_calib *c,
+                            const char *camera_name, cc_error *err);
+
+/*
+ * Read a camera file of any of the three formats, told apart by its keys:
+ * `camcal` (camcal), camera_matrix tagged !!opencv-matrix (OpenCV),
+ * camera_matrix, distortion_model or projection_matrix untagged (ROS).
+ * name is used in messages.  *fmt (fmt may be NULL) receives the format.
+ *
+ * Filled: cam.in (theta_deg = 90 exactly when K01 = 0), cam.dist (brown
+ * from OpenCV and ROS, with nrad and tangential those of the nonzero
+ * terms), cam.width and height (0 when unknown), cam.mirrored, final.rms
+ * and final.n when the file has them, camera_name; from a camcal file also
+ * R, t (has_pose = 1 when present), the fit, the uncertainty and the DLT
+ * figures it holds, so that writing it again gives the same bytes.
+ * Without a pose R = I, t = 0 and has_pose = 0; a missing sigma is -1.
+ *
+ * A malformed file (wrong types or shapes, missing keys, non-finite
+ * numbers, aliases, duplicate keys, a K that disagrees with the camcal
+ * intrinsics, an R that is not a rotation) is CC_ERR_FORMAT, one past
+ * 1 MiB or with huge mappings CC_ERR_LIMIT, a valid camera
+ * camcal cannot hold (model: affine, a newer version, rational or fisheye
+ * distortion) CC_ERR_UNSUPPORTED; err names the file, line and key.  On
+ * error *c is left as it was.
+ */
+cc_status cc_camera_read(FILE *f, const char *name, cc_calib *c,
+                         cc_format *fmt, cc_error *err);
+/* As cc_camera_read on the file at path; "-" is standard input. */
+cc_status cc_camera_load(const char *path, cc_calib *c, cc_format *fmt,
+                         cc_error *err);
 
 /* ------------------------------------------------------------------ */
 /* Residual plot (svg.c)                                               */

@@ -3,6 +3,7 @@
  * rotations, and reprojection errors.
  */
 #include <math.h>
+#include <string.h>
 
 #include "internal.h"
 #include "model.h"
@@ -144,17 +145,19 @@ cc_status cc_residual(const cc_camera *cam, const cc_corr *c, double r[2])
 }
 
 /*
- * The residuals of the model (model.c), so that for fp cameras the figures
- * are those the refinement minimised: lambda from the observed pixel.
+ * The residuals of the model, so that for fp cameras the figures are
+ * those the refinement minimised: lambda from the observed pixel.
  */
-void cc_reprojection(const cc_camera *cam, const cc_corr *pts, size_t n,
-                     cc_reproj *out)
+void cc_reprojection_masked(const cc_camera *cam, const cc_corr *pts,
+                            size_t n, const unsigned char *mask,
+                            cc_reproj *out)
 {
-	out->n = n;
-	out->rms = out->max = out->sse = 0;
-	out->failed = 0;
+	memset(out, 0, sizeof *out);
 	for (size_t i = 0; i < n; i++) {
 		double r[2];
+		if (mask && !mask[i])
+			continue;
+		out->n++;
 		if (cc_residual(cam, &pts[i], r) != CC_OK) {
 			out->failed++;
 			continue;
@@ -164,22 +167,45 @@ void cc_reprojection(const cc_camera *cam, const cc_corr *pts, size_t n,
 	finish(out);
 }
 
-void cc_reprojection_M(double M[3][4], const cc_corr *pts, size_t n,
-                       cc_reproj *out)
+void cc_reprojection(const cc_camera *cam, const cc_corr *pts, size_t n,
+                     cc_reproj *out)
 {
-	out->n = n;
-	out->rms = out->max = out->sse = 0;
-	out->failed = 0;
+	cc_reprojection_masked(cam, pts, n, NULL, out);
+}
+
+int cc_M_error(double M[3][4], const cc_corr *c, double *e)
+{
+	double P[4] = { c->X, c->Y, c->Z, 1 }, h[3];
+
+	for (int r = 0; r < 3; r++)
+		h[r] = M[r][0] * P[0] + M[r][1] * P[1] + M[r][2] * P[2] +
+		       M[r][3] * P[3];
+	if (!(h[2] > 0))
+		return -1;
+	*e = hypot(c->x - h[0] / h[2], c->y - h[1] / h[2]);
+	return 0;
+}
+
+void cc_reprojection_M_masked(double M[3][4], const cc_corr *pts, size_t n,
+                              const unsigned char *mask, cc_reproj *out)
+{
+	memset(out, 0, sizeof *out);
 	for (size_t i = 0; i < n; i++) {
-		double P[4] = { pts[i].X, pts[i].Y, pts[i].Z, 1 }, h[3];
-		for (int r = 0; r < 3; r++)
-			h[r] = M[r][0] * P[0] + M[r][1] * P[1] + M[r][2] * P[2] +
-			       M[r][3];
-		if (h[2] == 0) {
+		double e;
+		if (mask && !mask[i])
+			continue;
+		out->n++;
+		if (cc_M_error(M, &pts[i], &e) != 0) {
 			out->failed++;
 			continue;
 		}
-		accumulate(out, pts[i].x - h[0] / h[2], pts[i].y - h[1] / h[2]);
+		accumulate(out, e, 0);
 	}
 	finish(out);
+}
+
+void cc_reprojection_M(double M[3][4], const cc_corr *pts, size_t n,
+                       cc_reproj *out)
+{
+	cc_reprojection_M_masked(M, pts, n, NULL, out);
 }

@@ -1,10 +1,68 @@
 /*
- * camfile.c - camera files: the format names and the dispatch to the
- * writer and reader of each format.
+ * camfile.c - camera files: the format names, the dispatch to the writer
+ * and reader of each format, the refusal of cameras a format cannot hold,
+ * and the strict look-ups the three readers share.
+ *
+ * Reading is defensive: the file is at most CC_YAML_MAX_BYTES, aliases are
+ * refused before anything is looked up (so a "billion laughs" document or
+ * a cyclic one is never walked), mappings are small, and every value is
+ * checked for its type, its shape and finiteness, with the key and the
+ * line in the message.
  */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
+#include "yaml_util.h"
+
+/*
+ * Shared by the camera-file modules (camfile.c, yaml_camcal.c,
+ * yaml_opencv.c, yaml_ros.c).  They belong in yaml_util.h; until they
+ * move there, each module repeats the prototypes it uses word for word.
+ */
+long cc_camfile_line(yaml_node_t *n);
+cc_status cc_camfile_check(const cc_calib *c, cc_format fmt, cc_error *err);
+cc_status cc_camfile_get(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, yaml_node_type_t type,
+                         int required, yaml_node_t **out, cc_error *err);
+cc_status cc_camfile_num(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, double *v, cc_error *err);
+cc_status cc_camfile_int(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, long lo, long hi, long *v,
+                         cc_error *err);
+cc_status cc_camfile_seq(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, double *v, int maxn, int *n,
+                         cc_error *err);
+cc_status cc_camfile_vec(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, double *v, int n, cc_error *err);
+cc_status cc_camfile_rows(cc_yr *r, yaml_node_t *m, const char *in,
+                          const char *key, double *v, int rows, int cols,
+                          cc_error *err);
+cc_status cc_camfile_matrix(cc_yr *r, yaml_node_t *m, const char *key,
+                            int opencv, double *v, int maxn, int *rows,
+                            int *cols, cc_error *err);
+cc_status cc_camfile_K(cc_yr *r, yaml_node_t *at, const double *k9,
+                       cc_intrinsics *in, cc_error *err);
+cc_status cc_camfile_dist(cc_yr *r, yaml_node_t *at, const double *k, int n,
+                          cc_distortion *d, cc_error *err);
+cc_status cc_yaml_read_camcal(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                              cc_error *err);
+cc_status cc_yaml_read_opencv(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                              cc_error *err);
+cc_status cc_yaml_read_ros(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                           cc_error *err);
+
+/* Largest mapping accepted: camera files have a few dozen keys at most,
+   and the bound keeps the duplicate-key check linear in the file size. */
+#define MAX_PAIRS 256
+
+/* The tag OpenCV's "!!opencv-matrix" resolves to. */
+#define OPENCV_TAG "tag:yaml.org,2002:opencv-matrix"
+
+/* ------------------------------------------------------------------ */
+/* Format names and writing                                            */
 
 cc_status cc_format_parse(const char *s, cc_format *fmt)
 {
@@ -31,13 +89,494 @@ const char *cc_format_name(cc_format fmt)
 	return "unknown";
 }
 
+/*
+ * OpenCV and ROS hold a zero-skew K and the five brown coefficients, no
+ * more: refuse anything else rather than drop terms (SPEC §7).
+ */
+cc_status cc_camfile_check(const cc_calib *c, cc_format fmt, cc_error *err)
+{
+	const cc_camera *cam = &c->cam;
+	int skew = cam->in.theta_deg != 90, fp = cam->dist.model == CC_DIST_FP;
+	char what[160];
+
+	if (!skew && !fp)
+		return CC_OK;
+	if (skew)
+		snprintf(what, sizeof what, "skew (theta = %.17g deg)%s",
+		         cam->in.theta_deg, fp ? " and " : "");
+	else
+		what[0] = '\0';
+	if (fp)
+		snprintf(what + strlen(what), sizeof what - strlen(what),
+		         "fp distortion (the chapter's radial model)");
+	return cc_fail(err, CC_ERR_UNSUPPORTED, NULL, 0,
+	               "the camera has %s, which the %s format cannot hold; "
+	               "calibrate with --distortion brown --zero-skew for a "
+	               "camera it can", what, cc_format_name(fmt));
+}
+
 cc_status cc_camera_write(FILE *f, const cc_calib *c, cc_format fmt,
                           const char *camera_name, cc_error *err)
 {
-	(void)camera_name;
-	if (fmt == CC_FMT_CAMCAL)
-		return cc_yaml_write_camcal(f, c, err);
-	return cc_fail(err, CC_ERR_UNSUPPORTED, NULL, 0,
-	               "the %s format is not available yet",
-	               cc_format_name(fmt));
+	switch (fmt) {
+	case CC_FMT_CAMCAL: return cc_yaml_write_camcal(f, c, err);
+	case CC_FMT_OPENCV: return cc_yaml_write_opencv(f, c, err);
+	case CC_FMT_ROS: return cc_yaml_write_ros(f, c, camera_name, err);
+	}
+	return cc_fail(err, CC_ERR_INVAL, NULL, 0, "unknown camera file format");
+}
+
+/* ------------------------------------------------------------------ */
+/* Shared look-ups                                                     */
+
+long cc_camfile_line(yaml_node_t *n)
+{
+	return n ? (long)n->start_mark.line + 1 : 0;
+}
+
+/* "in.key" for messages, or just "key". */
+static const char *qual(char *b, size_t size, const char *in, const char *key)
+{
+	if (in == NULL)
+		return key;
+	snprintf(b, size, "%s.%s", in, key);
+	return b;
+}
+
+/* A finite number, the whole text; 0 on success. */
+static int number(const char *s, double *v)
+{
+	char *end;
+
+	if (s == NULL || *s == '\0')
+		return -1;
+	errno = 0;
+	*v = strtod(s, &end);
+	if (*end != '\0' || !isfinite(*v) ||
+	    (errno == ERANGE && fabs(*v) == HUGE_VAL))
+		return -1;
+	return 0;
+}
+
+cc_status cc_camfile_get(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, yaml_node_type_t type,
+                         int required, yaml_node_t **out, cc_error *err)
+{
+	static const char *const what[] = { "", "a single value", "a list",
+	                                    "a mapping" };
+	yaml_node_t *n = cc_yr_get(r, m, key);
+	char b[128];
+
+	*out = n;
+	if (n == NULL && !required)
+		return CC_OK;
+	if (n == NULL)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(m),
+		               "missing key '%s'", qual(b, sizeof b, in, key));
+	if (n->type != type)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(n),
+		               "'%s' must be %s", qual(b, sizeof b, in, key),
+		               what[type]);
+	return CC_OK;
+}
+
+cc_status cc_camfile_num(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, double *v, cc_error *err)
+{
+	yaml_node_t *n;
+	cc_status s = cc_camfile_get(r, m, in, key, YAML_SCALAR_NODE, 1, &n,
+	                             err);
+	char b[128];
+
+	if (s != CC_OK)
+		return s;
+	if (number(cc_yr_text(n), v) != 0)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(n),
+		               "'%s' is not a finite number",
+		               qual(b, sizeof b, in, key));
+	return CC_OK;
+}
+
+cc_status cc_camfile_int(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, long lo, long hi, long *v,
+                         cc_error *err)
+{
+	double d;
+	cc_status s = cc_camfile_num(r, m, in, key, &d, err);
+	char b[128];
+
+	if (s != CC_OK)
+		return s;
+	if (d != floor(d) || d < (double)lo || d > (double)hi)
+		return cc_fail(err, CC_ERR_FORMAT, r->name,
+		               cc_camfile_line(cc_yr_get(r, m, key)),
+		               "'%s' must be an integer from %ld to %ld",
+		               qual(b, sizeof b, in, key), lo, hi);
+	*v = (long)d;
+	return CC_OK;
+}
+
+/* The numbers of a flat list node; -1 when it is not one of <= maxn. */
+static int list(cc_yr *r, yaml_node_t *node, double *v, int maxn, int *n)
+{
+	yaml_node_item_t *it;
+
+	*n = 0;
+	if (node->type != YAML_SEQUENCE_NODE)
+		return -1;
+	for (it = node->data.sequence.items.start;
+	     it < node->data.sequence.items.top; it++) {
+		yaml_node_t *e = yaml_document_get_node(&r->doc, *it);
+		if (*n >= maxn || number(cc_yr_text(e), &v[*n]) != 0)
+			return -1;
+		(*n)++;
+	}
+	return 0;
+}
+
+cc_status cc_camfile_seq(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, double *v, int maxn, int *n,
+                         cc_error *err)
+{
+	yaml_node_t *node;
+	cc_status s = cc_camfile_get(r, m, in, key, YAML_SEQUENCE_NODE, 1,
+	                             &node, err);
+	char b[128];
+
+	if (s != CC_OK)
+		return s;
+	if (list(r, node, v, maxn, n) != 0)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(node),
+		               "'%s' must be a list of at most %d finite numbers",
+		               qual(b, sizeof b, in, key), maxn);
+	return CC_OK;
+}
+
+cc_status cc_camfile_vec(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, double *v, int n, cc_error *err)
+{
+	yaml_node_t *node;
+	cc_status s = cc_camfile_get(r, m, in, key, YAML_SEQUENCE_NODE, 1,
+	                             &node, err);
+	char b[128];
+	int got;
+
+	if (s != CC_OK)
+		return s;
+	if (list(r, node, v, n, &got) != 0 || got != n)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(node),
+		               "'%s' must be a list of %d finite numbers",
+		               qual(b, sizeof b, in, key), n);
+	return CC_OK;
+}
+
+/* A matrix as a list of rows, each a list of cols numbers: not ragged. */
+cc_status cc_camfile_rows(cc_yr *r, yaml_node_t *m, const char *in,
+                          const char *key, double *v, int rows, int cols,
+                          cc_error *err)
+{
+	yaml_node_t *node;
+	cc_status s = cc_camfile_get(r, m, in, key, YAML_SEQUENCE_NODE, 1,
+	                             &node, err);
+	yaml_node_item_t *it;
+	char b[128];
+	int i = 0, got;
+
+	if (s != CC_OK)
+		return s;
+	for (it = node->data.sequence.items.start;
+	     it < node->data.sequence.items.top; it++, i++) {
+		yaml_node_t *e = yaml_document_get_node(&r->doc, *it);
+		if (i >= rows || e == NULL ||
+		    list(r, e, v + (size_t)i * (size_t)cols, cols, &got) != 0 ||
+		    got != cols)
+			break;
+	}
+	if (it < node->data.sequence.items.top || i != rows)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(node),
+		               "'%s' must be %d rows of %d finite numbers",
+		               qual(b, sizeof b, in, key), rows, cols);
+	return CC_OK;
+}
+
+/* The shape of an OpenCV / ROS matrix mapping {rows, cols, [dt,] data}. */
+static cc_status matrix_shape(cc_yr *r, yaml_node_t *mat, const char *key,
+                              int opencv, long *rows, long *cols,
+                              cc_error *err)
+{
+	yaml_node_t *dt;
+	cc_status s;
+
+	if (opencv && (mat->tag == NULL ||
+	               strcmp((const char *)mat->tag, OPENCV_TAG) != 0))
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(mat),
+		               "'%s' must be tagged !!opencv-matrix", key);
+	if ((s = cc_camfile_int(r, mat, key, "rows", 1, 64, rows, err)) ||
+	    (s = cc_camfile_int(r, mat, key, "cols", 1, 64, cols, err)))
+		return s;
+	if (!opencv)
+		return CC_OK;
+	if ((s = cc_camfile_get(r, mat, key, "dt", YAML_SCALAR_NODE, 1, &dt,
+	                        err)) != CC_OK)
+		return s;
+	/* double, or float: both convert to double exactly */
+	if (strcmp(cc_yr_text(dt), "d") != 0 && strcmp(cc_yr_text(dt), "f") != 0)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(dt),
+		               "'%s.dt' must be d or f, not '%s'", key,
+		               cc_yr_text(dt));
+	return CC_OK;
+}
+
+/*
+ * The matrix under key (an OpenCV !!opencv-matrix when opencv is set, a
+ * ROS {rows, cols, data} otherwise): at most maxn numbers, row-major.
+ */
+cc_status cc_camfile_matrix(cc_yr *r, yaml_node_t *m, const char *key,
+                            int opencv, double *v, int maxn, int *rows,
+                            int *cols, cc_error *err)
+{
+	yaml_node_t *mat;
+	long nr, nc;
+	int got;
+	cc_status s;
+
+	if ((s = cc_camfile_get(r, m, NULL, key, YAML_MAPPING_NODE, 1, &mat,
+	                        err)) != CC_OK ||
+	    (s = matrix_shape(r, mat, key, opencv, &nr, &nc, err)) != CC_OK)
+		return s;
+	if (nr * nc > maxn)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(mat),
+		               "'%s' is %ldx%ld: too large for a camera file",
+		               key, nr, nc);
+	if ((s = cc_camfile_seq(r, mat, key, "data", v, maxn, &got, err)))
+		return s;
+	if (got != nr * nc)
+		return cc_fail(err, CC_ERR_FORMAT, r->name,
+		               cc_camfile_line(cc_yr_get(r, mat, "data")),
+		               "'%s.data' has %d numbers, not rows x cols = %ld",
+		               key, got, nr * nc);
+	*rows = (int)nr, *cols = (int)nc;
+	return CC_OK;
+}
+
+/*
+ * Intrinsics from a calibration matrix (row-major k9), the inverse of
+ * cc_camera_K: theta is 90 exactly when K01 is 0, so that a zero-skew
+ * camera keeps alpha = K00 and beta = K11 to the last bit.
+ */
+cc_status cc_camfile_K(cc_yr *r, yaml_node_t *at, const double *k9,
+                       cc_intrinsics *in, cc_error *err)
+{
+	double th, s, c;
+
+	if (k9[3] != 0 || k9[6] != 0 || k9[7] != 0 || k9[8] != 1)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(at),
+		               "the camera matrix must be upper triangular with "
+		               "K22 = 1");
+	if (!(k9[0] > 0) || k9[4] == 0)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(at),
+		               "the camera matrix needs fx > 0 and fy != 0");
+	in->alpha = k9[0];
+	in->x0 = k9[2];
+	in->y0 = k9[5];
+	if (k9[1] == 0) {
+		in->theta_deg = 90;
+		in->beta = k9[4];
+		return CC_OK;
+	}
+	/* K01 = -alpha cot(theta), theta in (0, 180) */
+	th = atan2(k9[0], -k9[1]);
+	cc_sincos(th, &s, &c);
+	in->theta_deg = cc_deg(th);
+	in->beta = k9[4] * s;
+	return CC_OK;
+}
+
+/*
+ * Brown (plumb_bob) distortion from n = 4, 5, 8, 12 or 14 OpenCV
+ * coefficients; terms past the fifth must be zero (rational, thin prism
+ * and tilt models are not held).  The terms in use are those not zero.
+ */
+cc_status cc_camfile_dist(cc_yr *r, yaml_node_t *at, const double *k, int n,
+                          cc_distortion *d, cc_error *err)
+{
+	if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(at),
+		               "%d distortion coefficients: expected 4, 5, 8, "
+		               "12 or 14", n);
+	for (int i = 5; i < n; i++)
+		if (k[i] != 0)
+			return cc_fail(err, CC_ERR_UNSUPPORTED, r->name,
+			               cc_camfile_line(at),
+			               "distortion coefficient %d is not zero: only "
+			               "the five-term plumb_bob model is supported",
+			               i + 1);
+	memset(d, 0, sizeof *d);
+	for (int i = 0; i < 5 && i < n; i++)
+		d->k[i] = k[i];
+	d->nrad = d->k[4] != 0 ? 3 : d->k[1] != 0 ? 2 : d->k[0] != 0;
+	d->tangential = d->k[2] != 0 || d->k[3] != 0;
+	d->model = CC_DIST_BROWN;
+	return CC_OK;
+}
+
+/* ------------------------------------------------------------------ */
+/* Reading                                                             */
+
+/* An alias makes a node the child of two parents (or of one, twice). */
+static cc_status ref(cc_yr *r, unsigned char *seen, int id, yaml_node_t *at,
+                     cc_error *err)
+{
+	if (seen[id]++ == 0)
+		return CC_OK;
+	return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(at),
+	               "YAML aliases are not allowed in camera files");
+}
+
+static cc_status check_map(cc_yr *r, unsigned char *seen, yaml_node_t *n,
+                           cc_error *err)
+{
+	yaml_node_pair_t *p, *q, *start = n->data.mapping.pairs.start;
+	cc_status s;
+
+	if (n->data.mapping.pairs.top - start > MAX_PAIRS)
+		return cc_fail(err, CC_ERR_LIMIT, r->name, cc_camfile_line(n),
+		               "a mapping of more than %d keys", MAX_PAIRS);
+	for (p = start; p < n->data.mapping.pairs.top; p++) {
+		yaml_node_t *k = yaml_document_get_node(&r->doc, p->key);
+		const char *kt = cc_yr_text(k);
+		if ((s = ref(r, seen, p->key, k, err)) != CC_OK ||
+		    (s = ref(r, seen, p->value, k, err)) != CC_OK)
+			return s;
+		for (q = start; kt != NULL && q < p; q++) {
+			const char *qt = cc_yr_text(
+			        yaml_document_get_node(&r->doc, q->key));
+			if (qt != NULL && strcmp(qt, kt) == 0)
+				return cc_fail(err, CC_ERR_FORMAT, r->name,
+				               cc_camfile_line(k),
+				               "duplicate key '%s'", kt);
+		}
+	}
+	return CC_OK;
+}
+
+/*
+ * Refuse aliases (a node referenced twice, or the root referenced at
+ * all), huge mappings and duplicate keys, in one pass over the node
+ * table: nothing here follows references, so cycles and exponential
+ * "billion laughs" documents cost only their size.
+ */
+static cc_status sanity(cc_yr *r, cc_error *err)
+{
+	yaml_document_t *doc = &r->doc;
+	size_t nn = (size_t)(doc->nodes.top - doc->nodes.start);
+	unsigned char *seen = calloc(nn + 1, 1);
+	cc_status s = CC_OK;
+
+	if (seen == NULL)
+		return cc_fail(err, CC_ERR_NOMEM, r->name, 0, "out of memory");
+	seen[1] = 1; /* the root is node 1, the child of no one */
+	for (size_t i = 0; i < nn && s == CC_OK; i++) {
+		yaml_node_t *n = doc->nodes.start + i;
+		yaml_node_item_t *it;
+		if (n->type == YAML_MAPPING_NODE)
+			s = check_map(r, seen, n, err);
+		if (n->type != YAML_SEQUENCE_NODE)
+			continue;
+		for (it = n->data.sequence.items.start;
+		     it < n->data.sequence.items.top && s == CC_OK; it++)
+			s = ref(r, seen, *it, n, err);
+	}
+	free(seen);
+	return s;
+}
+
+/* Which format the keys of the root mapping say. */
+static cc_status detect(cc_yr *r, yaml_node_t *root, cc_format *fmt,
+                        cc_error *err)
+{
+	yaml_node_t *K = cc_yr_get(r, root, "camera_matrix");
+
+	if (cc_yr_get(r, root, "camcal") != NULL)
+		*fmt = CC_FMT_CAMCAL;
+	else if (K != NULL && K->tag != NULL &&
+	         strcmp((const char *)K->tag, OPENCV_TAG) == 0)
+		*fmt = CC_FMT_OPENCV;
+	else if (K != NULL || cc_yr_get(r, root, "distortion_model") != NULL ||
+	         cc_yr_get(r, root, "projection_matrix") != NULL)
+		*fmt = CC_FMT_ROS;
+	else
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(root),
+		               "not a camera file: no 'camcal' key (camcal), no "
+		               "'camera_matrix' (OpenCV, ROS)");
+	return CC_OK;
+}
+
+/* What a file without a value says: no pose, no fit, no uncertainty. */
+static void defaults(cc_calib *c)
+{
+	memset(c, 0, sizeof *c);
+	c->cam.in.theta_deg = 90;
+	for (int i = 0; i < 3; i++)
+		c->cam.R[i][i] = 1;
+	for (int i = 0; i < CC_P_COUNT; i++)
+		c->sigma[i] = -1;
+	c->sigma_fy = -1;
+}
+
+cc_status cc_camera_read(FILE *f, const char *name, cc_calib *c,
+                         cc_format *fmt, cc_error *err)
+{
+	cc_calib *tmp = malloc(sizeof *tmp);
+	cc_format got = CC_FMT_CAMCAL;
+	yaml_node_t *root;
+	cc_yr r;
+	cc_status s;
+
+	if (tmp == NULL)
+		return cc_fail(err, CC_ERR_NOMEM, name, 0, "out of memory");
+	if ((s = cc_yr_load(&r, f, name, err)) != CC_OK) {
+		free(tmp);
+		return s;
+	}
+	root = cc_yr_root(&r);
+	defaults(tmp);
+	if ((s = sanity(&r, err)) != CC_OK)
+		goto out;
+	if (root->type != YAML_MAPPING_NODE) {
+		s = cc_fail(err, CC_ERR_FORMAT, name, cc_camfile_line(root),
+		            "a camera file is a mapping of keys to values");
+		goto out;
+	}
+	if ((s = detect(&r, root, &got, err)) != CC_OK)
+		goto out;
+	s = got == CC_FMT_CAMCAL ? cc_yaml_read_camcal(&r, root, tmp, err)
+	  : got == CC_FMT_OPENCV ? cc_yaml_read_opencv(&r, root, tmp, err)
+	  : cc_yaml_read_ros(&r, root, tmp, err);
+	if (s == CC_OK) {
+		*c = *tmp;
+		if (fmt != NULL)
+			*fmt = got;
+	}
+out:
+	cc_yr_free(&r);
+	free(tmp);
+	return s;
+}
+
+cc_status cc_camera_load(const char *path, cc_calib *c, cc_format *fmt,
+                         cc_error *err)
+{
+	FILE *f;
+	cc_status s;
+
+	if (strcmp(path, "-") == 0)
+		return cc_camera_read(stdin, "<stdin>", c, fmt, err);
+	f = fopen(path, "rb");
+	if (f == NULL)
+		return cc_fail(err, CC_ERR_IO, path, 0, "cannot open: %s",
+		               strerror(errno));
+	s = cc_camera_read(f, path, c, fmt, err);
+	fclose(f);
+	return s;
 }

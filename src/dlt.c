@@ -21,12 +21,15 @@ typedef struct {
 } hartley;
 
 /* Planarity tests on the centred 3D points (SPEC §2.1). */
-static cc_status check_geometry(const cc_corr *pts, size_t n, hartley *h,
-                                double *planarity, cc_error *err)
+static cc_status check_geometry(const cc_corr *pts, size_t n,
+                                const unsigned char *mask, size_t m,
+                                hartley *h, double *planarity, cc_error *err)
 {
 	double S[9] = { 0 }, ev[3], work[64], d3 = 0, d2 = 0;
 
 	for (size_t i = 0; i < n; i++) {
+		if (mask && !mask[i])
+			continue;
 		double d[3] = { pts[i].X - h->c3[0], pts[i].Y - h->c3[1],
 		                pts[i].Z - h->c3[2] };
 		double e[2] = { pts[i].x - h->c2[0], pts[i].y - h->c2[1] };
@@ -63,23 +66,26 @@ static cc_status check_geometry(const cc_corr *pts, size_t n, hartley *h,
 	if (d2 == 0)
 		return cc_fail(err, CC_ERR_DEGENERATE, NULL, 0,
 		               "all pixel positions are identical");
-	h->s3 = sqrt(3.0) * (double)n / d3;
-	h->s2 = sqrt(2.0) * (double)n / d2;
+	h->s3 = sqrt(3.0) * (double)m / d3;
+	h->s2 = sqrt(2.0) * (double)m / d2;
 	return CC_OK;
 }
 
-static void centroids(const cc_corr *pts, size_t n, hartley *h)
+static void centroids(const cc_corr *pts, size_t n, const unsigned char *mask,
+                      size_t m, hartley *h)
 {
 	double c[5] = { 0 };
 
 	for (size_t i = 0; i < n; i++) {
+		if (mask && !mask[i])
+			continue;
 		c[0] += pts[i].X, c[1] += pts[i].Y, c[2] += pts[i].Z;
 		c[3] += pts[i].x, c[4] += pts[i].y;
 	}
 	for (int k = 0; k < 3; k++)
-		h->c3[k] = c[k] / (double)n;
-	h->c2[0] = c[3] / (double)n;
-	h->c2[1] = c[4] / (double)n;
+		h->c3[k] = c[k] / (double)m;
+	h->c2[0] = c[3] / (double)m;
+	h->c2[1] = c[4] / (double)m;
 }
 
 /* Append the two rows of (1.24) for one point at row r of W (ld rows). */
@@ -112,8 +118,8 @@ static int fold(double *W, int k)
 }
 
 /* Reduce the (normalised) system to the 12 x 12 triangle R (col-major). */
-static int reduce(const cc_corr *pts, size_t n, const hartley *h,
-                  double R[NP * NP])
+static int reduce(const cc_corr *pts, size_t n, const unsigned char *mask,
+                  const hartley *h, double R[NP * NP])
 {
 	enum { LD = NP + BLK };
 	double W[LD * NP];
@@ -121,18 +127,22 @@ static int reduce(const cc_corr *pts, size_t n, const hartley *h,
 
 	memset(W, 0, sizeof W);
 	for (size_t i = 0; i < n; i++) {
+		if (mask && !mask[i])
+			continue;
 		double P[4] = { h->s3 * (pts[i].X - h->c3[0]),
 		                h->s3 * (pts[i].Y - h->c3[1]),
 		                h->s3 * (pts[i].Z - h->c3[2]), 1 };
 		put_rows(W, LD, NP + k, P, h->s2 * (pts[i].x - h->c2[0]),
 		         h->s2 * (pts[i].y - h->c2[1]));
 		k += 2;
-		if (k == BLK || i + 1 == n) {
+		if (k == BLK) {
 			if (fold(W, k) != 0)
 				return -1;
 			k = 0;
 		}
 	}
+	if (k > 0 && fold(W, k) != 0)
+		return -1;
 	for (int j = 0; j < NP; j++)
 		for (int i = 0; i < NP; i++)
 			CM(R, NP, i, j) = CM(W, LD, i, j);
@@ -166,14 +176,16 @@ static void denormalise(const double m[NP], const hartley *h, double M[3][4])
 }
 
 /* Sign of M: the majority of the points in front (a3.P + b3 > 0). */
-static void orient(const cc_corr *pts, size_t n, double M[3][4])
+static void orient(const cc_corr *pts, size_t n, const unsigned char *mask,
+                   size_t m, double M[3][4])
 {
 	size_t front = 0;
 
 	for (size_t i = 0; i < n; i++)
-		front += M[2][0] * pts[i].X + M[2][1] * pts[i].Y +
+		if (!mask || mask[i])
+			front += M[2][0] * pts[i].X + M[2][1] * pts[i].Y +
 		         M[2][2] * pts[i].Z + M[2][3] > 0;
-	if (2 * front < n)
+	if (2 * front < m)
 		for (int r = 0; r < 3; r++)
 			for (int c = 0; c < 4; c++)
 				M[r][c] = -M[r][c];
@@ -209,24 +221,35 @@ static int all_finite(const cc_corr *pts, size_t n)
 cc_status cc_dlt(const cc_corr *pts, size_t n, unsigned flags,
                  cc_dlt_result *res, cc_error *err)
 {
+	return cc_dlt_masked(pts, n, NULL, flags, res, err);
+}
+
+cc_status cc_dlt_masked(const cc_corr *pts, size_t n,
+                        const unsigned char *mask, unsigned flags,
+                        cc_dlt_result *res, cc_error *err)
+{
 	double R[NP * NP], m[NP];
 	hartley h;
 	cc_status s;
+	size_t used = n;
 	/* sigma_11 / sigma_1 below this: a null space of dimension > 1 */
 	double rank_tol;
 
 	if (pts == NULL || res == NULL)
 		return CC_ERR_INVAL;
 	memset(res, 0, sizeof *res);
-	if (n < 6)
+	if (mask != NULL)
+		for (size_t i = used = 0; i < n; i++)
+			used += mask[i] != 0;
+	if (used < 6)
 		return cc_fail(err, CC_ERR_TOOFEW, NULL, 0,
 		               "%zu points: the linear method needs at least 6",
-		               n);
+		               used);
 	if (!all_finite(pts, n))
 		return cc_fail(err, CC_ERR_INVAL, NULL, 0,
 		               "a coordinate is not finite");
-	centroids(pts, n, &h);
-	s = check_geometry(pts, n, &h, &res->planarity, err);
+	centroids(pts, n, mask, used, &h);
+	s = check_geometry(pts, n, mask, used, &h, &res->planarity, err);
 	if (s != CC_OK)
 		return s;
 	res->normalized = !(flags & CC_DLT_NO_NORMALIZE);
@@ -234,7 +257,7 @@ cc_status cc_dlt(const cc_corr *pts, size_t n, unsigned flags,
 		memset(&h, 0, sizeof h);
 		h.s2 = h.s3 = 1;
 	}
-	if (reduce(pts, n, &h, R) != 0)
+	if (reduce(pts, n, mask, &h, R) != 0)
 		return cc_fail(err, CC_ERR_NUMERIC, NULL, 0,
 		               "the QR reduction of the DLT system failed");
 	s = solve(R, res, m, err);
@@ -249,7 +272,7 @@ cc_status cc_dlt(const cc_corr *pts, size_t n, unsigned flags,
 		               "twisted cubic through the camera centre, "
 		               "section 1.3.1)", res->sv[10] / res->sv[0]);
 	denormalise(m, &h, res->M);
-	orient(pts, n, res->M);
+	orient(pts, n, mask, used, res->M);
 	for (int r = 0; r < 3; r++)
 		for (int c = 0; c < 4; c++)
 			if (!isfinite(res->M[r][c]))

@@ -42,6 +42,20 @@ static inline double cc_deg(double rad)
 /* sin and cos of theta (radians), exactly 1 and 0 at pi/2. */
 void cc_sincos(double theta, double *s, double *c);
 
+/* cc_dlt over the points whose mask byte is non-zero (mask may be NULL). */
+cc_status cc_dlt_masked(const cc_corr *pts, size_t n,
+                        const unsigned char *mask, unsigned flags,
+                        cc_dlt_result *res, cc_error *err);
+
+/* Reprojection figures over the points whose mask byte is non-zero. */
+void cc_reprojection_masked(const cc_camera *cam, const cc_corr *pts,
+                            size_t n, const unsigned char *mask,
+                            cc_reproj *out);
+void cc_reprojection_M_masked(double M[3][4], const cc_corr *pts, size_t n,
+                              const unsigned char *mask, cc_reproj *out);
+/* One point's error under M (pixels); -1 when it is not in front. */
+int cc_M_error(double M[3][4], const cc_corr *c, double *e);
+
 /* Small vector helpers. */
 static inline double cc_dot3(const double *a, const double *b)
 {

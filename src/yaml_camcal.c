@@ -1,5 +1,7 @@
 /*
- * yaml_camcal.c - camcal's own camera file (SPEC §7).
+ * yaml_camcal.c - camcal's own camera file (SPEC §7): the writer, and the
+ * reader that gives back every value the writer used, so that reading a
+ * file and writing it again reproduces it byte for byte.
  */
 #include <math.h>
 #include <string.h>
@@ -66,6 +68,16 @@ static void put_geometry(cc_ye *y, const cc_camera *cam, int pose)
 
 static void put_fit(cc_ye *y, const cc_calib *c)
 {
+	if (c->final.n == 0) {
+		/* read from an OpenCV file: the RMS is all that is known */
+		if (c->final.rms > 0) {
+			cc_ye_str(y, "fit");
+			cc_ye_map(y, 0);
+			cc_ye_str(y, "rms_px"), cc_ye_num(y, c->final.rms);
+			cc_ye_map_end(y);
+		}
+		return;
+	}
 	cc_ye_str(y, "fit");
 	cc_ye_map(y, 0);
 	cc_ye_str(y, "points"), cc_ye_int(y, (long)c->final.n);
@@ -152,10 +164,430 @@ cc_status cc_yaml_write_camcal(FILE *f, const cc_calib *c, cc_error *err)
 	put_fit(&y, c);
 	if (c->nonlinear)
 		put_uncertainty(&y, c);
-	if (c->dlt.sv[0] > 0)
+	if (c->dlt.sv[0] > 0) { /* the diagnostics are of the DLT's M */
 		put_linear(&y, c);
-	put_diagnostics(&y, &c->diag);
+		put_diagnostics(&y, &c->diag);
+	}
+	if (c->camera_name[0] != '\0')
+		cc_ye_str(&y, "camera_name"), cc_ye_str(&y, c->camera_name);
 	if (cc_ye_end(&y) != 0)
 		return cc_fail(err, CC_ERR_IO, NULL, 0, "write error");
+	return CC_OK;
+}
+
+/* ------------------------------------------------------------------ */
+/* Reading                                                             */
+
+/* From camfile.c; they belong in yaml_util.h (see camfile.c). */
+long cc_camfile_line(yaml_node_t *n);
+cc_status cc_camfile_get(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, yaml_node_type_t type,
+                         int required, yaml_node_t **out, cc_error *err);
+cc_status cc_camfile_num(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, double *v, cc_error *err);
+cc_status cc_camfile_int(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, long lo, long hi, long *v,
+                         cc_error *err);
+cc_status cc_camfile_seq(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, double *v, int maxn, int *n,
+                         cc_error *err);
+cc_status cc_camfile_vec(cc_yr *r, yaml_node_t *m, const char *in,
+                         const char *key, double *v, int n, cc_error *err);
+cc_status cc_camfile_rows(cc_yr *r, yaml_node_t *m, const char *in,
+                          const char *key, double *v, int rows, int cols,
+                          cc_error *err);
+cc_status cc_camfile_dist(cc_yr *r, yaml_node_t *at, const double *k, int n,
+                          cc_distortion *d, cc_error *err);
+cc_status cc_yaml_read_camcal(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                              cc_error *err);
+
+/* Tolerances of the consistency checks: far above the rounding of the
+   %.17g values the writer derives, far below any real disagreement. */
+#define K_RTOL 1e-9
+#define R_TOL 1e-9
+
+/* A scalar that must be true or false. */
+static cc_status get_bool(cc_yr *r, yaml_node_t *m, const char *in,
+                          const char *key, int *v, cc_error *err)
+{
+	yaml_node_t *n;
+	const char *t;
+	cc_status s = cc_camfile_get(r, m, in, key, YAML_SCALAR_NODE, 1, &n, err);
+
+	if (s != CC_OK)
+		return s;
+	t = cc_yr_text(n);
+	if (strcmp(t, "true") == 0 || strcmp(t, "True") == 0 ||
+	    strcmp(t, "yes") == 0)
+		*v = 1;
+	else if (strcmp(t, "false") == 0 || strcmp(t, "False") == 0 ||
+	         strcmp(t, "no") == 0)
+		*v = 0;
+	else
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(n),
+		               "'%s%s%s' must be true or false", in ? in : "",
+		               in ? "." : "", key);
+	return CC_OK;
+}
+
+/* camcal: 1 and model: perspective, the image size when given. */
+static cc_status get_header(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                            cc_error *err)
+{
+	yaml_node_t *n;
+	double v, sz[2];
+	cc_status s;
+
+	if ((s = cc_camfile_num(r, root, NULL, "camcal", &v, err)) != CC_OK)
+		return s;
+	n = cc_yr_get(r, root, "camcal");
+	if (v != 1)
+		return cc_fail(err, v == floor(v) && v > 1 ? CC_ERR_UNSUPPORTED
+		                                           : CC_ERR_FORMAT,
+		               r->name, cc_camfile_line(n), "camcal file version "
+		               "%s: this camcal reads version 1", cc_yr_text(n));
+	if ((s = cc_camfile_get(r, root, NULL, "model", YAML_SCALAR_NODE, 1, &n,
+	                        err)) != CC_OK)
+		return s;
+	if (strcmp(cc_yr_text(n), "affine") == 0)
+		return cc_fail(err, CC_ERR_UNSUPPORTED, r->name, cc_camfile_line(n),
+		               "affine camera files cannot be read yet");
+	if (strcmp(cc_yr_text(n), "perspective") != 0)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(n),
+		               "'model' must be perspective or affine");
+	if (cc_yr_get(r, root, "image_size") == NULL)
+		return CC_OK;
+	if ((s = cc_camfile_vec(r, root, NULL, "image_size", sz, 2, err)))
+		return s;
+	for (int i = 0; i < 2; i++)
+		if (sz[i] != floor(sz[i]) || sz[i] < 1 || sz[i] > CC_MAX_SIDE)
+			return cc_fail(err, CC_ERR_FORMAT, r->name,
+			               cc_camfile_line(cc_yr_get(r, root,
+			                                         "image_size")),
+			               "'image_size' must be two integers from 1 "
+			               "to %d", CC_MAX_SIDE);
+	c->cam.width = (int)sz[0], c->cam.height = (int)sz[1];
+	return CC_OK;
+}
+
+/* K must be the calibration matrix of the intrinsics, entry by entry,
+   relative to the magnitudes of its rows (K01 is 0 without skew). */
+static cc_status check_K(cc_yr *r, yaml_node_t *at, const double *Kf,
+                         const cc_intrinsics *in, cc_error *err)
+{
+	double K[3][3], scale = fmax(fabs(in->alpha), fabs(in->beta));
+
+	cc_camera_K(in, K);
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++) {
+			double tol = K_RTOL * fmax(fabs(K[i][j]), i < 2 ? scale : 1);
+			if (!(fabs(Kf[3 * i + j] - K[i][j]) <= tol))
+				return cc_fail(err, CC_ERR_FORMAT, r->name,
+				               cc_camfile_line(at), "K[%d][%d] = %.17g "
+				               "disagrees with the intrinsics, which "
+				               "give %.17g", i, j, Kf[3 * i + j],
+				               K[i][j]);
+		}
+	return CC_OK;
+}
+
+static cc_status get_intrinsics(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                                cc_error *err)
+{
+	static const char *const names[] = { "alpha", "beta", "theta_deg",
+	                                     "x0", "y0" };
+	cc_intrinsics *in = &c->cam.in;
+	double *dst[] = { &in->alpha, &in->beta, &in->theta_deg, &in->x0,
+	                  &in->y0 };
+	double Kf[9];
+	yaml_node_t *m;
+	cc_status s;
+
+	if ((s = cc_camfile_rows(r, root, NULL, "K", Kf, 3, 3, err)) ||
+	    (s = cc_camfile_get(r, root, NULL, "intrinsics", YAML_MAPPING_NODE,
+	                        1, &m, err)))
+		return s;
+	for (int i = 0; i < 5; i++)
+		if ((s = cc_camfile_num(r, m, "intrinsics", names[i], dst[i],
+		                        err)) != CC_OK)
+			return s;
+	if (!(in->alpha > 0) || in->beta == 0 || !(in->theta_deg > 0) ||
+	    !(in->theta_deg < 180))
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(m),
+		               "the intrinsics need alpha > 0, beta != 0 and "
+		               "0 < theta_deg < 180");
+	return check_K(r, cc_yr_get(r, root, "K"), Kf, in, err);
+}
+
+/* R and t, both or neither; R a proper rotation. */
+static cc_status get_pose(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                          cc_error *err)
+{
+	double (*R)[3] = c->cam.R, e = 0, det;
+	cc_status s;
+
+	if (cc_yr_get(r, root, "R") == NULL && cc_yr_get(r, root, "t") == NULL)
+		return CC_OK;
+	if ((s = cc_camfile_rows(r, root, NULL, "R", &R[0][0], 3, 3, err)) ||
+	    (s = cc_camfile_vec(r, root, NULL, "t", c->cam.t, 3, err)))
+		return s;
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			e = fmax(e, fabs(cc_dot3(R[i], R[j]) - (i == j)));
+	det = R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1]) -
+	      R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0]) +
+	      R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0]);
+	if (!(e <= R_TOL) || !(fabs(det - 1) <= R_TOL))
+		return cc_fail(err, CC_ERR_FORMAT, r->name,
+		               cc_camfile_line(cc_yr_get(r, root, "R")),
+		               "'R' is not a proper rotation (|R R^T - I| = %.3g, "
+		               "det R = %.17g)", e, det);
+	c->has_pose = 1;
+	return CC_OK;
+}
+
+static cc_status get_distortion(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                                cc_error *err)
+{
+	cc_distortion *d = &c->cam.dist;
+	yaml_node_t *m, *model;
+	const char *name;
+	double k[5];
+	int n;
+	cc_status s;
+
+	if ((s = cc_camfile_get(r, root, NULL, "distortion", YAML_MAPPING_NODE,
+	                        1, &m, err)) ||
+	    (s = cc_camfile_get(r, m, "distortion", "model", YAML_SCALAR_NODE,
+	                        1, &model, err)) ||
+	    (s = cc_camfile_seq(r, m, "distortion", "coefficients", k, 5, &n,
+	                        err)))
+		return s;
+	name = cc_yr_text(model);
+	memset(d, 0, sizeof *d);
+	if (strcmp(name, "none") == 0 && n == 0)
+		return CC_OK;
+	if (strcmp(name, "fp") == 0 && n <= 3) {
+		d->model = CC_DIST_FP;
+		d->nrad = n;
+		memcpy(d->k, k, (size_t)n * sizeof *k);
+		return CC_OK;
+	}
+	if (strcmp(name, "brown") == 0 && n == 5)
+		return cc_camfile_dist(r, m, k, 5, d, err);
+	return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(model),
+	               "distortion model '%s' with %d coefficients: expected "
+	               "none with 0, fp with 0 to 3 or brown with 5", name, n);
+}
+
+/* The extra figures of a nonlinear fit. */
+static cc_status get_nonlinear(cc_yr *r, yaml_node_t *m, cc_calib *c,
+                               cc_error *err)
+{
+	yaml_node_t *n;
+	long it;
+	cc_status s;
+
+	if ((s = cc_camfile_int(r, m, "fit", "iterations", 0, 1000000000L, &it,
+	                        err)) ||
+	    (s = cc_camfile_get(r, m, "fit", "termination", YAML_SCALAR_NODE, 1,
+	                        &n, err)) ||
+	    (s = cc_camfile_num(r, m, "fit", "linear_rms_px", &c->linear.rms,
+	                        err)) ||
+	    (s = cc_camfile_num(r, m, "fit", "sigma_px", &c->sigma_hat, err)))
+		return s;
+	c->nonlinear = 1;
+	c->lm.iterations = (int)it;
+	for (int i = 0; i <= CC_LM_NUMERIC; i++)
+		if (strcmp(cc_yr_text(n), cc_lm_reason_str((cc_lm_reason)i)) == 0) {
+			c->lm.reason = (cc_lm_reason)i;
+			c->lm.converged = i <= CC_LM_ZERO_RESIDUAL;
+			return CC_OK;
+		}
+	return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(n),
+	               "'fit.termination' is not a known reason: '%s'",
+	               cc_yr_text(n));
+}
+
+static cc_status get_fit(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                         cc_error *err)
+{
+	yaml_node_t *m, *method;
+	long pts = 0;
+	cc_status s;
+
+	if ((s = cc_camfile_get(r, root, NULL, "fit", YAML_MAPPING_NODE, 0, &m,
+	                        err)) || m == NULL)
+		return s;
+	if ((s = cc_camfile_num(r, m, "fit", "rms_px", &c->final.rms, err)))
+		return s;
+	if (cc_yr_get(r, m, "points") == NULL)
+		return CC_OK; /* a camera converted from OpenCV: the RMS only */
+	if ((s = cc_camfile_int(r, m, "fit", "points", 0, (long)CC_MAX_POINTS,
+	                        &pts, err)) ||
+	    (s = cc_camfile_num(r, m, "fit", "max_px", &c->final.max, err)) ||
+	    (s = cc_camfile_get(r, m, "fit", "method", YAML_SCALAR_NODE, 0,
+	                        &method, err)))
+		return s;
+	c->final.n = (size_t)pts;
+	/* "linear", or another word such as the sample truth's "truth" */
+	if (method != NULL && strcmp(cc_yr_text(method), "nonlinear") == 0)
+		return get_nonlinear(r, m, c, err);
+	return CC_OK;
+}
+
+/*
+ * The sigma s whose writing as s * k gives exactly v, when there is one
+ * (there is for every value the writer wrote): v / k may be one ulp off.
+ */
+static double unscale(double v, double k)
+{
+	double s0 = v / k, up = s0, down = s0;
+
+	if (s0 * k == v)
+		return s0;
+	for (int i = 0; i < 3; i++) {
+		up = nextafter(up, HUGE_VAL);
+		down = nextafter(down, -HUGE_VAL);
+		if (up * k == v)
+			return up;
+		if (down * k == v)
+			return down;
+	}
+	return s0;
+}
+
+/* One optional 1-sigma, >= 0. */
+static cc_status get_sigma(cc_yr *r, yaml_node_t *m, const char *key,
+                           double *v, cc_error *err)
+{
+	cc_status s;
+
+	if (cc_yr_get(r, m, key) == NULL)
+		return CC_OK;
+	if ((s = cc_camfile_num(r, m, "uncertainty", key, v, err)) != CC_OK)
+		return s;
+	if (!(*v >= 0))
+		return cc_fail(err, CC_ERR_FORMAT, r->name,
+		               cc_camfile_line(cc_yr_get(r, m, key)),
+		               "'uncertainty.%s' must not be negative", key);
+	return CC_OK;
+}
+
+static cc_status get_uncertainty(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                                 cc_error *err)
+{
+	static const char *const in_names[] = { "alpha", "beta", "theta_deg",
+	                                        "x0", "y0" };
+	const cc_distortion *d = &c->cam.dist;
+	yaml_node_t *m;
+	cc_status s;
+
+	if ((s = cc_camfile_get(r, root, NULL, "uncertainty", YAML_MAPPING_NODE,
+	                        0, &m, err)) || m == NULL)
+		return s;
+	for (int i = 0; i < 5; i++)
+		if ((s = get_sigma(r, m, in_names[i], &c->sigma[i], err)))
+			return s;
+	if (c->sigma[CC_P_THETA] >= 0) /* written in degrees */
+		c->sigma[CC_P_THETA] = unscale(c->sigma[CC_P_THETA], 180 / CC_PI);
+	if ((s = get_sigma(r, m, "fy", &c->sigma_fy, err)))
+		return s;
+	for (int j = 0; j < dist_count(d); j++)
+		if ((s = get_sigma(r, m, d->model == CC_DIST_FP ? fp_names[j]
+		                                                : brown_names[j],
+		                   &c->sigma[CC_P_D0 + j], err)))
+			return s;
+	return CC_OK;
+}
+
+static cc_status get_linear(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                            cc_error *err)
+{
+	cc_dlt_result *d = &c->dlt;
+	yaml_node_t *m;
+	cc_status s;
+
+	if ((s = cc_camfile_get(r, root, NULL, "dlt", YAML_MAPPING_NODE, 0, &m,
+	                        err)) || m == NULL)
+		return s;
+	if ((s = get_bool(r, m, "dlt", "normalized", &d->normalized, err)) ||
+	    (s = cc_camfile_vec(r, m, "dlt", "singular_values", d->sv, 12,
+	                        err)) ||
+	    (s = cc_camfile_num(r, m, "dlt", "condition", &d->cond, err)) ||
+	    (s = cc_camfile_num(r, m, "dlt", "null_space_gap", &d->gap, err)) ||
+	    (s = cc_camfile_num(r, m, "dlt", "planarity", &d->planarity, err)) ||
+	    (s = cc_camfile_rows(r, m, "dlt", "projection_matrix", &d->M[0][0],
+	                         3, 4, err)))
+		return s;
+	return CC_OK;
+}
+
+static cc_status get_diagnostics(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                                 cc_error *err)
+{
+	cc_diag *d = &c->diag;
+	yaml_node_t *m;
+	long behind;
+	cc_status s;
+
+	if ((s = cc_camfile_get(r, root, NULL, "diagnostics", YAML_MAPPING_NODE,
+	                        0, &m, err)) || m == NULL)
+		return s;
+	if ((s = cc_camfile_num(r, m, "diagnostics", "det_a", &d->det_a, err)) ||
+	    (s = cc_camfile_num(r, m, "diagnostics", "skew_residual",
+	                        &d->skew_resid, err)) ||
+	    (s = cc_camfile_num(r, m, "diagnostics", "aspect_residual",
+	                        &d->aspect_resid, err)) ||
+	    (s = cc_camfile_int(r, m, "diagnostics", "points_behind", 0,
+	                        (long)CC_MAX_POINTS, &behind, err)))
+		return s;
+	d->behind = (size_t)behind;
+	return CC_OK;
+}
+
+/* mirrored (default: beta < 0) and camera_name. */
+static cc_status get_extras(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                            cc_error *err)
+{
+	yaml_node_t *n;
+	cc_status s;
+
+	c->cam.mirrored = c->cam.in.beta < 0;
+	if (cc_yr_get(r, root, "mirrored") != NULL &&
+	    (s = get_bool(r, root, NULL, "mirrored", &c->cam.mirrored, err)))
+		return s;
+	if ((s = cc_camfile_get(r, root, NULL, "camera_name", YAML_SCALAR_NODE,
+	                        0, &n, err)) || n == NULL)
+		return s;
+	if (strlen(cc_yr_text(n)) >= sizeof c->camera_name)
+		cc_warn(err, "%s:%ld: camera_name truncated to %zu characters",
+		        r->name, cc_camfile_line(n), sizeof c->camera_name - 1);
+	snprintf(c->camera_name, sizeof c->camera_name, "%s", cc_yr_text(n));
+	return CC_OK;
+}
+
+/*
+ * The intrinsics are primary: K, rvec, camera_center and the projection
+ * matrix are derived from them and R, t; K is checked against them, the
+ * others are left to the writer to derive again.
+ */
+cc_status cc_yaml_read_camcal(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                              cc_error *err)
+{
+	cc_status s;
+
+	if ((s = get_header(r, root, c, err)) ||
+	    (s = get_intrinsics(r, root, c, err)) ||
+	    (s = get_pose(r, root, c, err)) ||
+	    (s = get_distortion(r, root, c, err)) ||
+	    (s = get_fit(r, root, c, err)) ||
+	    (s = get_linear(r, root, c, err)) ||
+	    (s = get_diagnostics(r, root, c, err)) ||
+	    (s = get_extras(r, root, c, err)))
+		return s;
+	/* uncertainty names depend on the distortion model, read above */
+	if (c->nonlinear)
+		return get_uncertainty(r, root, c, err);
 	return CC_OK;
 }
