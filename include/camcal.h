@@ -307,7 +307,8 @@ typedef struct {
 	cc_lm_params lm;
 	/* robustness (all off by default) */
 	cc_loss loss;             /* robust loss on each point's error */
-	double loss_scale;        /* its scale in pixels (default 1) */
+	double loss_scale;        /* its scale in pixels; 0 (the default):
+	                             1.35 x the robust RMS error, iterated */
 	double reject;            /* > 0: drop errors over reject * sigma_hat,
 	                             refit, until none is dropped */
 	int ransac;               /* RANSAC DLT over 6-point samples first */
@@ -343,6 +344,7 @@ typedef struct {
 	size_t nrejected;      /* points dropped by reject / ransac */
 	const unsigned char *inliers; /* opts.inliers, when given */
 	int ransac_iterations; /* samples drawn */
+	double loss_scale;     /* the robust loss's scale used, pixels */
 	char camera_name[64];  /* from a ROS file, else empty */
 } cc_calib;
 

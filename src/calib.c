@@ -23,7 +23,7 @@ cc_calib_opts cc_calib_default_opts(void)
 	o.dist = CC_DIST_FP;
 	o.nrad = 2;
 	o.lm = cc_lm_default_params();
-	o.loss_scale = 1;
+	o.loss_scale = 0; /* automatic */
 	o.seed = 1;
 	o.ransac_threshold = 2;
 	return o;
@@ -37,7 +37,7 @@ static cc_status check_opts(const cc_calib_opts *o, cc_error *err)
 	if (o->tangential && o->dist != CC_DIST_BROWN)
 		return cc_fail(err, CC_ERR_INVAL, NULL, 0,
 		               "tangential distortion needs the brown model");
-	if (o->loss != CC_LOSS_NONE && !(o->loss_scale > 0))
+	if (o->loss_scale < 0)
 		return cc_fail(err, CC_ERR_INVAL, NULL, 0,
 		               "the loss scale must be positive");
 	if (o->reject < 0 || (o->ransac && !(o->ransac_threshold > 0)))
@@ -128,7 +128,40 @@ static double threshold(const cc_calib_opts *o, const double *e, size_t n,
 	return o->reject * cc_robust_scale(tmp, m);
 }
 
-enum { MAX_PASSES = 50 };
+enum { MAX_PASSES = 50, SCALE_PASSES = 5 };
+
+/*
+ * A robust loss with an automatic scale: Huber's c = 1.345 sigma (95%
+ * efficiency for Gaussian noise) per coordinate, i.e. about 1.35 times
+ * the RMS point error, estimated robustly from the current fit and
+ * re-estimated until it settles.
+ */
+static cc_status fit_loss_auto(const cc_corr *pts, size_t n,
+                               const cc_calib_opts *o, cc_calib *out,
+                               cc_error *err)
+{
+	cc_calib_opts oo = *o;
+	double *e = malloc((n ? n : 1) * sizeof *e), c;
+	cc_status s;
+
+	if (e == NULL)
+		return cc_fail(err, CC_ERR_NOMEM, NULL, 0, "out of memory");
+	oo.loss = CC_LOSS_NONE;
+	oo.nonlinear = 0;
+	s = fit(pts, n, NULL, &oo, out, err);
+	oo = *o;
+	for (int pass = 0; s == CC_OK && pass < SCALE_PASSES; pass++) {
+		errors(out, pts, n, e);
+		c = fmax(0.95 * cc_robust_scale(e, n), 1e-6);
+		if (pass > 0 && fabs(c - oo.loss_scale) <= 0.05 * oo.loss_scale)
+			break;
+		oo.loss_scale = c;
+		s = fit(pts, n, NULL, &oo, out, err);
+	}
+	out->loss_scale = oo.loss_scale;
+	free(e);
+	return s;
+}
 
 /* Fit, judge every point, refit on the kept ones, until stable. */
 static cc_status fit_robust(const cc_corr *pts, size_t n,
@@ -174,8 +207,12 @@ cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
 		out->sigma[i] = -1;
 	if ((s = check_opts(o, err)) != CC_OK)
 		return s;
-	if (!(o->reject > 0) && !o->ransac) {
+	if (o->loss != CC_LOSS_NONE && o->loss_scale == 0 && o->nonlinear &&
+	    !(o->reject > 0) && !o->ransac) {
+		s = fit_loss_auto(pts, n, o, out, err);
+	} else if (!(o->reject > 0) && !o->ransac) {
 		s = fit(pts, n, NULL, o, out, err);
+		out->loss_scale = o->loss_scale;
 	} else {
 		mask = o->inliers ? o->inliers : malloc(n ? n : 1);
 		if (mask == NULL)

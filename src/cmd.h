@@ -21,6 +21,8 @@ typedef struct {
 	"                        [--max-iter N] [--xtol X] [--ftol X] [--gtol X]\n" \
 	"                        [--format camcal|opencv|ros] [--image-size WxH]\n" \
 	"                        [--camera-name NAME] [--residuals FILE] [--plot FILE]\n" \
+	"                        [--reject K] [--loss huber|cauchy] [--loss-scale PX]\n" \
+	"                        [--ransac] [--seed N] [--ransac-threshold PX]\n" \
 	"                        [-o FILE | -O DIR] [FILE ...]\n"
 #define CMD_PROJECT_USAGE \
 	"       camcal project CAMERA [FILE]\n"

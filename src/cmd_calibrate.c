@@ -19,12 +19,13 @@ typedef struct {
 	int width, height;
 	const char *camera_name;
 	const char *output, *outdir, *residuals, *plot;
+	unsigned char *mask; /* points kept by --reject / --ransac */
 } options;
 
 enum {
 	O_LINEAR = 256, O_NONORM, O_DIST, O_RADIAL, O_TANG, O_ZSKEW, O_UASP,
 	O_FIXC, O_MAXIT, O_XTOL, O_FTOL, O_GTOL, O_FORMAT, O_SIZE, O_NAME,
-	O_RESID, O_PLOT
+	O_RESID, O_PLOT, O_REJECT, O_LOSS, O_LSCALE, O_RANSAC, O_SEED, O_RTHR
 };
 
 static const struct option longopts[] = {
@@ -49,6 +50,12 @@ static const struct option longopts[] = {
 	{ "camera-name", required_argument, NULL, O_NAME },
 	{ "residuals", required_argument, NULL, O_RESID },
 	{ "plot", required_argument, NULL, O_PLOT },
+	{ "reject", required_argument, NULL, O_REJECT },
+	{ "loss", required_argument, NULL, O_LOSS },
+	{ "loss-scale", required_argument, NULL, O_LSCALE },
+	{ "ransac", no_argument, NULL, O_RANSAC },
+	{ "seed", required_argument, NULL, O_SEED },
+	{ "ransac-threshold", required_argument, NULL, O_RTHR },
 	{ NULL, 0, NULL, 0 }
 };
 
@@ -62,6 +69,41 @@ static int bad_arg(const char *opt, const char *arg)
 static int tolerance(const char *opt, const char *arg, double *v)
 {
 	return cli_double(arg, v) != 0 || !(*v >= 0) ? bad_arg(opt, arg) : 0;
+}
+
+static int positive(const char *opt, const char *arg, double *v)
+{
+	return cli_double(arg, v) != 0 || !(*v > 0) ? bad_arg(opt, arg) : 0;
+}
+
+/* The robustness options. */
+static int robust_option(options *o, int c, const char *arg)
+{
+	long l;
+
+	switch (c) {
+	case O_REJECT: return positive("--reject", arg, &o->co.reject);
+	case O_LOSS:
+		if (strcmp(arg, "huber") == 0)
+			o->co.loss = CC_LOSS_HUBER;
+		else if (strcmp(arg, "cauchy") == 0)
+			o->co.loss = CC_LOSS_CAUCHY;
+		else
+			return bad_arg("--loss", arg);
+		return 0;
+	case O_LSCALE: return positive("--loss-scale", arg, &o->co.loss_scale);
+	case O_RANSAC: o->co.ransac = 1; return 0;
+	case O_SEED:
+		if (cli_long(arg, 0, 2147483647L, &l) != 0)
+			return bad_arg("--seed", arg);
+		o->co.seed = (unsigned long)l;
+		return 0;
+	case O_RTHR:
+		return positive("--ransac-threshold", arg,
+		                &o->co.ransac_threshold);
+	}
+	cmd_usage(CMD_CALIBRATE_USAGE, stderr);
+	return EXIT_USAGE;
 }
 
 /* One option; returns 0, or the exit status to leave with. */
@@ -114,8 +156,7 @@ static int option(options *o, int c, const char *arg)
 	case O_RESID: o->residuals = arg; return 0;
 	case O_PLOT: o->plot = arg; return 0;
 	}
-	cmd_usage(CMD_CALIBRATE_USAGE, stderr);
-	return EXIT_USAGE;
+	return robust_option(o, c, arg);
 }
 
 static void summary(const char *name, const cc_calib *c)
@@ -140,6 +181,13 @@ static void summary(const char *name, const cc_calib *c)
 		        cc_lm_reason_str(c->lm.reason));
 	fprintf(stderr, "  RMS %.4f px, max %.4f px\n", c->final.rms,
 	        c->final.max);
+	if (c->inliers != NULL && c->nrejected > 0) {
+		fprintf(stderr, "  rejected %zu points:", c->nrejected);
+		for (size_t i = 0; i < c->final.n + c->nrejected; i++)
+			if (!c->inliers[i])
+				fprintf(stderr, " %zu", i);
+		fputc('\n', stderr);
+	}
 }
 
 /* Write the camera to path (stdout for NULL or "-"); 0 on success. */
@@ -205,7 +253,7 @@ static int write_plot(const char *path, const cc_calib *c,
 }
 
 /* Read and calibrate one input; prints its own errors. */
-static int run_one(const options *o, const char *path, cc_points *pts,
+static int run_one(options *o, const char *path, cc_points *pts,
                    cc_calib *c)
 {
 	cc_error err;
@@ -215,8 +263,16 @@ static int run_one(const options *o, const char *path, cc_points *pts,
 	memset(&err, 0, sizeof err);
 	pts->n = 0;
 	s = cc_points_load(path, pts, &err);
-	if (s == CC_OK)
+	if (s == CC_OK && (o->co.reject > 0 || o->co.ransac)) {
+		cc_calib_opts co = o->co;
+		/* the kept-point mask lives beside the points, for the YAML */
+		free(o->mask);
+		o->mask = co.inliers = malloc(pts->n ? pts->n : 1);
+		s = co.inliers == NULL ? CC_ERR_NOMEM
+		                       : cc_calibrate(pts->p, pts->n, &co, c, &err);
+	} else if (s == CC_OK) {
 		s = cc_calibrate(pts->p, pts->n, &o->co, c, &err);
+	}
 	if (s != CC_OK) {
 		cli_error(&err, s, name);
 		return -1;
@@ -229,7 +285,7 @@ static int run_one(const options *o, const char *path, cc_points *pts,
 	return 0;
 }
 
-static int single(const options *o, const char *path)
+static int single(options *o, const char *path)
 {
 	cc_points pts = { 0 };
 	cc_calib *c = malloc(sizeof *c);
@@ -270,7 +326,7 @@ static char *batch_path(const char *dir, const char *path)
 	return out;
 }
 
-static int batch(const options *o, int nfiles, char **files)
+static int batch(options *o, int nfiles, char **files)
 {
 	cc_points pts = { 0 };
 	cc_calib *c = malloc(sizeof *c);
@@ -342,11 +398,15 @@ int cmd_calibrate(int argc, char **argv)
 			        "-o, --residuals or --plot");
 			return EXIT_USAGE;
 		}
-		return batch(&o, argc, argv);
+		rc = batch(&o, argc, argv);
+		free(o.mask);
+		return rc;
 	}
 	if (argc > 1) {
 		cli_msg("one input at a time (use -O DIR for a batch)");
 		return EXIT_USAGE;
 	}
-	return single(&o, argc == 1 ? argv[0] : "-");
+	rc = single(&o, argc == 1 ? argv[0] : "-");
+	free(o.mask);
+	return rc;
 }

@@ -329,6 +329,7 @@ cc_status cc_refine(cc_view *views, int nviews, const cc_calib_opts *o,
 	pr.views = views;
 	pr.dm = o->dist;
 	pr.loss = o->loss;
+	/* with reject or RANSAC a loss without a scale gets 1 px */
 	pr.c2 = o->loss_scale > 0 ? o->loss_scale * o->loss_scale : 1;
 	p = malloc((NS + (size_t)CC_NPOSE * nviews) * sizeof *p);
 	pr.R0 = malloc((size_t)nviews * sizeof *pr.R0);

@@ -309,6 +309,120 @@ START_TEST(test_options_checked)
 }
 END_TEST
 
+/*
+ * Gross outliers: 10% and 30% of 500 points moved 30-80 px in a random
+ * direction.  Each robust option must give a camera within 3 sigma of the
+ * calibration of the inliers alone, and --reject / --ransac must reject
+ * exactly the outliers.
+ */
+enum { ON = 500 };
+
+static void outlier_set(unsigned seed, double frac, cc_corr *p,
+                        unsigned char *is_out, cc_camera *cam)
+{
+	tu_rng r;
+	cc_corr *q;
+
+	tu_seed(&r, seed);
+	fp_camera(&r, 0, cam);
+	q = rig(&r, cam, ON, 0.25);
+	memcpy(p, q, ON * sizeof *p);
+	free(q);
+	for (int i = 0; i < ON; i++) {
+		double a = tu_uniform(&r, 0, 2 * 3.14159265358979), d;
+		is_out[i] = i < frac * ON; /* the first ones, scattered below */
+		if (!is_out[i])
+			continue;
+		d = tu_uniform(&r, 30, 80);
+		p[i].x += d * cos(a);
+		p[i].y += d * sin(a);
+	}
+}
+
+static void robust_case(double frac, int variant)
+{
+	cc_corr p[ON], clean[ON];
+	unsigned char is_out[ON], kept[ON];
+	cc_camera cam;
+	cc_calib *ref = malloc(sizeof *ref), *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	size_t m = 0;
+	cc_error err;
+
+	outlier_set(77, frac, p, is_out, &cam);
+	for (int i = 0; i < ON; i++)
+		if (!is_out[i])
+			clean[m++] = p[i];
+	/*
+	 * Huber is tested with the brown model: in the fp model lambda comes
+	 * from the observed pixel, so a loss that is not redescending lets an
+	 * outlier's displaced position (outwards or inwards) leak into the
+	 * distortion: a bias of 3-7 sigma at 30% outliers, measured over 30
+	 * seeds, against under 3 sigma for brown.  Cauchy is immune (weights
+	 * go to 0).  The man page says so.
+	 */
+	if (variant == 2)
+		o.dist = CC_DIST_BROWN;
+	ck_assert_int_eq(cc_calibrate(clean, m, &o, ref, NULL), CC_OK);
+	if (variant == 0)
+		o.reject = 3;
+	else if (variant == 1)
+		o.ransac = 1;
+	else
+		o.loss = variant == 2 ? CC_LOSS_HUBER : CC_LOSS_CAUCHY;
+	o.inliers = kept;
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, ON, &o, c, &err) == CC_OK, "%s", err.msg);
+	ck_assert_double_lt(fabs(c->cam.in.alpha - ref->cam.in.alpha),
+	                    3 * ref->sigma[CC_P_ALPHA]);
+	ck_assert_double_lt(fabs(c->cam.in.beta - ref->cam.in.beta),
+	                    3 * ref->sigma[CC_P_BETA]);
+	ck_assert_double_lt(fabs(c->cam.in.x0 - ref->cam.in.x0),
+	                    3 * ref->sigma[CC_P_X0]);
+	ck_assert_double_lt(fabs(c->cam.in.y0 - ref->cam.in.y0),
+	                    3 * ref->sigma[CC_P_Y0]);
+	ck_assert_double_lt(fabs(c->cam.dist.k[0] - ref->cam.dist.k[0]),
+	                    3 * ref->sigma[CC_P_D0]);
+	if (variant <= 1) {
+		for (int i = 0; i < ON; i++)
+			ck_assert_msg(kept[i] == !is_out[i], "point %d (%s) %s", i,
+			              is_out[i] ? "outlier" : "inlier",
+			              kept[i] ? "kept" : "rejected");
+		ck_assert_uint_eq(c->nrejected, ON - m);
+		ck_assert_ptr_eq(c->inliers, kept);
+	}
+	free(ref);
+	free(c);
+}
+
+START_TEST(test_outliers)
+{
+	robust_case(_i < 4 ? 0.1 : 0.3, _i % 4);
+}
+END_TEST
+
+/* Without outliers, --reject keeps every point of a clean set. */
+START_TEST(test_reject_clean)
+{
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	unsigned char kept[300];
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+
+	tu_seed(&r, 78);
+	fp_camera(&r, 0, &cam);
+	p = rig(&r, &cam, 300, 0.2);
+	o.reject = 4;
+	o.inliers = kept;
+	ck_assert_int_eq(cc_calibrate(p, 300, &o, c, NULL), CC_OK);
+	ck_assert_uint_eq(c->nrejected, 0);
+	free(p);
+	free(c);
+}
+END_TEST
+
 static Suite *calib_suite(void)
 {
 	Suite *s = suite_create("calib");
@@ -323,6 +437,8 @@ static Suite *calib_suite(void)
 	tcase_add_test(t, test_no_convergence);
 	tcase_add_test(t, test_mirrored_nonlinear);
 	tcase_add_test(t, test_options_checked);
+	tcase_add_loop_test(t, test_outliers, 0, 8);
+	tcase_add_test(t, test_reject_clean);
 	tcase_set_timeout(t, 60);
 	suite_add_tcase(s, t);
 	return s;
