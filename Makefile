@@ -33,7 +33,7 @@ LDLIBS  = $(PKG_LIBS) -lm
 B = build
 
 LIB_SRC = src/status.c src/io.c src/dlt.c src/camera.c src/decompose.c \
-          src/model.c src/lm.c src/refine.c src/robust.c src/calib.c \
+          src/model.c src/lm.c src/refine.c src/robust.c src/affine.c src/calib.c \
           src/yaml_util.c \
           src/yaml_camcal.c src/yaml_opencv.c src/yaml_ros.c src/camfile.c \
           src/svg.c
@@ -47,6 +47,7 @@ LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/%.o)
 CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)
 
 TESTS   = test_io test_dlt test_decompose test_model test_lm test_calib \
+          test_affine \
           test_yaml test_nist
 TEST_BIN = $(TESTS:%=$(B)/tests/%)
 

@@ -239,6 +239,15 @@ typedef struct {
 	cc_lm_residual_fn residual; /* exactly one of residual / normal */
 	cc_lm_normal_fn normal;
 	void *ctx;
+	/*
+	 * Optional arrow structure of J^T J (normal form only): the first
+	 * arrow_shared parameters couple to all, the rest come in blocks of
+	 * arrow_block that couple only to themselves and the shared ones (a
+	 * pose per view).  When set (and there are two blocks or more),
+	 * steps eliminate the blocks (Schur complement) instead of factoring
+	 * the whole matrix.  Zero for a dense problem.
+	 */
+	int arrow_shared, arrow_block;
 } cc_lm_problem;
 
 typedef struct {
@@ -287,6 +296,85 @@ size_t cc_lm_worksize(const cc_lm_problem *pb);
 cc_status cc_lm_solve(const cc_lm_problem *pb, double *p,
                       const cc_lm_params *par, void *work, double *cov,
                       cc_lm_info *info);
+
+/* ------------------------------------------------------------------ */
+/* Affine cameras (affine.c): §1.2.5, Theorem 2                        */
+
+/*
+ * One weak-perspective solution of (1.22).  For a perspective camera
+ * K (R t) with reference depth Z_r, scale = (beta / sin theta) / Z_r,
+ * k = alpha sin(theta) / beta and s = -alpha cos(theta) / beta: K2 of
+ * the chapter with its (2, 2) entry pulled out into the scale.
+ */
+typedef struct {
+	double k;       /* aspect ratio, > 0 */
+	double s;       /* skew, dimensionless (0: rectangular pixels) */
+	double scale;   /* 1/Z_r in pixels per world unit; either sign */
+	double R[3][3]; /* rows r1, r2 are R2; r3 = r1 x r2, so R is a proper
+	                   rotation (r3 is not observable: any completion
+	                   reproduces M, this one has det +1) */
+	double t2[2];   /* first two coordinates of t, world units */
+} cc_affine_wp;
+
+/*
+ * An affine camera fitted to correspondences, with both weak-perspective
+ * forms.  wp has scale > 0 (the reference point in front, Z_r > 0);
+ * wp_alt is the other sign of Theorem 2: scale, R2 and t2 negated, k, s
+ * and r3 unchanged (the camera turned by pi about its optical axis).
+ */
+typedef struct {
+	double M[2][4];     /* (A b): p = A P + b, pixels */
+	double sv[2];       /* singular values of A, descending */
+	double planarity;   /* smallest / largest singular value of the
+	                       centred 3D points (0 = coplanar), as in DLT */
+	double rms, max;    /* reprojection error of M on the fitted points,
+	                       pixels (SPEC §5: per point, Euclidean) */
+	cc_affine_wp wp;    /* scale > 0 */
+	cc_affine_wp wp_alt;/* scale < 0 */
+	double rebuild;     /* largest relative difference between M and the
+	                       M rebuilt from wp or wp_alt (<= CC_AFFINE_TOL) */
+} cc_affine;
+
+/* A decomposition must reproduce M to this relative accuracy. */
+#define CC_AFFINE_TOL 1e-12
+
+/*
+ * Fit M to n >= 4 non-coplanar correspondences by linear least squares
+ * (Hartley-normalised, memory constant in n), decompose it, and record
+ * the reprojection error.  CC_ERR_TOOFEW below 4 points;
+ * CC_ERR_DEGENERATE, with the reason in err, for coincident, collinear or
+ * coplanar 3D points, identical pixels, or an A of rank below 2;
+ * CC_ERR_INVAL for non-finite input; CC_ERR_NUMERIC when LAPACK fails or
+ * a decomposition does not reproduce M.  A nearly coplanar set is fitted
+ * with a warning in err->warn.  err may be NULL.
+ */
+cc_status cc_affine_fit(const cc_corr *pts, size_t n, cc_affine *a,
+                        cc_error *err);
+
+/*
+ * The two weak-perspective forms of an affine matrix M (not modified):
+ * wp with scale > 0, alt with scale < 0 (alt may be NULL).  Both are
+ * checked to rebuild M within CC_AFFINE_TOL; *rebuild (may be NULL)
+ * receives the worst relative difference.  CC_ERR_DEGENERATE when A has
+ * rank below 2 (sigma2 / sigma1 < 1e-10), CC_ERR_INVAL for non-finite M,
+ * CC_ERR_NUMERIC when a form does not rebuild M.
+ */
+cc_status cc_affine_decompose(double M[2][4], cc_affine_wp *wp,
+                              cc_affine_wp *alt, double *rebuild,
+                              cc_error *err);
+
+/* M = scale [k s; 0 1] (R2 t2) of (1.22). */
+void cc_affine_wp_M(const cc_affine_wp *w, double M[2][4]);
+
+/* p = A P + b: pixel of world point P (never fails: no depth). */
+void cc_affine_project(const cc_affine *a, const double P[3], double p[2]);
+
+/*
+ * RMS and max (SPEC §5) of the per-point Euclidean residual of a->M on
+ * n points, pixels; both 0 when n = 0.  rms or max may be NULL.
+ */
+void cc_affine_reprojection(const cc_affine *a, const cc_corr *pts,
+                            size_t n, double *rms, double *max);
 
 /* ------------------------------------------------------------------ */
 /* Calibration (calib.c)                                               */
@@ -344,6 +432,8 @@ typedef struct {
 	size_t nrejected;      /* points dropped by reject / ransac */
 	const unsigned char *inliers; /* opts.inliers, when given */
 	int ransac_iterations; /* samples drawn */
+	int affine;            /* an affine camera (model affine): see aff */
+	cc_affine aff;
 	double loss_scale;     /* the robust loss's scale used, pixels */
 	char camera_name[64];  /* from a ROS file, else empty */
 } cc_calib;

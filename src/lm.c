@@ -188,12 +188,102 @@ static int linearise(lm_ws *w, const double *p, double *sse)
 	return isfinite(*sse) ? 0 : 1;
 }
 
+static int arrow(const lm_ws *w)
+{
+	const cc_lm_problem *pb = w->pb;
+
+	/* two blocks at least: the elimination's scratch lives in F */
+	return !w->dense && pb->arrow_block > 0 && pb->arrow_shared >= 0 &&
+	       w->n - pb->arrow_shared >= 2 * pb->arrow_block &&
+	       (w->n - pb->arrow_shared) % pb->arrow_block == 0;
+}
+
+/*
+ * Eliminate the diagonal blocks of (A + mu D^2): S = U - sum W_k V_k^-1
+ * W_k^T into w->F (ns x ns, leading dimension n), and the reduced right
+ * side -g_s + sum W_k V_k^-1 g_k into w->dp.  The factor of each V_k and
+ * V_k^-1 W_k^T are kept in the rest of F for the back substitution.
+ */
+static int schur_reduce(lm_ws *w, double mu)
+{
+	int n = w->n, ns = w->pb->arrow_shared, b = w->pb->arrow_block;
+	double *Vk = w->F + (size_t)n * ns, *X = Vk + b * b;
+
+	for (int i = 0; i < ns; i++) {
+		for (int j = 0; j < ns; j++)
+			CM(w->F, n, i, j) = CM(w->A, n, i, j);
+		CM(w->F, n, i, i) += mu * w->D[i] * w->D[i];
+		w->dp[i] = -w->g[i];
+	}
+	for (int o = ns; o < n; o += b) {
+		for (int i = 0; i < b; i++) {
+			for (int j = 0; j < b; j++)
+				Vk[i + b * j] = CM(w->A, n, o + i, o + j);
+			Vk[i + b * i] += mu * w->D[o + i] * w->D[o + i];
+			for (int j = 0; j < ns; j++)
+				X[i + b * j] = CM(w->A, n, o + i, j); /* W_k^T */
+			X[i + b * ns] = w->g[o + i];
+		}
+		if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', b, Vk, b) != 0 ||
+		    LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', b, ns + 1, Vk, b,
+		                        X, b) != 0)
+			return 1;
+		/* S -= W_k (V_k^-1 W_k^T); rhs += W_k V_k^-1 g_k */
+		for (int i = 0; i < ns; i++) {
+			for (int j = 0; j < ns; j++) {
+				double s = 0;
+				for (int q = 0; q < b; q++)
+					s += CM(w->A, n, o + q, i) * X[q + b * j];
+				CM(w->F, n, i, j) -= s;
+			}
+			for (int q = 0; q < b; q++)
+				w->dp[i] += CM(w->A, n, o + q, i) * X[q + b * ns];
+		}
+	}
+	return 0;
+}
+
+/* Arrow-structured step: reduce, solve for the shared part, back-solve. */
+static int solve_arrow(lm_ws *w, double mu)
+{
+	int n = w->n, ns = w->pb->arrow_shared, b = w->pb->arrow_block;
+	double *Vk = w->F + (size_t)n * ns, *y = Vk + b * b;
+
+	if (schur_reduce(w, mu) != 0)
+		return 1;
+	if (ns > 0 &&
+	    (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', ns, w->F, n) != 0 ||
+	     LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', ns, 1, w->F, n, w->dp,
+	                         n) != 0))
+		return 1;
+	for (int o = ns; o < n; o += b) {
+		/* V_k dp_k = -g_k - W_k^T dp_s, V_k refactored (cheap: b = 6) */
+		for (int i = 0; i < b; i++) {
+			double s = -w->g[o + i];
+			for (int j = 0; j < b; j++)
+				Vk[i + b * j] = CM(w->A, n, o + i, o + j);
+			Vk[i + b * i] += mu * w->D[o + i] * w->D[o + i];
+			for (int j = 0; j < ns; j++)
+				s -= CM(w->A, n, o + i, j) * w->dp[j];
+			y[i] = s;
+		}
+		if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', b, Vk, b) != 0 ||
+		    LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', b, 1, Vk, b, y,
+		                        b) != 0)
+			return 1;
+		memcpy(w->dp + o, y, sizeof(double) * (size_t)b);
+	}
+	return 0;
+}
+
 /* Solve (A + mu D^2) dp = -g; returns 0 on success. */
 static int solve_step(lm_ws *w, double mu)
 {
 	int n = w->n, m = w->m;
 	double smu = sqrt(mu);
 
+	if (arrow(w))
+		return solve_arrow(w, mu);
 	if (!w->dense) {
 		memcpy(w->F, w->A, sizeof(double) * (size_t)n * (size_t)n);
 		for (int j = 0; j < n; j++) {

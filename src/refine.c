@@ -294,7 +294,7 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 	int nf = pr->ns + CC_NPOSE * pr->nviews;
 	size_t m = 2 * count_used(pr->views, pr->nviews);
 	double *cov = malloc((size_t)nf * (size_t)nf * sizeof *cov);
-	cc_lm_problem pb = { nf, 0, NULL, normal_eq, pr };
+	cc_lm_problem pb = { nf, 0, NULL, normal_eq, pr, 0, 0 };
 	cc_status s;
 
 	res->nfree = nf;

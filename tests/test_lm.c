@@ -43,8 +43,8 @@ static int rosen_normal(const double *p, double *sse, double *JtJ,
 
 START_TEST(test_rosenbrock_both_forms)
 {
-	cc_lm_problem dense = { 2, 2, rosen, NULL, NULL };
-	cc_lm_problem normal = { 2, 2, NULL, rosen_normal, NULL };
+	cc_lm_problem dense = { 2, 2, rosen, NULL, NULL, 0, 0 };
+	cc_lm_problem normal = { 2, 2, NULL, rosen_normal, NULL, 0, 0 };
 	double p[2] = { -1.2, 1 }, q[2] = { -1.2, 1 };
 	cc_lm_info a, b;
 
@@ -86,7 +86,7 @@ START_TEST(test_line_covariance)
 	line_data d;
 	tu_rng r;
 	double p[2] = { 0, 0 }, cov[4], sx = 0, sxx = 0, det, s2;
-	cc_lm_problem pb = { 2, 20, line, NULL, &d };
+	cc_lm_problem pb = { 2, 20, line, NULL, &d, 0, 0 };
 	cc_lm_info info;
 
 	tu_seed(&r, 4);
@@ -109,7 +109,7 @@ END_TEST
 /* An iteration cap reached is reported, not called convergence. */
 START_TEST(test_max_iter)
 {
-	cc_lm_problem pb = { 2, 2, rosen, NULL, NULL };
+	cc_lm_problem pb = { 2, 2, rosen, NULL, NULL, 0, 0 };
 	cc_lm_params par = cc_lm_default_params();
 	double p[2] = { -1.2, 1 };
 	cc_lm_info info;
@@ -144,9 +144,9 @@ static int domain(const double *p, double *r, double *J, void *ctx)
 
 START_TEST(test_failures)
 {
-	cc_lm_problem bad = { 1, 2, fails, NULL, NULL };
-	cc_lm_problem dom = { 1, 2, domain, NULL, NULL };
-	cc_lm_problem inval = { 3, 2, rosen, NULL, NULL };
+	cc_lm_problem bad = { 1, 2, fails, NULL, NULL, 0, 0 };
+	cc_lm_problem dom = { 1, 2, domain, NULL, NULL, 0, 0 };
+	cc_lm_problem inval = { 3, 2, rosen, NULL, NULL, 0, 0 };
 	double p[3] = { 0, 0, 0 };
 	cc_lm_info info;
 
@@ -167,7 +167,7 @@ END_TEST
 /* A caller-owned workspace gives the same answer as the solver's own. */
 START_TEST(test_workspace)
 {
-	cc_lm_problem pb = { 2, 2, rosen, NULL, NULL };
+	cc_lm_problem pb = { 2, 2, rosen, NULL, NULL, 0, 0 };
 	double p[2] = { -1.2, 1 }, q[2] = { -1.2, 1 };
 	size_t sz = cc_lm_worksize(&pb);
 	double *w = malloc(sz);
@@ -182,6 +182,62 @@ START_TEST(test_workspace)
 }
 END_TEST
 
+/*
+ * An arrow-structured problem: two shared parameters (s0, s1) and three
+ * per group, r = y - exp(s0 x) (c0 + c1 x + c2 x^2) - s1 * x.
+ */
+enum { GROUPS = 5, PER = 12 };
+
+static int arrow_normal(const double *p, double *sse, double *JtJ,
+                        double *Jtr, void *ctx)
+{
+	int n = 2 + 3 * GROUPS;
+	double s = 0;
+
+	(void)ctx;
+	for (int g = 0; g < GROUPS; g++)
+		for (int i = 0; i < PER; i++) {
+			double x = 0.1 * i, e = exp(p[0] * x), J[17] = { 0 };
+			const double *c = p + 2 + 3 * g;
+			double poly = c[0] + c[1] * x + c[2] * x * x;
+			double y = exp(0.3 * x) * (g + 1 + 0.5 * x - 0.2 * g * x * x) +
+			           0.7 * x + 0.01 * sin(13.0 * i + g);
+			double r = y - e * poly - p[1] * x;
+			s += r * r;
+			if (!JtJ)
+				continue;
+			J[0] = -x * e * poly, J[1] = -x;
+			J[2 + 3 * g] = -e, J[3 + 3 * g] = -e * x;
+			J[4 + 3 * g] = -e * x * x;
+			for (int a = 0; a < n; a++) {
+				Jtr[a] += J[a] * r;
+				for (int b = 0; b < n; b++)
+					JtJ[a + n * b] += J[a] * J[b];
+			}
+		}
+	*sse = s;
+	return 0;
+}
+
+/* The Schur-complement step gives the dense solution. */
+START_TEST(test_arrow_equals_dense)
+{
+	enum { N = 2 + 3 * GROUPS };
+	cc_lm_problem dense = { N, GROUPS * PER, NULL, arrow_normal, NULL, 0, 0 };
+	cc_lm_problem arr = { N, GROUPS * PER, NULL, arrow_normal, NULL, 2, 3 };
+	double p[N] = { 0 }, q[N] = { 0 }, cp[N * N], cq[N * N];
+	cc_lm_info a, b;
+
+	ck_assert_int_eq(cc_lm_solve(&dense, p, NULL, NULL, cp, &a), CC_OK);
+	ck_assert_int_eq(cc_lm_solve(&arr, q, NULL, NULL, cq, &b), CC_OK);
+	ck_assert(a.converged && b.converged);
+	for (int j = 0; j < N; j++)
+		ck_assert_double_eq_tol(p[j], q[j], 1e-9 * (fabs(p[j]) + 1));
+	for (int j = 0; j < N * N; j++)
+		ck_assert_double_eq_tol(cp[j], cq[j], 1e-6 * (fabs(cp[j]) + 1e-12));
+}
+END_TEST
+
 static Suite *lm_suite(void)
 {
 	Suite *s = suite_create("lm");
@@ -192,6 +248,7 @@ static Suite *lm_suite(void)
 	tcase_add_test(t, test_max_iter);
 	tcase_add_test(t, test_failures);
 	tcase_add_test(t, test_workspace);
+	tcase_add_test(t, test_arrow_equals_dense);
 	suite_add_tcase(s, t);
 	return s;
 }

@@ -288,7 +288,7 @@ static void run_one(const nist_problem *p, const nist_data *d, int s,
                     run_result *res)
 {
 	fit_ctx ctx = { p, d };
-	cc_lm_problem pb = { p->k, d->n, residual, NULL, &ctx };
+	cc_lm_problem pb = { p->k, d->n, residual, NULL, &ctx, 0, 0 };
 	cc_lm_params par = test_params();
 	double b[NIST_MAX_K], cov[NIST_MAX_K * NIST_MAX_K], sd[NIST_MAX_K];
 	int j;
