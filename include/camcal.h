@@ -386,6 +386,7 @@ void cc_affine_reprojection(const cc_affine *a, const cc_corr *pts,
 typedef enum { CC_LOSS_NONE = 0, CC_LOSS_HUBER, CC_LOSS_CAUCHY } cc_loss;
 
 typedef struct {
+	int affine;               /* fit an affine camera (SPEC §6) instead */
 	unsigned dlt_flags;       /* CC_DLT_* */
 	int nonlinear;            /* 0: linear only */
 	cc_dist_model dist;       /* model refined (nonlinear only) */

@@ -193,6 +193,32 @@ static cc_status fit_robust(const cc_corr *pts, size_t n,
 	return s;
 }
 
+/*
+ * An affine camera: its least-squares fit already minimises the pixel
+ * error (p = A P + b is linear in M), so there is nothing to refine.
+ */
+static cc_status fit_affine(const cc_corr *pts, size_t n,
+                            const cc_calib_opts *o, cc_calib *out,
+                            cc_error *err)
+{
+	cc_status s;
+
+	if (o->reject > 0 || o->ransac || o->loss != CC_LOSS_NONE)
+		return cc_fail(err, CC_ERR_INVAL, NULL, 0,
+		               "outlier rejection and robust losses are for "
+		               "perspective cameras");
+	s = cc_affine_fit(pts, n, &out->aff, err);
+	if (s != CC_OK)
+		return s;
+	out->affine = 1;
+	out->has_pose = 0;
+	out->final.n = out->linear.n = n;
+	out->final.rms = out->linear.rms = out->aff.rms;
+	out->final.max = out->linear.max = out->aff.max;
+	out->final.sse = out->linear.sse = out->aff.rms * out->aff.rms * (double)n;
+	return CC_OK;
+}
+
 cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
                        cc_calib *out, cc_error *err)
 {
@@ -207,6 +233,8 @@ cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
 		out->sigma[i] = -1;
 	if ((s = check_opts(o, err)) != CC_OK)
 		return s;
+	if (o->affine)
+		return fit_affine(pts, n, o, out, err);
 	if (o->loss != CC_LOSS_NONE && o->loss_scale == 0 && o->nonlinear &&
 	    !(o->reject > 0) && !o->ransac) {
 		s = fit_loss_auto(pts, n, o, out, err);

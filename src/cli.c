@@ -1,6 +1,9 @@
 /*
  * cli.c - messages, option parsing and atomic output for the CLI.
  */
+/* realpath() is an X/Open interface */
+#define _XOPEN_SOURCE 700
+
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -97,13 +100,55 @@ int cli_size(const char *s, double *w, double *h, int ints)
 	return 0;
 }
 
+/* The file a path names: through a symbolic link, its target. */
+static char *target_of(const char *path)
+{
+	struct stat st;
+	char *real;
+
+	if (lstat(path, &st) == 0 && S_ISLNK(st.st_mode) &&
+	    (real = realpath(path, NULL)) != NULL)
+		return real;
+	return strdup(path);
+}
+
+/* A temporary file beside o->path, with the mode fopen would give. */
+static int open_temp(cli_out *o)
+{
+	const char *slash = strrchr(o->path, '/');
+	size_t dirlen = slash ? (size_t)(slash - o->path) + 1 : 0;
+	mode_t mask;
+	int fd;
+
+	o->tmp = malloc(dirlen + strlen(o->path) + 16);
+	if (o->tmp == NULL) {
+		cli_msg("%s: out of memory", o->path);
+		return -1;
+	}
+	sprintf(o->tmp, "%.*s.%s.XXXXXX", (int)dirlen, o->path,
+	        o->path + dirlen);
+	fd = mkstemp(o->tmp);
+	if (fd < 0) {
+		cli_msg("%s: cannot create a file there: %s", o->path,
+		        strerror(errno));
+		return -1;
+	}
+	mask = umask(0); /* mkstemp makes 0600: give 0666 less the umask */
+	umask(mask);
+	fchmod(fd, 0666 & ~mask);
+	o->f = fdopen(fd, "w");
+	if (o->f == NULL) {
+		cli_msg("%s: %s", o->path, strerror(errno));
+		close(fd);
+		unlink(o->tmp);
+		return -1;
+	}
+	return 0;
+}
+
 int cli_out_open(cli_out *o, const char *path)
 {
 	struct stat st;
-	mode_t mask;
-	const char *slash;
-	size_t dirlen;
-	int fd;
 
 	memset(o, 0, sizeof *o);
 	if (path == NULL || strcmp(path, "-") == 0) {
@@ -114,44 +159,23 @@ int cli_out_open(cli_out *o, const char *path)
 		}
 		return 0;
 	}
-	/* a device or a FIFO (/dev/null, /dev/stdout) is written directly */
-	if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
-		o->f = fopen(path, "w");
-		if (o->f == NULL) {
-			cli_msg("%s: %s", path, strerror(errno));
-			return -1;
-		}
-		o->direct = 1;
-		return 0;
-	}
-	slash = strrchr(path, '/');
-	dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-	o->path = strdup(path);
-	o->tmp = malloc(dirlen + strlen(path) + 16);
-	if (o->path == NULL || o->tmp == NULL) {
+	/* through a link its target is replaced, not the link */
+	if ((o->path = target_of(path)) == NULL) {
 		cli_msg("%s: out of memory", path);
-		goto fail;
+		return -1;
 	}
-	sprintf(o->tmp, "%.*s.%s.XXXXXX", (int)dirlen, path, path + dirlen);
-	fd = mkstemp(o->tmp);
-	if (fd < 0) {
-		cli_msg("%s: cannot create a file there: %s", path,
-		        strerror(errno));
-		goto fail;
+	/* a device or a FIFO (/dev/null, /dev/stdout) is written directly */
+	if (stat(o->path, &st) == 0 && !S_ISREG(st.st_mode)) {
+		o->f = fopen(o->path, "w");
+		if (o->f == NULL)
+			cli_msg("%s: %s", path, strerror(errno));
+		free(o->path);
+		o->path = NULL;
+		o->direct = o->f != NULL;
+		return o->f != NULL ? 0 : -1;
 	}
-	/* mkstemp makes 0600 files: give the usual 0666 less the umask */
-	mask = umask(0);
-	umask(mask);
-	fchmod(fd, 0666 & ~mask);
-	o->f = fdopen(fd, "w");
-	if (o->f == NULL) {
-		cli_msg("%s: %s", path, strerror(errno));
-		close(fd);
-		unlink(o->tmp);
-		goto fail;
-	}
-	return 0;
-fail:
+	if (open_temp(o) == 0)
+		return 0;
 	free(o->path);
 	free(o->tmp);
 	memset(o, 0, sizeof *o);

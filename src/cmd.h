@@ -15,7 +15,8 @@ typedef struct {
 } cmd_def;
 
 #define CMD_CALIBRATE_USAGE \
-	"       camcal calibrate [-v] [--linear] [--no-normalize]\n" \
+	"       camcal calibrate [-v] [--model perspective|affine] [--linear]\n" \
+	"                        [--no-normalize]\n" \
 	"                        [--distortion fp|brown] [--radial N] [--tangential]\n" \
 	"                        [--zero-skew] [--unit-aspect] [--fix-center]\n" \
 	"                        [--max-iter N] [--xtol X] [--ftol X] [--gtol X]\n" \
@@ -41,5 +42,9 @@ int cmd_info(int argc, char **argv);
 
 /* Print a command's usage ("usage:" then the synopsis) to f. */
 void cmd_usage(const char *usage, FILE *f);
+/* --help: the usage on stdout; EXIT_OK, or EXIT_FAIL on a write error. */
+int cmd_help(const char *usage);
+/* Flush stdout: EXIT_OK, or EXIT_FAIL (with a message) on a write error. */
+int cmd_flush(void);
 
 #endif

@@ -25,7 +25,7 @@ typedef struct {
 enum {
 	O_LINEAR = 256, O_NONORM, O_DIST, O_RADIAL, O_TANG, O_ZSKEW, O_UASP,
 	O_FIXC, O_MAXIT, O_XTOL, O_FTOL, O_GTOL, O_FORMAT, O_SIZE, O_NAME,
-	O_RESID, O_PLOT, O_REJECT, O_LOSS, O_LSCALE, O_RANSAC, O_SEED, O_RTHR
+	O_RESID, O_PLOT, O_MODEL, O_REJECT, O_LOSS, O_LSCALE, O_RANSAC, O_SEED, O_RTHR
 };
 
 static const struct option longopts[] = {
@@ -50,6 +50,7 @@ static const struct option longopts[] = {
 	{ "camera-name", required_argument, NULL, O_NAME },
 	{ "residuals", required_argument, NULL, O_RESID },
 	{ "plot", required_argument, NULL, O_PLOT },
+	{ "model", required_argument, NULL, O_MODEL },
 	{ "reject", required_argument, NULL, O_REJECT },
 	{ "loss", required_argument, NULL, O_LOSS },
 	{ "loss-scale", required_argument, NULL, O_LSCALE },
@@ -82,6 +83,14 @@ static int robust_option(options *o, int c, const char *arg)
 	long l;
 
 	switch (c) {
+	case O_MODEL:
+		if (strcmp(arg, "perspective") == 0)
+			o->co.affine = 0;
+		else if (strcmp(arg, "affine") == 0)
+			o->co.affine = 1;
+		else
+			return bad_arg("--model", arg);
+		return 0;
 	case O_REJECT: return positive("--reject", arg, &o->co.reject);
 	case O_LOSS:
 		if (strcmp(arg, "huber") == 0)
@@ -159,10 +168,29 @@ static int option(options *o, int c, const char *arg)
 	return robust_option(o, c, arg);
 }
 
+static void summary_affine(const char *name, const cc_calib *c)
+{
+	const cc_affine_wp *w = &c->aff.wp;
+
+	fprintf(stderr, "%s: %zu points, affine camera\n", name, c->final.n);
+	for (int r = 0; r < 2; r++)
+		fprintf(stderr, "  M %s [%12.6g %12.6g %12.6g %12.6g]\n",
+		        r == 0 ? "=" : " ", c->aff.M[r][0], c->aff.M[r][1],
+		        c->aff.M[r][2], c->aff.M[r][3]);
+	fprintf(stderr, "  weak perspective: k %.6f, s %.6f, scale %.6g px per "
+	        "unit (and the sign-flipped twin)\n", w->k, w->s, w->scale);
+	fprintf(stderr, "  RMS %.4f px, max %.4f px\n", c->final.rms,
+	        c->final.max);
+}
+
 static void summary(const char *name, const cc_calib *c)
 {
 	double K[3][3], O[3];
 
+	if (c->affine) {
+		summary_affine(name, c);
+		return;
+	}
 	cc_camera_K(&c->cam.in, K);
 	cc_camera_center(&c->cam, O);
 	fprintf(stderr, "%s: %zu points, %s fit\n", name, c->final.n,
@@ -353,6 +381,11 @@ static int batch(options *o, int nfiles, char **files)
 			printf("%s\t%zu\t\t\t\t\t\t\tfailed\n", files[i], pts.n);
 			continue;
 		}
+		if (c->affine) {
+			printf("%s\t%zu\t%.6f\t%.6f\t-\t-\t-\t-\tok\n", files[i],
+			       c->final.n, c->final.rms, c->final.max);
+			continue;
+		}
 		cc_camera_K(&c->cam.in, K);
 		printf("%s\t%zu\t%.6f\t%.6f\t%.6f\t%.6f\t%.6f\t%.6f\tok\n",
 		       files[i], c->final.n, c->final.rms, c->final.max, K[0][0],
@@ -381,8 +414,7 @@ int cmd_calibrate(int argc, char **argv)
 	optind = 1;
 	while ((c = getopt_long(argc, argv, "hvo:O:", longopts, NULL)) != -1) {
 		if (c == 'h') {
-			cmd_usage(CMD_CALIBRATE_USAGE, stdout);
-			return EXIT_OK;
+			return cmd_help(CMD_CALIBRATE_USAGE);
 		}
 		if ((rc = option(&o, c, optarg)) != 0)
 			return rc;

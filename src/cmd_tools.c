@@ -16,6 +16,21 @@ void cmd_usage(const char *usage, FILE *f)
 	fprintf(f, "usage:\n%s", usage);
 }
 
+int cmd_flush(void)
+{
+	if (fflush(stdout) != 0 || ferror(stdout)) {
+		cli_msg("standard output: write error: %s", strerror(errno));
+		return EXIT_FAIL;
+	}
+	return EXIT_OK;
+}
+
+int cmd_help(const char *usage)
+{
+	cmd_usage(usage, stdout);
+	return cmd_flush();
+}
+
 static const struct option help_only[] = {
 	{ "help", no_argument, NULL, 'h' },
 	{ "output", required_argument, NULL, 'o' },
@@ -35,8 +50,7 @@ static int small_opts(int argc, char **argv, const char *usage, int allow_o,
 	while ((c = getopt_long(argc, argv, allow_o ? "ho:" : "h", help_only,
 	                        NULL)) != -1) {
 		if (c == 'h') {
-			cmd_usage(usage, stdout);
-			return EXIT_OK;
+			return cmd_help(usage);
 		}
 		if (c == 'o' && allow_o) {
 			*out = optarg;

@@ -39,7 +39,7 @@ static int help(int argc, char **argv)
 
 	if (argc < 2) {
 		usage_all(stdout);
-		return EXIT_OK;
+		return cmd_flush();
 	}
 	c = find(argv[1]);
 	if (c == NULL) {
@@ -47,8 +47,7 @@ static int help(int argc, char **argv)
 		usage_all(stderr);
 		return EXIT_USAGE;
 	}
-	cmd_usage(c->usage, stdout);
-	return EXIT_OK;
+	return cmd_help(c->usage);
 }
 
 int main(int argc, char **argv)
@@ -64,7 +63,7 @@ int main(int argc, char **argv)
 		return help(argc - 1, argv + 1);
 	if (strcmp(argv[1], "--version") == 0) {
 		printf("camcal %s\n", CAMCAL_VERSION);
-		return EXIT_OK;
+		return cmd_flush();
 	}
 	c = find(argv[1]);
 	if (c == NULL) {
