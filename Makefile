@@ -33,21 +33,21 @@ LDLIBS  = $(PKG_LIBS) -lm
 B = build
 
 LIB_SRC = src/status.c src/io.c src/dlt.c src/camera.c src/decompose.c \
-          src/model.c src/lm.c src/refine.c src/robust.c src/affine.c src/calib.c \
+          src/model.c src/lm.c src/refine.c src/robust.c src/affine.c src/calib.c src/planar.c src/joint.c \
           src/yaml_util.c \
           src/yaml_camcal.c src/yaml_opencv.c src/yaml_ros.c src/camfile.c \
           src/svg.c
 CLI_SRC = src/main.c src/cli.c src/cmd_calibrate.c src/cmd_tools.c \
           src/cmd_camera.c
 HDR     = include/camcal.h src/internal.h src/model.h src/refine.h \
-          src/robust.h src/yaml_util.h \
+          src/robust.h src/planar.h src/yaml_util.h \
           src/cli.h src/cmd.h
 
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/%.o)
 CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)
 
 TESTS   = test_io test_dlt test_decompose test_model test_lm test_calib \
-          test_affine \
+          test_affine test_planar test_joint \
           test_yaml test_nist
 TEST_BIN = $(TESTS:%=$(B)/tests/%)
 
@@ -104,7 +104,29 @@ valgrind: deps
 	CAMCAL_WRAP="valgrind -q --error-exitcode=99 --leak-check=full" \
 	    sh tests/cli.sh ./camcal
 
+camcal.pc: Makefile
+	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$(LIBDIR)' 'includedir=$(INCDIR)' '' \
+	    'Name: camcal' 'Description: geometric camera calibration' \
+	    'Version: 0.1.0' 'Requires.private: $(PKGS)' \
+	    'Cflags: -I$${includedir}' 'Libs: -L$${libdir} -lcamcal' \
+	    'Libs.private: $(PKG_LIBS) -lm' > $@
+
+install: camcal libcamcal.a camcal.pc
+	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR) \
+	    $(DESTDIR)$(PCDIR) $(DESTDIR)$(MANDIR)/man1 $(DESTDIR)$(MANDIR)/man5
+	cp camcal $(DESTDIR)$(BINDIR)/camcal
+	cp libcamcal.a $(DESTDIR)$(LIBDIR)/libcamcal.a
+	cp include/camcal.h $(DESTDIR)$(INCDIR)/camcal.h
+	cp camcal.pc $(DESTDIR)$(PCDIR)/camcal.pc
+	cp man/camcal.1 $(DESTDIR)$(MANDIR)/man1/camcal.1
+	cp man/camcal.5 $(DESTDIR)$(MANDIR)/man5/camcal.5
+
+uninstall:
+	rm -f $(DESTDIR)$(BINDIR)/camcal $(DESTDIR)$(LIBDIR)/libcamcal.a \
+	    $(DESTDIR)$(INCDIR)/camcal.h $(DESTDIR)$(PCDIR)/camcal.pc \
+	    $(DESTDIR)$(MANDIR)/man1/camcal.1 $(DESTDIR)$(MANDIR)/man5/camcal.5
+
 clean:
 	rm -rf build build-san camcal libcamcal.a camcal.pc
 
-.PHONY: all deps check test-run demo sanitize valgrind clean
+.PHONY: all deps check test-run demo sanitize valgrind install uninstall clean

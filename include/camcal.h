@@ -437,6 +437,9 @@ typedef struct {
 	cc_affine aff;
 	double loss_scale;     /* the robust loss's scale used, pixels */
 	char camera_name[64];  /* from a ROS file, else empty */
+	int nviews;            /* joint calibration: the views' results */
+	const struct cc_view_result *views;
+	const char *const *view_names; /* for files; may be NULL */
 } cc_calib;
 
 /* Defaults: normalised DLT, nonlinear with fp, 2 radial terms. */
@@ -450,6 +453,34 @@ cc_calib_opts cc_calib_default_opts(void);
  */
 cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
                        cc_calib *out, cc_error *err);
+
+/* ------------------------------------------------------------------ */
+/* Several views of one camera (joint.c)                               */
+
+/* One view: its correspondences (a 3D rig, or a plane: any plane). */
+typedef struct {
+	const cc_corr *pts;
+	size_t n;
+} cc_view_data;
+
+typedef struct cc_view_result {
+	cc_camera cam;  /* the shared intrinsics and distortion, its pose */
+	cc_reproj fit;  /* its errors under the joint camera */
+	int planar;     /* initialised by a homography */
+} cc_view_result;
+
+/*
+ * Calibrate one camera from several views: shared intrinsics and
+ * distortion, a pose each, refined together (the LM eliminates the poses
+ * by Schur complement).  Non-planar views start from their DLT; if all are
+ * planar, K comes from Zhang's closed form (3 views, 2 with
+ * CC_FIX_SKEW).  vres has nviews entries; out->views points to it and
+ * out->cam carries the intrinsics with view 1's pose.  The options are
+ * those of cc_calibrate except affine, ransac and linear-only.
+ */
+cc_status cc_calibrate_joint(const cc_view_data *views, int nviews,
+                             const cc_calib_opts *o, cc_calib *out,
+                             cc_view_result *vres, cc_error *err);
 
 /* ------------------------------------------------------------------ */
 /* Camera files (camfile.c, yaml_camcal.c, yaml_opencv.c, yaml_ros.c)  */

@@ -307,6 +307,10 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 		               nf);
 	}
 	pb.m = m > (size_t)1 << 30 ? 1 << 30 : (int)m;
+	if (pr->nviews >= 2) { /* a pose per view: eliminate them */
+		pb.arrow_shared = pr->ns;
+		pb.arrow_block = CC_NPOSE;
+	}
 	s = cc_lm_solve(&pb, p, &o->lm, NULL, cov, &res->lm);
 	if (s == CC_OK) {
 		collect(pr, p, o);

@@ -1,0 +1,310 @@
+/*
+ * test_joint.c - several views of one camera: planar targets (Zhang's
+ * initialisation), 3D rigs, uncertainty, degenerate view sets.
+ */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+
+enum { GX = 10, GY = 7, NB = GX * GY, MAXV = 20 };
+
+static double rel(double a, double b)
+{
+	return fabs(a - b) / fabs(b);
+}
+
+/* A zero-skew camera with focal ~800 px and optional brown distortion. */
+static void board_camera(tu_rng *r, int distort, cc_camera *cam)
+{
+	memset(cam, 0, sizeof *cam);
+	cam->in.alpha = tu_uniform(r, 700, 900);
+	cam->in.beta = cam->in.alpha * tu_uniform(r, 0.98, 1.02);
+	cam->in.theta_deg = 90;
+	cam->in.x0 = 320 + tu_uniform(r, -20, 20);
+	cam->in.y0 = 240 + tu_uniform(r, -20, 20);
+	if (distort) {
+		cam->dist.model = CC_DIST_BROWN;
+		cam->dist.nrad = 2;
+		cam->dist.k[0] = -0.2, cam->dist.k[1] = 0.05;
+	}
+}
+
+/*
+ * View k of a 10 x 7 board (30 mm pitch, world Z = 0 or, with tilted, a
+ * plane through the world), tilted 15-45 degrees, 500-800 mm away.
+ */
+static void board_view(tu_rng *r, const cc_camera *K, int tilted,
+                       double sigma, cc_corr *pts, cc_camera *pose)
+{
+	double w[3], ang = tu_uniform(r, 15, 45) * 3.14159265358979 / 180;
+	double c[3] = { 135, 90, 0 }, a = tu_uniform(r, 0, 6.2831853);
+
+	*pose = *K;
+	w[0] = ang * cos(a), w[1] = ang * sin(a), w[2] = tu_uniform(r, -0.5, 0.5);
+	cc_rodrigues(w, pose->R);
+	for (int i = 0; i < 3; i++)
+		pose->t[i] = (i == 2 ? tu_uniform(r, 500, 800) : tu_uniform(r, -30, 30)) -
+		             (pose->R[i][0] * c[0] + pose->R[i][1] * c[1] + pose->R[i][2] * c[2]);
+	for (int j = 0; j < NB; j++) {
+		double P[3] = { 30.0 * (j % GX), 30.0 * (j / GX), 0 }, p[2];
+		if (tilted) { /* the plane Z = 0.5 X - 0.2 Y + 40 */
+			P[2] = 0.5 * P[0] - 0.2 * P[1] + 40;
+		}
+		ck_assert_int_eq(cc_project(pose, P, p), CC_OK);
+		pts[j].X = P[0], pts[j].Y = P[1], pts[j].Z = P[2];
+		pts[j].x = p[0] + sigma * tu_gauss(r);
+		pts[j].y = p[1] + sigma * tu_gauss(r);
+	}
+}
+
+typedef struct {
+	cc_corr pts[MAXV][NB];
+	cc_view_data d[MAXV];
+	cc_view_result vr[MAXV];
+	cc_camera truth[MAXV];
+	cc_calib c;
+} board_set;
+
+static board_set *make_set(unsigned seed, int nv, int distort, int tilted,
+                           double sigma, cc_camera *K)
+{
+	board_set *b = calloc(1, sizeof *b);
+	tu_rng r;
+
+	tu_seed(&r, seed);
+	board_camera(&r, distort, K);
+	for (int k = 0; k < nv; k++) {
+		board_view(&r, K, tilted, sigma, b->pts[k], &b->truth[k]);
+		b->d[k].pts = b->pts[k];
+		b->d[k].n = NB;
+	}
+	return b;
+}
+
+static cc_calib_opts board_opts(int distort)
+{
+	cc_calib_opts o = cc_calib_default_opts();
+
+	o.dist = CC_DIST_BROWN;
+	o.nrad = distort ? 2 : 0;
+	return o;
+}
+
+/* Noise-free boards in 3-20 poses: K to 1e-8 (SPEC, issue: 1e-8). */
+START_TEST(test_planar_exact)
+{
+	int nv[] = { 3, 4, 7, 12, 20 }, v = nv[_i % 5], distort = _i >= 5;
+	cc_camera K;
+	board_set *b = make_set(300 + (unsigned)_i, v, distort, _i % 2, 0, &K);
+	cc_calib_opts o = board_opts(distort);
+	cc_error err;
+
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate_joint(b->d, v, &o, &b->c, b->vr, &err) ==
+	              CC_OK, "%s", err.msg);
+	ck_assert_double_lt(rel(b->c.cam.in.alpha, K.in.alpha), 1e-8);
+	ck_assert_double_lt(rel(b->c.cam.in.beta, K.in.beta), 1e-8);
+	ck_assert_double_lt(rel(b->c.cam.in.x0, K.in.x0), 1e-8);
+	ck_assert_double_lt(rel(b->c.cam.in.y0, K.in.y0), 1e-8);
+	ck_assert_double_lt(fabs(b->c.cam.in.theta_deg - 90), 1e-8);
+	if (distort)
+		ck_assert_double_lt(rel(b->c.cam.dist.k[0], K.dist.k[0]), 1e-8);
+	for (int k = 0; k < v; k++) {
+		ck_assert(b->vr[k].planar);
+		for (int i = 0; i < 3; i++)
+			ck_assert_double_lt(fabs(b->vr[k].cam.t[i] - b->truth[k].t[i]),
+			                    1e-6);
+	}
+	ck_assert_int_eq(b->c.nviews, v);
+	free(b);
+}
+END_TEST
+
+/* Noisy boards: the truth within 3 reported sigma. */
+START_TEST(test_planar_noisy)
+{
+	int v = _i % 2 ? 20 : 3;
+	cc_camera K;
+	board_set *b = make_set(400 + (unsigned)_i, v, 1, 0, 0.3, &K);
+	cc_calib_opts o = board_opts(1);
+	const cc_calib *c = &b->c;
+
+	o.fix = CC_FIX_SKEW;
+	ck_assert_int_eq(cc_calibrate_joint(b->d, v, &o, &b->c, b->vr, NULL),
+	                 CC_OK);
+	printf("joint %2d views: fx %.3f +- %.3f (true %.3f)  fy %.3f +- %.3f "
+	       "(%.3f)  cx %.3f +- %.3f (%.3f)  cy %.3f +- %.3f (%.3f)  "
+	       "rms %.4f px\n", v, c->cam.in.alpha, c->sigma[CC_P_ALPHA],
+	       K.in.alpha, c->cam.in.beta, c->sigma[CC_P_BETA], K.in.beta,
+	       c->cam.in.x0, c->sigma[CC_P_X0], K.in.x0, c->cam.in.y0,
+	       c->sigma[CC_P_Y0], K.in.y0, c->final.rms);
+	ck_assert_double_lt(fabs(c->cam.in.alpha - K.in.alpha), 3 * c->sigma[CC_P_ALPHA]);
+	ck_assert_double_lt(fabs(c->cam.in.beta - K.in.beta), 3 * c->sigma[CC_P_BETA]);
+	ck_assert_double_lt(fabs(c->cam.in.x0 - K.in.x0), 3 * c->sigma[CC_P_X0]);
+	ck_assert_double_lt(fabs(c->cam.in.y0 - K.in.y0), 3 * c->sigma[CC_P_Y0]);
+	ck_assert_double_lt(fabs(c->cam.dist.k[0] - K.dist.k[0]), 3 * c->sigma[CC_P_D0]);
+	ck_assert_double_le(c->final.rms, c->linear.rms);
+	free(b);
+}
+END_TEST
+
+/*
+ * Monte Carlo: 5 views, 120 noise draws; the spread of fx and cx matches
+ * the mean reported sigma within 20% (a 120-sample standard deviation
+ * itself wanders by about 6.5%).
+ */
+START_TEST(test_planar_monte_carlo)
+{
+	enum { TRIALS = 120, V = 5 };
+	cc_camera K;
+	board_set *clean = make_set(77, V, 1, 0, 0, &K), *b = calloc(1, sizeof *b);
+	cc_calib_opts o = board_opts(1);
+	double s[2] = { 0 }, s2[2] = { 0 }, rep[2] = { 0 };
+	tu_rng r;
+
+	o.fix = CC_FIX_SKEW;
+	tu_seed(&r, 5);
+	for (int t = 0; t < TRIALS; t++) {
+		for (int k = 0; k < V; k++) {
+			for (int j = 0; j < NB; j++) {
+				b->pts[k][j] = clean->pts[k][j];
+				b->pts[k][j].x += 0.3 * tu_gauss(&r);
+				b->pts[k][j].y += 0.3 * tu_gauss(&r);
+			}
+			b->d[k].pts = b->pts[k];
+			b->d[k].n = NB;
+		}
+		ck_assert_int_eq(cc_calibrate_joint(b->d, V, &o, &b->c, b->vr, NULL),
+		                 CC_OK);
+		s[0] += b->c.cam.in.alpha, s2[0] += b->c.cam.in.alpha * b->c.cam.in.alpha;
+		s[1] += b->c.cam.in.x0, s2[1] += b->c.cam.in.x0 * b->c.cam.in.x0;
+		rep[0] += b->c.sigma[CC_P_ALPHA] / TRIALS;
+		rep[1] += b->c.sigma[CC_P_X0] / TRIALS;
+	}
+	for (int q = 0; q < 2; q++) {
+		double sd = sqrt((s2[q] - s[q] * s[q] / TRIALS) / (TRIALS - 1));
+		printf("joint monte carlo (%d trials, %d views): %s spread/sigma "
+		       "%.3f\n", TRIALS, V, q ? "cx" : "fx", sd / rep[q]);
+		ck_assert_double_gt(sd / rep[q], 0.8);
+		ck_assert_double_lt(sd / rep[q], 1.2);
+	}
+	free(clean);
+	free(b);
+}
+END_TEST
+
+/* Degenerate view sets are refused with a reason. */
+START_TEST(test_degenerate_views)
+{
+	cc_camera K;
+	board_set *b = make_set(9, 4, 0, 0, 0, &K);
+	cc_calib_opts o = board_opts(0);
+	cc_error err;
+
+	memset(&err, 0, sizeof err);
+	ck_assert_int_eq(cc_calibrate_joint(b->d, 2, &o, &b->c, b->vr, &err),
+	                 CC_ERR_TOOFEW);
+	ck_assert_ptr_nonnull(strstr(err.msg, "3 or more"));
+	/* parallel planes: the same rotation, moved about */
+	for (int k = 1; k < 4; k++)
+		for (int j = 0; j < NB; j++) {
+			double P[3] = { b->pts[k][j].X, b->pts[k][j].Y, 0 }, p[2];
+			cc_camera c = b->truth[0];
+			c.t[0] += 20 * k, c.t[2] += 50 * k;
+			cc_project(&c, P, p);
+			b->pts[k][j].x = p[0], b->pts[k][j].y = p[1];
+		}
+	memset(&err, 0, sizeof err);
+	ck_assert_int_ne(cc_calibrate_joint(b->d, 4, &o, &b->c, b->vr, &err),
+	                 CC_OK);
+	ck_assert(err.msg[0] != '\0');
+	free(b);
+}
+END_TEST
+
+/* A 3D rig seen from 2 views: lower sigma than either view alone. */
+START_TEST(test_rig_two_views)
+{
+	tu_rng r;
+	cc_camera cam, cam2;
+	cc_corr *p1 = malloc(200 * sizeof *p1), *p2 = malloc(200 * sizeof *p2);
+	cc_view_data d[2] = { { p1, 200 }, { p2, 200 } };
+	cc_view_result vr[2];
+	cc_calib *j = malloc(sizeof *j), *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+	cc_calib_opts o = cc_calib_default_opts();
+
+	tu_seed(&r, 12);
+	tu_camera(&r, 0, 1, &cam);
+	cam2 = cam;
+	tu_rotation(&r, cam2.R);
+	ck_assert_int_eq(tu_points(&r, &cam, 1, 200, 0.3, p1), 0);
+	ck_assert_int_eq(tu_points(&r, &cam2, 1, 200, 0.3, p2), 0);
+	ck_assert_int_eq(cc_calibrate(p1, 200, &o, a, NULL), CC_OK);
+	ck_assert_int_eq(cc_calibrate(p2, 200, &o, b, NULL), CC_OK);
+	ck_assert_int_eq(cc_calibrate_joint(d, 2, &o, j, vr, NULL), CC_OK);
+	ck_assert(!vr[0].planar && !vr[1].planar);
+	for (int q = 0; q < 5; q++) {
+		ck_assert_double_lt(j->sigma[q], a->sigma[q]);
+		ck_assert_double_lt(j->sigma[q], b->sigma[q]);
+	}
+	free(p1), free(p2), free(j), free(a), free(b);
+}
+END_TEST
+
+/* Mixed: a rig view and two board views. */
+START_TEST(test_mixed)
+{
+	tu_rng r;
+	cc_camera K;
+	board_set *b = make_set(21, 3, 0, 0, 0, &K);
+	cc_calib_opts o = board_opts(0);
+	cc_corr *rig = malloc(100 * sizeof *rig);
+
+	tu_seed(&r, 22);
+	{
+		cc_camera c = b->truth[0];
+		double O[3] = { 135, 90, 0 };
+		(void)O;
+		ck_assert_int_eq(tu_points(&r, &c, 100, 100, 0, rig), 0);
+	}
+	b->d[0].pts = rig;
+	b->d[0].n = 100;
+	ck_assert_int_eq(cc_calibrate_joint(b->d, 3, &o, &b->c, b->vr, NULL),
+	                 CC_OK);
+	ck_assert(!b->vr[0].planar && b->vr[1].planar);
+	ck_assert_double_lt(rel(b->c.cam.in.alpha, K.in.alpha), 1e-8);
+	free(rig);
+	free(b);
+}
+END_TEST
+
+static Suite *joint_suite(void)
+{
+	Suite *s = suite_create("joint");
+	TCase *t = tcase_create("joint");
+
+	tcase_add_loop_test(t, test_planar_exact, 0, 10);
+	tcase_add_loop_test(t, test_planar_noisy, 0, 4);
+	tcase_add_test(t, test_planar_monte_carlo);
+	tcase_add_test(t, test_degenerate_views);
+	tcase_add_test(t, test_rig_two_views);
+	tcase_add_test(t, test_mixed);
+	tcase_set_timeout(t, 60);
+	suite_add_tcase(s, t);
+	return s;
+}
+
+int main(void)
+{
+	SRunner *sr = srunner_create(joint_suite());
+	int failed;
+
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
+}
