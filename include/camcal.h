@@ -558,5 +558,8 @@ cc_status cc_camera_load(const char *path, cc_calib *c, cc_format *fmt,
  */
 cc_status cc_svg_write(FILE *f, const cc_camera *cam, const cc_corr *pts,
                        size_t n, cc_error *err);
+/* The same for a joint calibration: one panel per view, stacked. */
+cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
+                             const cc_view_data *d, int nviews, cc_error *err);
 
 #endif

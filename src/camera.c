@@ -25,7 +25,7 @@ void cc_camera_K(const cc_intrinsics *in, double K[3][3])
 	cc_sincos(cc_rad(in->theta_deg), &s, &c);
 
 	K[0][0] = in->alpha;
-	K[0][1] = -in->alpha * c / s;
+	K[0][1] = c == 0 ? 0 : -in->alpha * c / s; /* no "-0" */
 	K[0][2] = in->x0;
 	K[1][0] = 0;
 	K[1][1] = in->beta / s;

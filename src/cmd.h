@@ -15,8 +15,8 @@ typedef struct {
 } cmd_def;
 
 #define CMD_CALIBRATE_USAGE \
-	"       camcal calibrate [-v] [--model perspective|affine] [--linear]\n" \
-	"                        [--no-normalize]\n" \
+	"       camcal calibrate [-v] [--model perspective|affine] [--joint]\n" \
+	"                        [--linear] [--no-normalize]\n" \
 	"                        [--distortion fp|brown] [--radial N] [--tangential]\n" \
 	"                        [--zero-skew] [--unit-aspect] [--fix-center]\n" \
 	"                        [--max-iter N] [--xtol X] [--ftol X] [--gtol X]\n" \

@@ -20,12 +20,13 @@ typedef struct {
 	const char *camera_name;
 	const char *output, *outdir, *residuals, *plot;
 	unsigned char *mask; /* points kept by --reject / --ransac */
+	int joint;           /* every input is a view of one camera */
 } options;
 
 enum {
 	O_LINEAR = 256, O_NONORM, O_DIST, O_RADIAL, O_TANG, O_ZSKEW, O_UASP,
 	O_FIXC, O_MAXIT, O_XTOL, O_FTOL, O_GTOL, O_FORMAT, O_SIZE, O_NAME,
-	O_RESID, O_PLOT, O_MODEL, O_REJECT, O_LOSS, O_LSCALE, O_RANSAC, O_SEED, O_RTHR
+	O_RESID, O_PLOT, O_MODEL, O_JOINT, O_REJECT, O_LOSS, O_LSCALE, O_RANSAC, O_SEED, O_RTHR
 };
 
 static const struct option longopts[] = {
@@ -51,6 +52,7 @@ static const struct option longopts[] = {
 	{ "residuals", required_argument, NULL, O_RESID },
 	{ "plot", required_argument, NULL, O_PLOT },
 	{ "model", required_argument, NULL, O_MODEL },
+	{ "joint", no_argument, NULL, O_JOINT },
 	{ "reject", required_argument, NULL, O_REJECT },
 	{ "loss", required_argument, NULL, O_LOSS },
 	{ "loss-scale", required_argument, NULL, O_LSCALE },
@@ -83,6 +85,7 @@ static int robust_option(options *o, int c, const char *arg)
 	long l;
 
 	switch (c) {
+	case O_JOINT: o->joint = 1; return 0;
 	case O_MODEL:
 		if (strcmp(arg, "perspective") == 0)
 			o->co.affine = 0;
@@ -338,6 +341,122 @@ out:
 	return rc;
 }
 
+static void summary_views(const cc_calib *c, char **files)
+{
+	for (int k = 0; k < c->nviews; k++)
+		fprintf(stderr, "  view %d (%s, %s): %zu points, RMS %.4f px, "
+		        "max %.4f px\n", k + 1, files[k],
+		        c->views[k].planar ? "planar" : "3D", c->views[k].fit.n,
+		        c->views[k].fit.rms, c->views[k].fit.max);
+}
+
+static int write_plot_views(const char *path, const cc_calib *c,
+                            const cc_view_data *d)
+{
+	cli_out out;
+	cc_error err;
+	cc_status s;
+
+	memset(&err, 0, sizeof err);
+	if (cli_out_open(&out, path) != 0)
+		return -1;
+	s = cc_svg_write_views(out.f, c->views, d, c->nviews, &err);
+	if (s != CC_OK) {
+		cli_out_abort(&out);
+		cli_error(&err, s, path);
+		return -1;
+	}
+	return cli_out_commit(&out);
+}
+
+/* Residuals of every view: view, index, observed, predicted, error. */
+static int write_residuals_views(const char *path, const cc_calib *c,
+                                 const cc_view_data *d)
+{
+	cli_out out;
+
+	if (cli_out_open(&out, path) != 0)
+		return -1;
+	fprintf(out.f, "# view index x y x_pred y_pred error_px\n");
+	for (int k = 0; k < c->nviews; k++)
+		for (size_t i = 0; i < d[k].n; i++) {
+			double r[2];
+			const cc_corr *p = &d[k].pts[i];
+			if (cc_residual(&c->views[k].cam, p, r) != CC_OK) {
+				fprintf(out.f, "%d %zu %.17g %.17g nan nan nan\n",
+				        k + 1, i, p->x, p->y);
+				continue;
+			}
+			fprintf(out.f, "%d %zu %.17g %.17g %.17g %.17g %.17g\n",
+			        k + 1, i, p->x, p->y, p->x - r[0], p->y - r[1],
+			        hypot(r[0], r[1]));
+		}
+	return cli_out_commit(&out);
+}
+
+static int joint_load(int nfiles, char **files, cc_points *pts,
+                      cc_view_data *d)
+{
+	for (int k = 0; k < nfiles; k++) {
+		cc_error err;
+		cc_status s;
+		memset(&err, 0, sizeof err);
+		s = cc_points_load(files[k], &pts[k], &err);
+		if (s != CC_OK) {
+			cli_error(&err, s, files[k]);
+			return -1;
+		}
+		d[k].pts = pts[k].p;
+		d[k].n = pts[k].n;
+	}
+	return 0;
+}
+
+/* --joint: every input is one view of the same camera. */
+static int joint(options *o, int nfiles, char **files)
+{
+	cc_points *pts = calloc((size_t)nfiles, sizeof *pts);
+	cc_view_data *d = calloc((size_t)nfiles, sizeof *d);
+	cc_view_result *vr = calloc((size_t)nfiles, sizeof *vr);
+	cc_calib *c = malloc(sizeof *c);
+	cc_error err;
+	cc_status s;
+	int rc = EXIT_FAIL;
+
+	memset(&err, 0, sizeof err);
+	if (pts == NULL || d == NULL || vr == NULL || c == NULL) {
+		cli_msg("out of memory");
+		goto out;
+	}
+	if (joint_load(nfiles, files, pts, d) != 0)
+		goto out;
+	s = cc_calibrate_joint(d, nfiles, &o->co, c, vr, &err);
+	if (s != CC_OK) {
+		cli_error(&err, s, NULL);
+		goto out;
+	}
+	cli_warnings(&err);
+	c->view_names = (const char *const *)files;
+	c->cam.width = o->width;
+	c->cam.height = o->height;
+	for (int k = 0; k < nfiles; k++)
+		vr[k].cam.width = o->width, vr[k].cam.height = o->height;
+	if (o->verbose) {
+		summary("joint", c);
+		summary_views(c, files);
+	}
+	if ((o->residuals && write_residuals_views(o->residuals, c, d) != 0) ||
+	    (o->plot && write_plot_views(o->plot, c, d) != 0) ||
+	    write_camera(o, c, o->output) != 0)
+		goto out;
+	rc = EXIT_OK;
+out:
+	for (int k = 0; pts && k < nfiles; k++)
+		cc_points_free(&pts[k]);
+	free(pts), free(d), free(vr), free(c);
+	return rc;
+}
+
 /* DIR/NAME.yaml, NAME the base name of path without its extension. */
 static char *batch_path(const char *dir, const char *path)
 {
@@ -423,6 +542,14 @@ int cmd_calibrate(int argc, char **argv)
 	if (o.co.tangential && o.co.dist != CC_DIST_BROWN) {
 		cli_msg("--tangential needs --distortion brown");
 		return EXIT_USAGE;
+	}
+	if (o.joint) {
+		if (o.outdir != NULL || argc == 0) {
+			cli_msg("--joint takes one or more input files (one view "
+			        "each) and no -O");
+			return EXIT_USAGE;
+		}
+		return joint(&o, argc, argv);
 	}
 	if (o.outdir != NULL) {
 		if (o.output || o.residuals || o.plot || argc == 0) {

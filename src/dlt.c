@@ -57,7 +57,7 @@ static cc_status check_geometry(const cc_corr *pts, size_t n,
 		               "the 3D points are coplanar (thickness %.3g of "
 		               "their extent): one view of a planar target "
 		               "leaves a 4-dimensional null space (section 1.3.1); "
-		               "use a non-coplanar rig, or several views of the "
+		               "use a non-coplanar rig, or 3 or more views of the "
 		               "plane with --joint", *planarity);
 	if (*planarity < 1e-3)
 		cc_warn(err, "the 3D points are nearly coplanar (thickness %.3g "

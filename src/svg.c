@@ -32,6 +32,8 @@ typedef struct {
 	double s;      /* output units per image pixel, both axes */
 	double pw, ph; /* plot area size, output units */
 	double H;      /* picture height */
+	int panel;     /* -1: a picture of its own; else its index in a stack */
+	double yoff;   /* a panel's place in the stack */
 } svg_map;
 
 typedef struct {
@@ -212,17 +214,23 @@ static void svg_magnification(const svg_map *m, svg_stats *st)
 static void svg_header(FILE *f, const svg_map *m, const cc_camera *cam,
                        const svg_stats *st)
 {
-	fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"no\"?>\n"
-	        "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" "
-	        "width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\" "
+	if (m->panel < 0)
+		fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\" "
+		        "standalone=\"no\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\" "
+		        "version=\"1.1\" ");
+	else
+		fprintf(f, "<svg x=\"0\" y=\"%.0f\" ", m->yoff);
+	fprintf(f, "width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\" "
 	        "font-family=\"sans-serif\" font-size=\"12\">\n"
 	        "<title>camcal reprojection residuals</title>\n"
 	        "<rect width=\"%.0f\" height=\"%.0f\" fill=\"white\"/>\n",
 	        SVG_W, m->H, SVG_W, m->H, SVG_W, m->H);
 	fprintf(f, "<text x=\"%.2f\" y=\"24\" font-size=\"16\" "
-	        "font-weight=\"bold\">Reprojection: %zu point%s, RMS %.3g px, "
-	        "max %.3g px", SVG_LEFT, st->n, st->n == 1 ? "" : "s", st->rms,
-	        st->max);
+	        "font-weight=\"bold\">", SVG_LEFT);
+	if (m->panel >= 0)
+		fprintf(f, "View %d: ", m->panel + 1);
+	fprintf(f, "Reprojection: %zu point%s, RMS %.3g px, max %.3g px",
+	        st->n, st->n == 1 ? "" : "s", st->rms, st->max);
 	if (st->failed > 0)
 		fprintf(f, ", %zu not projected (skipped)", st->failed);
 	fprintf(f, "</text>\n<text x=\"%.2f\" y=\"44\" font-size=\"13\">"
@@ -236,9 +244,9 @@ static void svg_header(FILE *f, const svg_map *m, const cc_camera *cam,
 	if (st->step > 1)
 		fprintf(f, "; 1 point in %zu drawn (%zu of %zu)", st->step,
 		        st->drawn, st->n);
-	fprintf(f, "</text>\n<defs><clipPath id=\"plot\"><rect x=\"%.2f\" "
+	fprintf(f, "</text>\n<defs><clipPath id=\"plot%d\"><rect x=\"%.2f\" "
 	        "y=\"%.2f\" width=\"%.2f\" height=\"%.2f\"/></clipPath></defs>\n",
-	        SVG_LEFT, SVG_TOP, m->pw, m->ph);
+	        m->panel + 1, SVG_LEFT, SVG_TOP, m->pw, m->ph);
 }
 
 /* Grey surroundings, the image white: points outside it stand out. */
@@ -329,8 +337,9 @@ static void svg_vectors(FILE *f, const cc_camera *cam, const cc_corr *pts,
 		if (len > SVG_FAR)
 			dx *= SVG_FAR / len, dy *= SVG_FAR / len;
 		if (!open)
-			fprintf(f, "<path clip-path=\"url(#plot)\" fill=\"none\" "
-			        "stroke=\"#d62728\" stroke-width=\"1.2\" d=\"");
+			fprintf(f, "<path clip-path=\"url(#plot%d)\" fill=\"none\" "
+			        "stroke=\"#d62728\" stroke-width=\"1.2\" d=\"",
+			        m->panel + 1);
 		open = 1;
 		fprintf(f, "M%.2f %.2fl%.2f %.2f\n", svg_x(m, pts[i].x),
 		        svg_y(m, pts[i].y), dx, dy);
@@ -387,11 +396,29 @@ static void svg_legend(FILE *f, const svg_map *m, const svg_stats *st)
 	        x, y, x + len, y, x + len + 8, y + 4, st->mag, bar);
 }
 
+/* One picture, or one panel of a stack (m->panel, m->yoff set). */
+static void svg_draw(FILE *f, const cc_camera *cam, const cc_corr *pts,
+                     size_t n, svg_map *m)
+{
+	svg_stats st;
+
+	svg_stats_compute(cam, pts, n, &st);
+	svg_magnification(m, &st);
+	svg_header(f, m, cam, &st);
+	svg_frame(f, m);
+	svg_axes(f, m);
+	/* Vectors under the circles, dots on top, as in the chapter's figures. */
+	svg_vectors(f, cam, pts, m, &st);
+	svg_points(f, cam, pts, m, &st, 0);
+	svg_points(f, cam, pts, m, &st, 1);
+	svg_legend(f, m, &st);
+	fprintf(f, "</svg>\n");
+}
+
 cc_status cc_svg_write(FILE *f, const cc_camera *cam, const cc_corr *pts,
                        size_t n, cc_error *err)
 {
 	svg_map m;
-	svg_stats st;
 	cc_status s;
 
 	if (f == NULL || cam == NULL || (pts == NULL && n > 0))
@@ -399,16 +426,42 @@ cc_status cc_svg_write(FILE *f, const cc_camera *cam, const cc_corr *pts,
 		               "cc_svg_write: NULL argument");
 	if ((s = svg_layout(cam, pts, n, &m, err)) != CC_OK)
 		return s;
-	svg_stats_compute(cam, pts, n, &st);
-	svg_magnification(&m, &st);
-	svg_header(f, &m, cam, &st);
-	svg_frame(f, &m);
-	svg_axes(f, &m);
-	/* Vectors under the circles, dots on top, as in the chapter's figures. */
-	svg_vectors(f, cam, pts, &m, &st);
-	svg_points(f, cam, pts, &m, &st, 0);
-	svg_points(f, cam, pts, &m, &st, 1);
-	svg_legend(f, &m, &st);
+	m.panel = -1;
+	m.yoff = 0;
+	svg_draw(f, cam, pts, n, &m);
+	if (ferror(f))
+		return cc_fail(err, CC_ERR_IO, NULL, 0,
+		               "writing the SVG plot failed");
+	return CC_OK;
+}
+
+cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
+                             const cc_view_data *d, int nviews, cc_error *err)
+{
+	double H = 0;
+	svg_map m;
+	cc_status s;
+
+	if (f == NULL || vr == NULL || d == NULL || nviews < 1)
+		return cc_fail(err, CC_ERR_INVAL, NULL, 0,
+		               "cc_svg_write_views: NULL argument");
+	for (int k = 0; k < nviews; k++) {
+		if ((s = svg_layout(&vr[k].cam, d[k].pts, d[k].n, &m, err)) != CC_OK)
+			return s;
+		H += m.H;
+	}
+	fprintf(f, "<?xml version=\"1.0\" encoding=\"UTF-8\" standalone=\"no\"?>\n"
+	        "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" "
+	        "width=\"%.0f\" height=\"%.0f\" viewBox=\"0 0 %.0f %.0f\">\n",
+	        SVG_W, H, SVG_W, H);
+	H = 0;
+	for (int k = 0; k < nviews; k++) {
+		svg_layout(&vr[k].cam, d[k].pts, d[k].n, &m, err);
+		m.panel = k;
+		m.yoff = H;
+		svg_draw(f, &vr[k].cam, d[k].pts, d[k].n, &m);
+		H += m.H;
+	}
 	fprintf(f, "</svg>\n");
 	if (ferror(f))
 		return cc_fail(err, CC_ERR_IO, NULL, 0,
