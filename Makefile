@@ -126,7 +126,12 @@ uninstall:
 	    $(DESTDIR)$(INCDIR)/camcal.h $(DESTDIR)$(PCDIR)/camcal.pc \
 	    $(DESTDIR)$(MANDIR)/man1/camcal.1 $(DESTDIR)$(MANDIR)/man5/camcal.5
 
-clean:
-	rm -rf build build-san camcal libcamcal.a camcal.pc
+# libFuzzer targets (clang): make fuzz FUZZ_SECONDS=600
+FUZZ_SECONDS = 60
+fuzz: deps
+	@sh tools/fuzz.sh $(FUZZ_SECONDS)
 
-.PHONY: all deps check test-run demo sanitize valgrind install uninstall clean
+clean:
+	rm -rf build build-san build-fuzz camcal libcamcal.a camcal.pc
+
+.PHONY: all deps check test-run demo sanitize valgrind fuzz install uninstall clean
