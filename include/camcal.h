@@ -397,9 +397,13 @@ typedef struct {
 	/* robustness (all off by default) */
 	cc_loss loss;             /* robust loss on each point's error */
 	double loss_scale;        /* its scale in pixels; 0 (the default):
-	                             1.35 x the robust RMS error, iterated */
-	double reject;            /* > 0: drop errors over reject * sigma_hat,
-	                             refit, until none is dropped */
+	                             0.95 x the robust RMS point error,
+	                             iterated (1 px with reject, ransac or
+	                             joint calibration) */
+	double reject;            /* > 0: drop points whose error exceeds
+	                             reject x the robust RMS point error
+	                             (1.2011 x the median), refit, until the
+	                             kept set is stable */
 	int ransac;               /* RANSAC DLT over 6-point samples first */
 	unsigned long seed;       /* its generator's seed (default 1) */
 	double ransac_threshold;  /* its inlier threshold in pixels (2) */
@@ -498,8 +502,10 @@ const char *cc_format_name(cc_format fmt);
  * Write a calibration result as a camera file.  camera_name is used by the
  * ROS layout (NULL: c->camera_name, or "camera" when that is empty).
  * CC_ERR_UNSUPPORTED, with a message saying how to get a compatible
- * camera, when the format cannot hold the camera exactly (skew or the fp
- * model in OpenCV or ROS): terms are never dropped.  Numbers are written
+ * camera, when the format cannot hold the camera exactly (skew, the fp
+ * model or an affine camera in OpenCV or ROS): terms are never dropped.
+ * An affine camera (c->affine) is written as camcal "model: affine" with
+ * its 2x4 matrix and both weak-perspective forms.  Numbers are written
  * with %.17g, so that reading them back gives the same doubles.
  */
 cc_status cc_camera_write(FILE *f, const cc_calib *c, cc_format fmt,
@@ -536,11 +542,11 @@ cc_status cc_yaml_write_ros(FILE *f, const cc_calib *c,
  *
  * A malformed file (wrong types or shapes, missing keys, non-finite
  * numbers, aliases, duplicate keys, a K that disagrees with the camcal
- * intrinsics, an R that is not a rotation) is CC_ERR_FORMAT, one past
- * 1 MiB or with huge mappings CC_ERR_LIMIT, a valid camera
- * camcal cannot hold (model: affine, a newer version, rational or fisheye
- * distortion) CC_ERR_UNSUPPORTED; err names the file, line and key.  On
- * error *c is left as it was.
+ * intrinsics, an R that is not a rotation) is CC_ERR_FORMAT; one larger
+ * than 1 MiB, nested more than 32 deep or with a mapping of more than 256
+ * keys CC_ERR_LIMIT; a camera camcal cannot hold (model: affine, a newer
+ * version, rational or fisheye distortion) CC_ERR_UNSUPPORTED.  err names
+ * the file, the line and the key.  On error *c is left as it was.
  */
 cc_status cc_camera_read(FILE *f, const char *name, cc_calib *c,
                          cc_format *fmt, cc_error *err);

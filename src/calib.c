@@ -132,9 +132,9 @@ enum { MAX_PASSES = 50, SCALE_PASSES = 5 };
 
 /*
  * A robust loss with an automatic scale: Huber's c = 1.345 sigma (95%
- * efficiency for Gaussian noise) per coordinate, i.e. about 1.35 times
- * the RMS point error, estimated robustly from the current fit and
- * re-estimated until it settles.
+ * efficiency for Gaussian noise) per coordinate, i.e. 0.95 times the RMS
+ * point error (sigma sqrt 2), estimated robustly from the current fit
+ * and re-estimated until it settles.
  */
 static cc_status fit_loss_auto(const cc_corr *pts, size_t n,
                                const cc_calib_opts *o, cc_calib *out,
@@ -163,22 +163,32 @@ static cc_status fit_loss_auto(const cc_corr *pts, size_t n,
 	return s;
 }
 
-/* Fit, judge every point, refit on the kept ones, until stable. */
+/*
+ * Fit, judge every point, refit on the kept ones, until stable.  Without
+ * RANSAC the first judgement is of the linear fit on all points: the
+ * refinement is not asked to converge on data it is about to discard.
+ */
 static cc_status fit_robust(const cc_corr *pts, size_t n,
                             const cc_calib_opts *o, unsigned char *mask,
                             cc_calib *out, cc_error *err)
 {
 	double *e = malloc(2 * n * sizeof *e);
+	cc_calib_opts lin = *o;
 	cc_status s = CC_OK;
 	int pass;
 
 	if (e == NULL)
 		return cc_fail(err, CC_ERR_NOMEM, NULL, 0, "out of memory");
+	lin.nonlinear = 0;
 	if (o->ransac)
 		s = cc_ransac(pts, n, o->seed, o->ransac_threshold, mask,
 		              &out->ransac_iterations, err);
-	else
-		memset(mask, 1, n);
+	else if (memset(mask, 1, n), o->nonlinear)
+		s = fit(pts, n, mask, &lin, out, err);
+	if (s == CC_OK && !o->ransac && o->nonlinear) {
+		errors(out, pts, n, e);
+		remask(e, n, threshold(o, e, n, mask, e + n), mask);
+	}
 	for (pass = 0; s == CC_OK && pass < MAX_PASSES; pass++) {
 		if ((s = fit(pts, n, mask, o, out, err)) != CC_OK)
 			break;

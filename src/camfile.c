@@ -23,6 +23,7 @@
  * move there, each module repeats the prototypes it uses word for word.
  */
 long cc_camfile_line(yaml_node_t *n);
+long cc_camfile_at(cc_yr *r, yaml_node_t *m, const char *key);
 cc_status cc_camfile_check(const cc_calib *c, cc_format fmt, cc_error *err);
 cc_status cc_camfile_get(cc_yr *r, yaml_node_t *m, const char *in,
                          const char *key, yaml_node_type_t type,
@@ -32,6 +33,8 @@ cc_status cc_camfile_num(cc_yr *r, yaml_node_t *m, const char *in,
 cc_status cc_camfile_int(cc_yr *r, yaml_node_t *m, const char *in,
                          const char *key, long lo, long hi, long *v,
                          cc_error *err);
+cc_status cc_camfile_name(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                          cc_error *err);
 cc_status cc_camfile_seq(cc_yr *r, yaml_node_t *m, const char *in,
                          const char *key, double *v, int maxn, int *n,
                          cc_error *err);
@@ -43,9 +46,9 @@ cc_status cc_camfile_rows(cc_yr *r, yaml_node_t *m, const char *in,
 cc_status cc_camfile_matrix(cc_yr *r, yaml_node_t *m, const char *key,
                             int opencv, double *v, int maxn, int *rows,
                             int *cols, cc_error *err);
-cc_status cc_camfile_K(cc_yr *r, yaml_node_t *at, const double *k9,
+cc_status cc_camfile_K(cc_yr *r, long at, const double *k9,
                        cc_intrinsics *in, cc_error *err);
-cc_status cc_camfile_dist(cc_yr *r, yaml_node_t *at, const double *k, int n,
+cc_status cc_camfile_dist(cc_yr *r, long at, const double *k, int n,
                           cc_distortion *d, cc_error *err);
 cc_status cc_yaml_read_camcal(cc_yr *r, yaml_node_t *root, cc_calib *c,
                               cc_error *err);
@@ -57,6 +60,9 @@ cc_status cc_yaml_read_ros(cc_yr *r, yaml_node_t *root, cc_calib *c,
 /* Largest mapping accepted: camera files have a few dozen keys at most,
    and the bound keeps the duplicate-key check linear in the file size. */
 #define MAX_PAIRS 256
+
+/* Deepest nesting of flow lists and mappings accepted (camcal uses 2). */
+#define MAX_DEPTH 32
 
 /* The tag OpenCV's "!!opencv-matrix" resolves to. */
 #define OPENCV_TAG "tag:yaml.org,2002:opencv-matrix"
@@ -99,6 +105,12 @@ cc_status cc_camfile_check(const cc_calib *c, cc_format fmt, cc_error *err)
 	int skew = cam->in.theta_deg != 90, fp = cam->dist.model == CC_DIST_FP;
 	char what[160];
 
+	if (c->affine)
+		return cc_fail(err, CC_ERR_UNSUPPORTED, NULL, 0, "an affine camera "
+		               "cannot be written in the %s format, which holds "
+		               "perspective cameras only: calibrate without "
+		               "--model affine", fmt == CC_FMT_OPENCV ? "OpenCV"
+		               : "ROS camera_info");
 	if (!skew && !fp)
 		return CC_OK;
 	if (skew)
@@ -112,7 +124,8 @@ cc_status cc_camfile_check(const cc_calib *c, cc_format fmt, cc_error *err)
 	return cc_fail(err, CC_ERR_UNSUPPORTED, NULL, 0,
 	               "the camera has %s, which the %s format cannot hold; "
 	               "calibrate with --distortion brown --zero-skew for a "
-	               "camera it can", what, cc_format_name(fmt));
+	               "camera it can", what,
+	               fmt == CC_FMT_OPENCV ? "OpenCV" : "ROS camera_info");
 }
 
 cc_status cc_camera_write(FILE *f, const cc_calib *c, cc_format fmt,
@@ -132,6 +145,27 @@ cc_status cc_camera_write(FILE *f, const cc_calib *c, cc_format fmt,
 long cc_camfile_line(yaml_node_t *n)
 {
 	return n ? (long)n->start_mark.line + 1 : 0;
+}
+
+/*
+ * The line of key in mapping m (of m itself when key is absent): a block
+ * value starts on the line after its key, and the key is what the user
+ * looks for.
+ */
+long cc_camfile_at(cc_yr *r, yaml_node_t *m, const char *key)
+{
+	yaml_node_pair_t *p;
+
+	if (m == NULL || m->type != YAML_MAPPING_NODE)
+		return cc_camfile_line(m);
+	for (p = m->data.mapping.pairs.start; p < m->data.mapping.pairs.top;
+	     p++) {
+		yaml_node_t *k = yaml_document_get_node(&r->doc, p->key);
+		const char *t = cc_yr_text(k);
+		if (t != NULL && strcmp(t, key) == 0)
+			return cc_camfile_line(k);
+	}
+	return cc_camfile_line(m);
 }
 
 /* "in.key" for messages, or just "key". */
@@ -155,6 +189,8 @@ static int number(const char *s, double *v)
 	if (*end != '\0' || !isfinite(*v) ||
 	    (errno == ERANGE && fabs(*v) == HUGE_VAL))
 		return -1;
+	if (*v == 0)
+		*v = 0; /* -0 reads as 0, as the writers write it */
 	return 0;
 }
 
@@ -174,7 +210,7 @@ cc_status cc_camfile_get(cc_yr *r, yaml_node_t *m, const char *in,
 		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(m),
 		               "missing key '%s'", qual(b, sizeof b, in, key));
 	if (n->type != type)
-		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(n),
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_at(r, m, key),
 		               "'%s' must be %s", qual(b, sizeof b, in, key),
 		               what[type]);
 	return CC_OK;
@@ -208,54 +244,105 @@ cc_status cc_camfile_int(cc_yr *r, yaml_node_t *m, const char *in,
 	if (s != CC_OK)
 		return s;
 	if (d != floor(d) || d < (double)lo || d > (double)hi)
-		return cc_fail(err, CC_ERR_FORMAT, r->name,
-		               cc_camfile_line(cc_yr_get(r, m, key)),
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_at(r, m, key),
 		               "'%s' must be an integer from %ld to %ld",
 		               qual(b, sizeof b, in, key), lo, hi);
 	*v = (long)d;
 	return CC_OK;
 }
 
-/* The numbers of a flat list node; -1 when it is not one of <= maxn. */
-static int list(cc_yr *r, yaml_node_t *node, double *v, int maxn, int *n)
+/*
+ * The optional camera_name of root into c->camera_name, cut (with a
+ * warning) at a UTF-8 character boundary when it does not fit.
+ */
+cc_status cc_camfile_name(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                          cc_error *err)
+{
+	const size_t cap = sizeof c->camera_name;
+	yaml_node_t *n;
+	size_t len;
+	cc_status s;
+
+	if ((s = cc_camfile_get(r, root, NULL, "camera_name", YAML_SCALAR_NODE,
+	                        0, &n, err)) || n == NULL)
+		return s;
+	len = strlen(cc_yr_text(n));
+	if (len >= cap) {
+		len = cap - 1;
+		while (len > 0 && (cc_yr_text(n)[len] & 0xC0) == 0x80)
+			len--; /* not inside a multibyte character */
+		cc_warn(err, "%s:%ld: camera_name cut to its first %zu bytes",
+		        r->name, cc_camfile_line(n), len);
+	}
+	memcpy(c->camera_name, cc_yr_text(n), len);
+	c->camera_name[len] = '\0';
+	return CC_OK;
+}
+
+/*
+ * The numbers of a flat list node into v (at most maxn of them, *n the
+ * count).  -1 when node is not a list or has more, or when an item is
+ * not a finite number: then *bad is that item (NULL otherwise).
+ */
+static int list(cc_yr *r, yaml_node_t *node, double *v, int maxn, int *n,
+                yaml_node_t **bad)
 {
 	yaml_node_item_t *it;
 
 	*n = 0;
+	*bad = NULL;
 	if (node->type != YAML_SEQUENCE_NODE)
 		return -1;
 	for (it = node->data.sequence.items.start;
 	     it < node->data.sequence.items.top; it++) {
 		yaml_node_t *e = yaml_document_get_node(&r->doc, *it);
-		if (*n >= maxn || number(cc_yr_text(e), &v[*n]) != 0)
+		if (*n >= maxn)
 			return -1;
+		if (number(cc_yr_text(e), &v[*n]) != 0) {
+			*bad = e;
+			return -1;
+		}
 		(*n)++;
 	}
 	return 0;
+}
+
+/* The message for an item of what that is not a finite number. */
+static cc_status bad_item(cc_yr *r, yaml_node_t *bad, const char *what,
+                          cc_error *err)
+{
+	const char *t = cc_yr_text(bad);
+
+	if (t == NULL)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(bad),
+		               "'%s' has an item that is not a number", what);
+	return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(bad),
+	               "'%s' has an item that is not a finite number: '%.40s'",
+	               what, t);
 }
 
 cc_status cc_camfile_seq(cc_yr *r, yaml_node_t *m, const char *in,
                          const char *key, double *v, int maxn, int *n,
                          cc_error *err)
 {
-	yaml_node_t *node;
+	yaml_node_t *node, *bad;
 	cc_status s = cc_camfile_get(r, m, in, key, YAML_SEQUENCE_NODE, 1,
 	                             &node, err);
 	char b[128];
 
-	if (s != CC_OK)
+	if (s != CC_OK || list(r, node, v, maxn, n, &bad) == 0)
 		return s;
-	if (list(r, node, v, maxn, n) != 0)
-		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(node),
-		               "'%s' must be a list of at most %d finite numbers",
-		               qual(b, sizeof b, in, key), maxn);
-	return CC_OK;
+	if (bad != NULL)
+		return bad_item(r, bad, qual(b, sizeof b, in, key), err);
+	return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_at(r, m, key),
+	               "'%s' has more than %d numbers",
+	               qual(b, sizeof b, in, key), maxn);
 }
 
 cc_status cc_camfile_vec(cc_yr *r, yaml_node_t *m, const char *in,
                          const char *key, double *v, int n, cc_error *err)
 {
-	yaml_node_t *node;
+	yaml_node_t *node, *bad;
 	cc_status s = cc_camfile_get(r, m, in, key, YAML_SEQUENCE_NODE, 1,
 	                             &node, err);
 	char b[128];
@@ -263,9 +350,11 @@ cc_status cc_camfile_vec(cc_yr *r, yaml_node_t *m, const char *in,
 
 	if (s != CC_OK)
 		return s;
-	if (list(r, node, v, n, &got) != 0 || got != n)
-		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(node),
-		               "'%s' must be a list of %d finite numbers",
+	if (list(r, node, v, n, &got, &bad) != 0 && bad != NULL)
+		return bad_item(r, bad, qual(b, sizeof b, in, key), err);
+	if (got != n || bad != NULL)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_at(r, m, key),
+		               "'%s' must be a list of %d numbers",
 		               qual(b, sizeof b, in, key), n);
 	return CC_OK;
 }
@@ -275,26 +364,28 @@ cc_status cc_camfile_rows(cc_yr *r, yaml_node_t *m, const char *in,
                           const char *key, double *v, int rows, int cols,
                           cc_error *err)
 {
-	yaml_node_t *node;
+	yaml_node_t *node, *bad = NULL;
 	cc_status s = cc_camfile_get(r, m, in, key, YAML_SEQUENCE_NODE, 1,
 	                             &node, err);
 	yaml_node_item_t *it;
 	char b[128];
-	int i = 0, got;
+	int i = 0, got = 0;
 
 	if (s != CC_OK)
 		return s;
 	for (it = node->data.sequence.items.start;
 	     it < node->data.sequence.items.top; it++, i++) {
 		yaml_node_t *e = yaml_document_get_node(&r->doc, *it);
-		if (i >= rows || e == NULL ||
-		    list(r, e, v + (size_t)i * (size_t)cols, cols, &got) != 0 ||
+		if (i >= rows ||
+		    list(r, e, v + (size_t)i * (size_t)cols, cols, &got, &bad) ||
 		    got != cols)
 			break;
 	}
+	if (bad != NULL && bad->type == YAML_SCALAR_NODE)
+		return bad_item(r, bad, qual(b, sizeof b, in, key), err);
 	if (it < node->data.sequence.items.top || i != rows)
-		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(node),
-		               "'%s' must be %d rows of %d finite numbers",
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_at(r, m, key),
+		               "'%s' must be %d rows of %d numbers",
 		               qual(b, sizeof b, in, key), rows, cols);
 	return CC_OK;
 }
@@ -307,10 +398,6 @@ static cc_status matrix_shape(cc_yr *r, yaml_node_t *mat, const char *key,
 	yaml_node_t *dt;
 	cc_status s;
 
-	if (opencv && (mat->tag == NULL ||
-	               strcmp((const char *)mat->tag, OPENCV_TAG) != 0))
-		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(mat),
-		               "'%s' must be tagged !!opencv-matrix", key);
 	if ((s = cc_camfile_int(r, mat, key, "rows", 1, 64, rows, err)) ||
 	    (s = cc_camfile_int(r, mat, key, "cols", 1, 64, cols, err)))
 		return s;
@@ -321,7 +408,7 @@ static cc_status matrix_shape(cc_yr *r, yaml_node_t *mat, const char *key,
 		return s;
 	/* double, or float: both convert to double exactly */
 	if (strcmp(cc_yr_text(dt), "d") != 0 && strcmp(cc_yr_text(dt), "f") != 0)
-		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(dt),
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_at(r, mat, "dt"),
 		               "'%s.dt' must be d or f, not '%s'", key,
 		               cc_yr_text(dt));
 	return CC_OK;
@@ -341,18 +428,23 @@ cc_status cc_camfile_matrix(cc_yr *r, yaml_node_t *m, const char *key,
 	cc_status s;
 
 	if ((s = cc_camfile_get(r, m, NULL, key, YAML_MAPPING_NODE, 1, &mat,
-	                        err)) != CC_OK ||
-	    (s = matrix_shape(r, mat, key, opencv, &nr, &nc, err)) != CC_OK)
+	                        err)) != CC_OK)
+		return s;
+	if (opencv && (mat->tag == NULL ||
+	               strcmp((const char *)mat->tag, OPENCV_TAG) != 0))
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_at(r, m, key),
+		               "'%s' must be tagged !!opencv-matrix", key);
+	if ((s = matrix_shape(r, mat, key, opencv, &nr, &nc, err)) != CC_OK)
 		return s;
 	if (nr * nc > maxn)
-		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(mat),
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_at(r, m, key),
 		               "'%s' is %ldx%ld: too large for a camera file",
 		               key, nr, nc);
 	if ((s = cc_camfile_seq(r, mat, key, "data", v, maxn, &got, err)))
 		return s;
 	if (got != nr * nc)
 		return cc_fail(err, CC_ERR_FORMAT, r->name,
-		               cc_camfile_line(cc_yr_get(r, mat, "data")),
+		               cc_camfile_at(r, mat, "data"),
 		               "'%s.data' has %d numbers, not rows x cols = %ld",
 		               key, got, nr * nc);
 	*rows = (int)nr, *cols = (int)nc;
@@ -364,17 +456,17 @@ cc_status cc_camfile_matrix(cc_yr *r, yaml_node_t *m, const char *key,
  * cc_camera_K: theta is 90 exactly when K01 is 0, so that a zero-skew
  * camera keeps alpha = K00 and beta = K11 to the last bit.
  */
-cc_status cc_camfile_K(cc_yr *r, yaml_node_t *at, const double *k9,
+cc_status cc_camfile_K(cc_yr *r, long at, const double *k9,
                        cc_intrinsics *in, cc_error *err)
 {
 	double th, s, c;
 
 	if (k9[3] != 0 || k9[6] != 0 || k9[7] != 0 || k9[8] != 1)
-		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(at),
+		return cc_fail(err, CC_ERR_FORMAT, r->name, at,
 		               "the camera matrix must be upper triangular with "
 		               "K22 = 1");
 	if (!(k9[0] > 0) || k9[4] == 0)
-		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(at),
+		return cc_fail(err, CC_ERR_FORMAT, r->name, at,
 		               "the camera matrix needs fx > 0 and fy != 0");
 	in->alpha = k9[0];
 	in->x0 = k9[2];
@@ -397,17 +489,17 @@ cc_status cc_camfile_K(cc_yr *r, yaml_node_t *at, const double *k9,
  * coefficients; terms past the fifth must be zero (rational, thin prism
  * and tilt models are not held).  The terms in use are those not zero.
  */
-cc_status cc_camfile_dist(cc_yr *r, yaml_node_t *at, const double *k, int n,
+cc_status cc_camfile_dist(cc_yr *r, long at, const double *k, int n,
                           cc_distortion *d, cc_error *err)
 {
 	if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14)
-		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(at),
+		return cc_fail(err, CC_ERR_FORMAT, r->name, at,
 		               "%d distortion coefficients: expected 4, 5, 8, "
 		               "12 or 14", n);
 	for (int i = 5; i < n; i++)
 		if (k[i] != 0)
 			return cc_fail(err, CC_ERR_UNSUPPORTED, r->name,
-			               cc_camfile_line(at),
+			               at,
 			               "distortion coefficient %d is not zero: only "
 			               "the five-term plumb_bob model is supported",
 			               i + 1);
@@ -424,12 +516,12 @@ cc_status cc_camfile_dist(cc_yr *r, yaml_node_t *at, const double *k, int n,
 /* Reading                                                             */
 
 /* An alias makes a node the child of two parents (or of one, twice). */
-static cc_status ref(cc_yr *r, unsigned char *seen, int id, yaml_node_t *at,
-                     cc_error *err)
+static cc_status ref(cc_yr *r, unsigned char *seen, int id,
+                     yaml_node_t *where, cc_error *err)
 {
 	if (seen[id]++ == 0)
 		return CC_OK;
-	return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(at),
+	return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(where),
 	               "YAML aliases are not allowed in camera files");
 }
 
@@ -524,6 +616,65 @@ static void defaults(cc_calib *c)
 	c->sigma_fy = -1;
 }
 
+/*
+ * Read all of f, at most CC_YAML_MAX_BYTES, and refuse flow nesting deeper
+ * than MAX_DEPTH before libyaml sees it: libyaml's scanner takes time
+ * quadratic in the nesting depth (half a million '[' take many minutes).
+ * Brackets in quotes or comments count too, which no camera file minds.
+ */
+static cc_status read_all(FILE *f, const char *name, char **buf, size_t *len,
+                          cc_error *err)
+{
+	size_t cap = CC_YAML_MAX_BYTES + 1, n = 0, got;
+	char *b = malloc(cap);
+	int depth = 0;
+	long line = 1;
+
+	*buf = NULL, *len = 0;
+	if (b == NULL)
+		return cc_fail(err, CC_ERR_NOMEM, name, 0, "out of memory");
+	while (n < cap && (got = fread(b + n, 1, cap - n, f)) > 0)
+		n += got;
+	*buf = b, *len = n;
+	if (ferror(f))
+		return cc_fail(err, CC_ERR_IO, name, 0, "read error: %s",
+		               strerror(errno));
+	if (n > CC_YAML_MAX_BYTES)
+		return cc_fail(err, CC_ERR_LIMIT, name, 0, "camera file larger "
+		               "than %u bytes", CC_YAML_MAX_BYTES);
+	if (n == 0)
+		return cc_fail(err, CC_ERR_FORMAT, name, 0, "empty camera file");
+	for (size_t i = 0; i < n; i++) {
+		if (b[i] == '\n')
+			line++;
+		else if ((b[i] == '[' || b[i] == '{') && ++depth > MAX_DEPTH)
+			return cc_fail(err, CC_ERR_LIMIT, name, line, "lists or "
+			               "mappings nested more than %d deep",
+			               MAX_DEPTH);
+		else if ((b[i] == ']' || b[i] == '}') && depth > 0)
+			depth--;
+	}
+	return CC_OK;
+}
+
+/* Load the document of f, through read_all's checks. */
+static cc_status load(cc_yr *r, FILE *f, const char *name, cc_error *err)
+{
+	char *buf;
+	size_t len;
+	FILE *mem;
+	cc_status s = read_all(f, name, &buf, &len, err);
+
+	if (s == CC_OK && (mem = fmemopen(buf, len, "r")) == NULL)
+		s = cc_fail(err, CC_ERR_NOMEM, name, 0, "out of memory");
+	if (s == CC_OK) {
+		s = cc_yr_load(r, mem, name, err);
+		fclose(mem);
+	}
+	free(buf);
+	return s;
+}
+
 cc_status cc_camera_read(FILE *f, const char *name, cc_calib *c,
                          cc_format *fmt, cc_error *err)
 {
@@ -535,7 +686,7 @@ cc_status cc_camera_read(FILE *f, const char *name, cc_calib *c,
 
 	if (tmp == NULL)
 		return cc_fail(err, CC_ERR_NOMEM, name, 0, "out of memory");
-	if ((s = cc_yr_load(&r, f, name, err)) != CC_OK) {
+	if ((s = load(&r, f, name, err)) != CC_OK) {
 		free(tmp);
 		return s;
 	}

@@ -97,8 +97,7 @@ int cmd_convert(int argc, char **argv)
 	while ((c = getopt_long(argc, argv, "ho:", convert_opts, NULL)) != -1) {
 		switch (c) {
 		case 'h':
-			cmd_usage(CMD_CONVERT_USAGE, stdout);
-			return EXIT_OK;
+			return cmd_help(CMD_CONVERT_USAGE);
 		case 'o':
 			output = optarg;
 			break;
@@ -258,8 +257,7 @@ int cmd_info(int argc, char **argv)
 	optind = 1;
 	while ((c = getopt_long(argc, argv, "h", info_opts, NULL)) != -1) {
 		if (c == 'h') {
-			cmd_usage(CMD_INFO_USAGE, stdout);
-			return EXIT_OK;
+			return cmd_help(CMD_INFO_USAGE);
 		}
 		if (c != O_SENSOR)
 			return usage_error(CMD_INFO_USAGE);

@@ -148,6 +148,48 @@ static void put_diagnostics(cc_ye *y, const cc_diag *d)
 	cc_ye_map_end(y);
 }
 
+/* One weak-perspective form of (1.22): M = scale [k s; 0 1] (R2 t2). */
+static void put_wp(cc_ye *y, const char *key, const cc_affine_wp *w)
+{
+	cc_ye_str(y, key);
+	cc_ye_map(y, 0);
+	cc_ye_str(y, "k"), cc_ye_num(y, w->k);
+	cc_ye_str(y, "s"), cc_ye_num(y, w->s);
+	cc_ye_str(y, "scale"), cc_ye_num(y, w->scale);
+	cc_ye_str(y, "R2"), cc_ye_mat(y, &w->R[0][0], 2, 3);
+	cc_ye_str(y, "t2"), cc_ye_vec(y, w->t2, 2);
+	cc_ye_map_end(y);
+}
+
+/* SPEC §6: the 2x4 matrix and both signs of Theorem 2. */
+static void put_affine(cc_ye *y, const cc_calib *c)
+{
+	const cc_affine *a = &c->aff;
+
+	cc_ye_str(y, "affine_matrix"), cc_ye_mat(y, &a->M[0][0], 2, 4);
+	put_wp(y, "weak_perspective", &a->wp);
+	put_wp(y, "weak_perspective_alt", &a->wp_alt);
+	put_fit(y, c);
+	cc_ye_str(y, "affine_fit");
+	cc_ye_map(y, 0);
+	cc_ye_str(y, "singular_values"), cc_ye_vec(y, a->sv, 2);
+	cc_ye_str(y, "planarity"), cc_ye_num(y, a->planarity);
+	cc_ye_str(y, "rebuild"), cc_ye_num(y, a->rebuild);
+	cc_ye_map_end(y);
+}
+
+static void put_perspective(cc_ye *y, const cc_calib *c)
+{
+	put_geometry(y, &c->cam, c->has_pose);
+	put_fit(y, c);
+	if (c->nonlinear)
+		put_uncertainty(y, c);
+	if (c->dlt.sv[0] > 0) { /* the diagnostics are of the DLT's M */
+		put_linear(y, c);
+		put_diagnostics(y, &c->diag);
+	}
+}
+
 cc_status cc_yaml_write_camcal(FILE *f, const cc_calib *c, cc_error *err)
 {
 	cc_ye y;
@@ -155,19 +197,16 @@ cc_status cc_yaml_write_camcal(FILE *f, const cc_calib *c, cc_error *err)
 	if (cc_ye_begin(&y, f, 0) != 0)
 		return cc_fail(err, CC_ERR_NOMEM, NULL, 0, "YAML emitter failed");
 	cc_ye_str(&y, "camcal"), cc_ye_int(&y, 1);
-	cc_ye_str(&y, "model"), cc_ye_str(&y, "perspective");
+	cc_ye_str(&y, "model");
+	cc_ye_str(&y, c->affine ? "affine" : "perspective");
 	if (c->cam.width > 0 && c->cam.height > 0) {
 		double sz[2] = { c->cam.width, c->cam.height };
 		cc_ye_str(&y, "image_size"), cc_ye_vec(&y, sz, 2);
 	}
-	put_geometry(&y, &c->cam, c->has_pose);
-	put_fit(&y, c);
-	if (c->nonlinear)
-		put_uncertainty(&y, c);
-	if (c->dlt.sv[0] > 0) { /* the diagnostics are of the DLT's M */
-		put_linear(&y, c);
-		put_diagnostics(&y, &c->diag);
-	}
+	if (c->affine)
+		put_affine(&y, c);
+	else
+		put_perspective(&y, c);
 	if (c->camera_name[0] != '\0')
 		cc_ye_str(&y, "camera_name"), cc_ye_str(&y, c->camera_name);
 	if (cc_ye_end(&y) != 0)
@@ -180,6 +219,7 @@ cc_status cc_yaml_write_camcal(FILE *f, const cc_calib *c, cc_error *err)
 
 /* From camfile.c; they belong in yaml_util.h (see camfile.c). */
 long cc_camfile_line(yaml_node_t *n);
+long cc_camfile_at(cc_yr *r, yaml_node_t *m, const char *key);
 cc_status cc_camfile_get(cc_yr *r, yaml_node_t *m, const char *in,
                          const char *key, yaml_node_type_t type,
                          int required, yaml_node_t **out, cc_error *err);
@@ -188,6 +228,8 @@ cc_status cc_camfile_num(cc_yr *r, yaml_node_t *m, const char *in,
 cc_status cc_camfile_int(cc_yr *r, yaml_node_t *m, const char *in,
                          const char *key, long lo, long hi, long *v,
                          cc_error *err);
+cc_status cc_camfile_name(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                          cc_error *err);
 cc_status cc_camfile_seq(cc_yr *r, yaml_node_t *m, const char *in,
                          const char *key, double *v, int maxn, int *n,
                          cc_error *err);
@@ -196,7 +238,7 @@ cc_status cc_camfile_vec(cc_yr *r, yaml_node_t *m, const char *in,
 cc_status cc_camfile_rows(cc_yr *r, yaml_node_t *m, const char *in,
                           const char *key, double *v, int rows, int cols,
                           cc_error *err);
-cc_status cc_camfile_dist(cc_yr *r, yaml_node_t *at, const double *k, int n,
+cc_status cc_camfile_dist(cc_yr *r, long at, const double *k, int n,
                           cc_distortion *d, cc_error *err);
 cc_status cc_yaml_read_camcal(cc_yr *r, yaml_node_t *root, cc_calib *c,
                               cc_error *err);
@@ -262,8 +304,7 @@ static cc_status get_header(cc_yr *r, yaml_node_t *root, cc_calib *c,
 	for (int i = 0; i < 2; i++)
 		if (sz[i] != floor(sz[i]) || sz[i] < 1 || sz[i] > CC_MAX_SIDE)
 			return cc_fail(err, CC_ERR_FORMAT, r->name,
-			               cc_camfile_line(cc_yr_get(r, root,
-			                                         "image_size")),
+			               cc_camfile_at(r, root, "image_size"),
 			               "'image_size' must be two integers from 1 "
 			               "to %d", CC_MAX_SIDE);
 	c->cam.width = (int)sz[0], c->cam.height = (int)sz[1];
@@ -272,7 +313,7 @@ static cc_status get_header(cc_yr *r, yaml_node_t *root, cc_calib *c,
 
 /* K must be the calibration matrix of the intrinsics, entry by entry,
    relative to the magnitudes of its rows (K01 is 0 without skew). */
-static cc_status check_K(cc_yr *r, yaml_node_t *at, const double *Kf,
+static cc_status check_K(cc_yr *r, long at, const double *Kf,
                          const cc_intrinsics *in, cc_error *err)
 {
 	double K[3][3], scale = fmax(fabs(in->alpha), fabs(in->beta));
@@ -283,7 +324,7 @@ static cc_status check_K(cc_yr *r, yaml_node_t *at, const double *Kf,
 			double tol = K_RTOL * fmax(fabs(K[i][j]), i < 2 ? scale : 1);
 			if (!(fabs(Kf[3 * i + j] - K[i][j]) <= tol))
 				return cc_fail(err, CC_ERR_FORMAT, r->name,
-				               cc_camfile_line(at), "K[%d][%d] = %.17g "
+				               at, "K[%d][%d] = %.17g "
 				               "disagrees with the intrinsics, which "
 				               "give %.17g", i, j, Kf[3 * i + j],
 				               K[i][j]);
@@ -313,10 +354,11 @@ static cc_status get_intrinsics(cc_yr *r, yaml_node_t *root, cc_calib *c,
 			return s;
 	if (!(in->alpha > 0) || in->beta == 0 || !(in->theta_deg > 0) ||
 	    !(in->theta_deg < 180))
-		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(m),
+		return cc_fail(err, CC_ERR_FORMAT, r->name,
+		               cc_camfile_at(r, root, "intrinsics"),
 		               "the intrinsics need alpha > 0, beta != 0 and "
 		               "0 < theta_deg < 180");
-	return check_K(r, cc_yr_get(r, root, "K"), Kf, in, err);
+	return check_K(r, cc_camfile_at(r, root, "K"), Kf, in, err);
 }
 
 /* R and t, both or neither; R a proper rotation. */
@@ -339,7 +381,7 @@ static cc_status get_pose(cc_yr *r, yaml_node_t *root, cc_calib *c,
 	      R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0]);
 	if (!(e <= R_TOL) || !(fabs(det - 1) <= R_TOL))
 		return cc_fail(err, CC_ERR_FORMAT, r->name,
-		               cc_camfile_line(cc_yr_get(r, root, "R")),
+		               cc_camfile_at(r, root, "R"),
 		               "'R' is not a proper rotation (|R R^T - I| = %.3g, "
 		               "det R = %.17g)", e, det);
 	c->has_pose = 1;
@@ -374,10 +416,23 @@ static cc_status get_distortion(cc_yr *r, yaml_node_t *root, cc_calib *c,
 		return CC_OK;
 	}
 	if (strcmp(name, "brown") == 0 && n == 5)
-		return cc_camfile_dist(r, m, k, 5, d, err);
+		return cc_camfile_dist(r, cc_camfile_at(r, m, "coefficients"), k,
+		                       5, d, err);
 	return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(model),
 	               "distortion model '%s' with %d coefficients: expected "
 	               "none with 0, fp with 0 to 3 or brown with 5", name, n);
+}
+
+/* An error figure of fit m, in pixels: not negative. */
+static cc_status pixels(cc_yr *r, yaml_node_t *m, const char *key, double *v,
+                        cc_error *err)
+{
+	cc_status s = cc_camfile_num(r, m, "fit", key, v, err);
+
+	if (s == CC_OK && *v < 0)
+		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_at(r, m, key),
+		               "'fit.%s' must not be negative", key);
+	return s;
 }
 
 /* The extra figures of a nonlinear fit. */
@@ -392,9 +447,8 @@ static cc_status get_nonlinear(cc_yr *r, yaml_node_t *m, cc_calib *c,
 	                        err)) ||
 	    (s = cc_camfile_get(r, m, "fit", "termination", YAML_SCALAR_NODE, 1,
 	                        &n, err)) ||
-	    (s = cc_camfile_num(r, m, "fit", "linear_rms_px", &c->linear.rms,
-	                        err)) ||
-	    (s = cc_camfile_num(r, m, "fit", "sigma_px", &c->sigma_hat, err)))
+	    (s = pixels(r, m, "linear_rms_px", &c->linear.rms, err)) ||
+	    (s = pixels(r, m, "sigma_px", &c->sigma_hat, err)))
 		return s;
 	c->nonlinear = 1;
 	c->lm.iterations = (int)it;
@@ -419,13 +473,13 @@ static cc_status get_fit(cc_yr *r, yaml_node_t *root, cc_calib *c,
 	if ((s = cc_camfile_get(r, root, NULL, "fit", YAML_MAPPING_NODE, 0, &m,
 	                        err)) || m == NULL)
 		return s;
-	if ((s = cc_camfile_num(r, m, "fit", "rms_px", &c->final.rms, err)))
+	if ((s = pixels(r, m, "rms_px", &c->final.rms, err)))
 		return s;
 	if (cc_yr_get(r, m, "points") == NULL)
 		return CC_OK; /* a camera converted from OpenCV: the RMS only */
 	if ((s = cc_camfile_int(r, m, "fit", "points", 0, (long)CC_MAX_POINTS,
 	                        &pts, err)) ||
-	    (s = cc_camfile_num(r, m, "fit", "max_px", &c->final.max, err)) ||
+	    (s = pixels(r, m, "max_px", &c->final.max, err)) ||
 	    (s = cc_camfile_get(r, m, "fit", "method", YAML_SCALAR_NODE, 0,
 	                        &method, err)))
 		return s;
@@ -469,7 +523,7 @@ static cc_status get_sigma(cc_yr *r, yaml_node_t *m, const char *key,
 		return s;
 	if (!(*v >= 0))
 		return cc_fail(err, CC_ERR_FORMAT, r->name,
-		               cc_camfile_line(cc_yr_get(r, m, key)),
+		               cc_camfile_at(r, m, key),
 		               "'uncertainty.%s' must not be negative", key);
 	return CC_OK;
 }
@@ -550,21 +604,13 @@ static cc_status get_diagnostics(cc_yr *r, yaml_node_t *root, cc_calib *c,
 static cc_status get_extras(cc_yr *r, yaml_node_t *root, cc_calib *c,
                             cc_error *err)
 {
-	yaml_node_t *n;
 	cc_status s;
 
 	c->cam.mirrored = c->cam.in.beta < 0;
 	if (cc_yr_get(r, root, "mirrored") != NULL &&
 	    (s = get_bool(r, root, NULL, "mirrored", &c->cam.mirrored, err)))
 		return s;
-	if ((s = cc_camfile_get(r, root, NULL, "camera_name", YAML_SCALAR_NODE,
-	                        0, &n, err)) || n == NULL)
-		return s;
-	if (strlen(cc_yr_text(n)) >= sizeof c->camera_name)
-		cc_warn(err, "%s:%ld: camera_name truncated to %zu characters",
-		        r->name, cc_camfile_line(n), sizeof c->camera_name - 1);
-	snprintf(c->camera_name, sizeof c->camera_name, "%s", cc_yr_text(n));
-	return CC_OK;
+	return cc_camfile_name(r, root, c, err);
 }
 
 /*

@@ -21,6 +21,7 @@
 
 /* From camfile.c; they belong in yaml_util.h (see camfile.c). */
 long cc_camfile_line(yaml_node_t *n);
+long cc_camfile_at(cc_yr *r, yaml_node_t *m, const char *key);
 cc_status cc_camfile_check(const cc_calib *c, cc_format fmt, cc_error *err);
 cc_status cc_camfile_num(cc_yr *r, yaml_node_t *m, const char *in,
                          const char *key, double *v, cc_error *err);
@@ -30,9 +31,9 @@ cc_status cc_camfile_int(cc_yr *r, yaml_node_t *m, const char *in,
 cc_status cc_camfile_matrix(cc_yr *r, yaml_node_t *m, const char *key,
                             int opencv, double *v, int maxn, int *rows,
                             int *cols, cc_error *err);
-cc_status cc_camfile_K(cc_yr *r, yaml_node_t *at, const double *k9,
+cc_status cc_camfile_K(cc_yr *r, long at, const double *k9,
                        cc_intrinsics *in, cc_error *err);
-cc_status cc_camfile_dist(cc_yr *r, yaml_node_t *at, const double *k, int n,
+cc_status cc_camfile_dist(cc_yr *r, long at, const double *k, int n,
                           cc_distortion *d, cc_error *err);
 cc_status cc_yaml_read_opencv(cc_yr *r, yaml_node_t *root, cc_calib *c,
                               cc_error *err);
@@ -116,20 +117,20 @@ cc_status cc_yaml_read_opencv(cc_yr *r, yaml_node_t *root, cc_calib *c,
 		return s;
 	if (rows != 3 || cols != 3)
 		return cc_fail(err, CC_ERR_FORMAT, r->name,
-		               cc_camfile_line(cc_yr_get(r, root, "camera_matrix")),
+		               cc_camfile_at(r, root, "camera_matrix"),
 		               "'camera_matrix' is %dx%d, not 3x3", rows, cols);
-	if ((s = cc_camfile_K(r, cc_yr_get(r, root, "camera_matrix"), K,
+	if ((s = cc_camfile_K(r, cc_camfile_at(r, root, "camera_matrix"), K,
 	                      &c->cam.in, err)) ||
 	    (s = cc_camfile_matrix(r, root, "distortion_coefficients", 1, d, 16,
 	                           &rows, &cols, err)))
 		return s;
 	if (rows != 1 && cols != 1) /* OpenCV writes 1 x n or n x 1 */
 		return cc_fail(err, CC_ERR_FORMAT, r->name,
-		               cc_camfile_line(cc_yr_get(r, root,
-		                                         "distortion_coefficients")),
+		               cc_camfile_at(r, root, "distortion_coefficients"),
 		               "'distortion_coefficients' is %dx%d, not a vector",
 		               rows, cols);
-	if ((s = cc_camfile_dist(r, cc_yr_get(r, root, "distortion_coefficients"),
+	if ((s = cc_camfile_dist(r, cc_camfile_at(r, root,
+	                                          "distortion_coefficients"),
 	                         d, rows * cols, &c->cam.dist, err)))
 		return s;
 	c->cam.mirrored = c->cam.in.beta < 0;
@@ -139,8 +140,7 @@ cc_status cc_yaml_read_opencv(cc_yr *r, yaml_node_t *root, cc_calib *c,
 		return s;
 	if (!(c->final.rms >= 0))
 		return cc_fail(err, CC_ERR_FORMAT, r->name,
-		               cc_camfile_line(cc_yr_get(r, root,
-		                                         "avg_reprojection_error")),
+		               cc_camfile_at(r, root, "avg_reprojection_error"),
 		               "'avg_reprojection_error' is negative");
 	return CC_OK;
 }

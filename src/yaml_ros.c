@@ -10,6 +10,7 @@
 
 /* From camfile.c; they belong in yaml_util.h (see camfile.c). */
 long cc_camfile_line(yaml_node_t *n);
+long cc_camfile_at(cc_yr *r, yaml_node_t *m, const char *key);
 cc_status cc_camfile_check(const cc_calib *c, cc_format fmt, cc_error *err);
 cc_status cc_camfile_get(cc_yr *r, yaml_node_t *m, const char *in,
                          const char *key, yaml_node_type_t type,
@@ -17,12 +18,14 @@ cc_status cc_camfile_get(cc_yr *r, yaml_node_t *m, const char *in,
 cc_status cc_camfile_int(cc_yr *r, yaml_node_t *m, const char *in,
                          const char *key, long lo, long hi, long *v,
                          cc_error *err);
+cc_status cc_camfile_name(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                          cc_error *err);
 cc_status cc_camfile_matrix(cc_yr *r, yaml_node_t *m, const char *key,
                             int opencv, double *v, int maxn, int *rows,
                             int *cols, cc_error *err);
-cc_status cc_camfile_K(cc_yr *r, yaml_node_t *at, const double *k9,
+cc_status cc_camfile_K(cc_yr *r, long at, const double *k9,
                        cc_intrinsics *in, cc_error *err);
-cc_status cc_camfile_dist(cc_yr *r, yaml_node_t *at, const double *k, int n,
+cc_status cc_camfile_dist(cc_yr *r, long at, const double *k, int n,
                           cc_distortion *d, cc_error *err);
 cc_status cc_yaml_read_ros(cc_yr *r, yaml_node_t *root, cc_calib *c,
                            cc_error *err);
@@ -95,7 +98,7 @@ static cc_status get_matrix(cc_yr *r, yaml_node_t *root, const char *key,
 		return s;
 	if (nr != rows || nc != cols)
 		return cc_fail(err, CC_ERR_FORMAT, r->name,
-		               cc_camfile_line(cc_yr_get(r, root, key)),
+		               cc_camfile_at(r, root, key),
 		               "'%s' is %dx%d, not %dx%d", key, nr, nc, rows, cols);
 	return CC_OK;
 }
@@ -104,10 +107,11 @@ static cc_status get_matrix(cc_yr *r, yaml_node_t *root, const char *key,
 static cc_status get_distortion(cc_yr *r, yaml_node_t *root,
                                 cc_distortion *dist, cc_error *err)
 {
-	yaml_node_t *model, *at;
+	yaml_node_t *model;
 	const char *m;
 	double d[16];
 	int nr, nc;
+	long at;
 	cc_status s;
 
 	if ((s = cc_camfile_get(r, root, NULL, "distortion_model",
@@ -122,28 +126,12 @@ static cc_status get_distortion(cc_yr *r, yaml_node_t *root,
 	if ((s = cc_camfile_matrix(r, root, "distortion_coefficients", 0, d, 16,
 	                           &nr, &nc, err)))
 		return s;
-	at = cc_yr_get(r, root, "distortion_coefficients");
+	at = cc_camfile_at(r, root, "distortion_coefficients");
 	if (nr != 1 && nc != 1)
-		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(at),
+		return cc_fail(err, CC_ERR_FORMAT, r->name, at,
 		               "'distortion_coefficients' is %dx%d, not a vector",
 		               nr, nc);
 	return cc_camfile_dist(r, at, d, nr * nc, dist, err);
-}
-
-static cc_status get_name(cc_yr *r, yaml_node_t *root, cc_calib *c,
-                          cc_error *err)
-{
-	yaml_node_t *n;
-	cc_status s;
-
-	if ((s = cc_camfile_get(r, root, NULL, "camera_name", YAML_SCALAR_NODE,
-	                        0, &n, err)) || n == NULL)
-		return s;
-	if (strlen(cc_yr_text(n)) >= sizeof c->camera_name)
-		cc_warn(err, "%s:%ld: camera_name truncated to %zu characters",
-		        r->name, cc_camfile_line(n), sizeof c->camera_name - 1);
-	snprintf(c->camera_name, sizeof c->camera_name, "%s", cc_yr_text(n));
-	return CC_OK;
 }
 
 /*
@@ -161,9 +149,9 @@ cc_status cc_yaml_read_ros(cc_yr *r, yaml_node_t *root, cc_calib *c,
 	                        &w, err)) ||
 	    (s = cc_camfile_int(r, root, NULL, "image_height", 0, CC_MAX_SIDE,
 	                        &h, err)) ||
-	    (s = get_name(r, root, c, err)) ||
+	    (s = cc_camfile_name(r, root, c, err)) ||
 	    (s = get_matrix(r, root, "camera_matrix", 3, 3, 1, K, err)) ||
-	    (s = cc_camfile_K(r, cc_yr_get(r, root, "camera_matrix"), K,
+	    (s = cc_camfile_K(r, cc_camfile_at(r, root, "camera_matrix"), K,
 	                      &c->cam.in, err)) ||
 	    (s = get_distortion(r, root, &c->cam.dist, err)) ||
 	    (s = get_matrix(r, root, "rectification_matrix", 3, 3, 0, tmp,

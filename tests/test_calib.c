@@ -364,8 +364,14 @@ static void robust_case(double frac, int variant)
 	if (variant == 2)
 		o.dist = CC_DIST_BROWN;
 	ck_assert_int_eq(cc_calibrate(clean, m, &o, ref, NULL), CC_OK);
+	/*
+	 * K = 4: a point error over K times the RMS error has probability
+	 * exp(-K^2) for Gaussian noise, 1.2e-4 at K = 3 (a 6% chance that one
+	 * of 450 inliers goes too: this seed has one at 2.96 RMS) and 1e-7 at
+	 * K = 4, while the outliers sit at 80-230 RMS.
+	 */
 	if (variant == 0)
-		o.reject = 3;
+		o.reject = 4;
 	else if (variant == 1)
 		o.ransac = 1;
 	else

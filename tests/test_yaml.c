@@ -1,0 +1,1051 @@
+/*
+ * test_yaml.c - the camera files (src/camfile.c, yaml_camcal.c,
+ * yaml_opencv.c, yaml_ros.c): what the writers write, read back with
+ * libyaml to the last bit; the round trips between the formats; the
+ * refusals; and malformed files, each of which must give a clean error
+ * naming the line, never a crash.
+ *
+ * Exactness is tested as equality of doubles, not with a tolerance: the
+ * writers print %.17g, which strtod reads back to the same double.
+ */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <yaml.h>
+
+#include "camcal.h"
+#include "testutil.h"
+
+/* ------------------------------------------------------------------ */
+/* Helpers                                                             */
+
+typedef enum { CAL_BROWN, CAL_FP_SKEW, CAL_LINEAR, CAL_MIRROR } cal_kind;
+
+/* A calibration result from synthetic data, as `calibrate` makes it. */
+static void make_calib(cal_kind kind, uint64_t seed, cc_calib *c)
+{
+	enum { N = 150 };
+	static cc_corr pts[N];
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_camera cam;
+	tu_rng r;
+	cc_error err;
+
+	memset(&err, 0, sizeof err);
+	tu_seed(&r, seed);
+	tu_camera(&r, kind == CAL_FP_SKEW ? TU_SKEW
+	              : kind == CAL_MIRROR ? TU_MIRROR : 0, 100, &cam);
+	ck_assert_int_eq(tu_points(&r, &cam, 100, N, 0.2, pts), 0);
+	if (kind == CAL_BROWN || kind == CAL_MIRROR) {
+		o.dist = CC_DIST_BROWN;
+		o.nrad = 2;
+		o.tangential = 1;
+		o.fix |= CC_FIX_SKEW;
+	}
+	if (kind == CAL_LINEAR)
+		o.nonlinear = 0;
+	ck_assert_int_eq(cc_calibrate(pts, N, &o, c, &err), CC_OK);
+	c->cam.width = 640;
+	c->cam.height = 480;
+}
+
+/* Write c in fmt to a new temporary file, rewound. */
+static FILE *write_tmp(const cc_calib *c, cc_format fmt, const char *name,
+                       cc_status want, cc_error *err)
+{
+	FILE *f = tmpfile();
+
+	ck_assert_ptr_nonnull(f);
+	memset(err, 0, sizeof *err);
+	ck_assert_int_eq(cc_camera_write(f, c, fmt, name, err), want);
+	rewind(f);
+	return f;
+}
+
+/* The whole of f as a string (caller frees). */
+static char *slurp(FILE *f)
+{
+	long n;
+	char *s;
+
+	fseek(f, 0, SEEK_END);
+	n = ftell(f);
+	rewind(f);
+	s = malloc((size_t)n + 1);
+	ck_assert_ptr_nonnull(s);
+	ck_assert_int_eq(fread(s, 1, (size_t)n, f), (size_t)n);
+	s[n] = '\0';
+	rewind(f);
+	return s;
+}
+
+static FILE *str_tmp(const char *text, size_t len)
+{
+	FILE *f = tmpfile();
+
+	ck_assert_ptr_nonnull(f);
+	ck_assert_int_eq(fwrite(text, 1, len, f), len);
+	rewind(f);
+	return f;
+}
+
+/* Read a camera from text; the status. */
+static cc_status read_text(const char *text, size_t len, cc_calib *c,
+                           cc_format *fmt, cc_error *err)
+{
+	FILE *f = str_tmp(text, len);
+	cc_status s;
+
+	memset(err, 0, sizeof *err);
+	s = cc_camera_read(f, "test.yaml", c, fmt, err);
+	fclose(f);
+	return s;
+}
+
+/* Write in fmt, read back; the format read must be fmt. */
+static void round_trip(const cc_calib *in, cc_format fmt, cc_calib *out)
+{
+	cc_error err;
+	cc_format got;
+	FILE *f = write_tmp(in, fmt, NULL, CC_OK, &err);
+
+	ck_assert_msg(cc_camera_read(f, "rt", out, &got, &err) == CC_OK,
+	              "%s: %s", cc_format_name(fmt), err.msg);
+	ck_assert_int_eq(got, fmt);
+	fclose(f);
+}
+
+/* ---- a libyaml document, independent of camcal's reader ---- */
+
+typedef struct {
+	yaml_document_t doc;
+} ydoc;
+
+/* Load f with libyaml itself, skipping OpenCV's "%YAML:1.0" line. */
+static void ydoc_load(ydoc *d, FILE *f)
+{
+	char *s = slurp(f), *body = s;
+	yaml_parser_t p;
+
+	if (strncmp(s, "%YAML:1.0\n", 10) == 0)
+		body += 10;
+	ck_assert(yaml_parser_initialize(&p));
+	yaml_parser_set_input_string(&p, (unsigned char *)body, strlen(body));
+	ck_assert_msg(yaml_parser_load(&p, &d->doc), "libyaml: %s", p.problem);
+	yaml_parser_delete(&p);
+	free(s);
+}
+
+static yaml_node_t *ynode(ydoc *d, yaml_node_t *m, const char *key)
+{
+	yaml_node_pair_t *p;
+
+	if (m == NULL)
+		m = yaml_document_get_root_node(&d->doc);
+	ck_assert_int_eq(m->type, YAML_MAPPING_NODE);
+	for (p = m->data.mapping.pairs.start; p < m->data.mapping.pairs.top;
+	     p++) {
+		yaml_node_t *k = yaml_document_get_node(&d->doc, p->key);
+		if (strcmp((char *)k->data.scalar.value, key) == 0)
+			return yaml_document_get_node(&d->doc, p->value);
+	}
+	return NULL;
+}
+
+static double ynum(yaml_node_t *n)
+{
+	ck_assert_ptr_nonnull(n);
+	ck_assert_int_eq(n->type, YAML_SCALAR_NODE);
+	return strtod((char *)n->data.scalar.value, NULL);
+}
+
+/* Entries of a flat sequence, which must have n of them. */
+static void yvec(ydoc *d, yaml_node_t *s, double *v, int n)
+{
+	ck_assert_ptr_nonnull(s);
+	ck_assert_int_eq(s->type, YAML_SEQUENCE_NODE);
+	ck_assert_int_eq(s->data.sequence.items.top - s->data.sequence.items.start,
+	                 n);
+	for (int i = 0; i < n; i++)
+		v[i] = ynum(yaml_document_get_node(&d->doc,
+		                                   s->data.sequence.items.start[i]));
+}
+
+/* Same doubles, bit for bit (0 and -0 count as equal: files have no -0). */
+static void same(const double *a, const double *b, int n, const char *what)
+{
+	for (int i = 0; i < n; i++)
+		ck_assert_msg(a[i] == b[i], "%s[%d]: %.17g != %.17g", what, i,
+		              a[i], b[i]);
+}
+
+static void K_of(const cc_calib *c, double K[9])
+{
+	double M[3][3];
+
+	cc_camera_K(&c->cam.in, M);
+	memcpy(K, M, sizeof M);
+}
+
+/* ------------------------------------------------------------------ */
+/* Writers, read back with libyaml                                     */
+
+START_TEST(opencv_written_exactly)
+{
+	cc_calib c;
+	cc_error err;
+	ydoc d;
+	double K[9], got[9], dist[5];
+	FILE *f;
+	char *text;
+	yaml_node_t *m;
+
+	make_calib(CAL_BROWN, 1, &c);
+	f = write_tmp(&c, CC_FMT_OPENCV, NULL, CC_OK, &err);
+	text = slurp(f);
+	ck_assert_msg(strncmp(text, "%YAML:1.0\n---\n", 14) == 0, "%s", text);
+	ck_assert_ptr_nonnull(strstr(text, "camera_matrix: !!opencv-matrix\n"));
+	free(text);
+	ydoc_load(&d, f);
+	ck_assert_double_eq(ynum(ynode(&d, NULL, "image_width")), 640);
+	ck_assert_double_eq(ynum(ynode(&d, NULL, "image_height")), 480);
+	m = ynode(&d, NULL, "camera_matrix");
+	ck_assert_str_eq((char *)m->tag, "tag:yaml.org,2002:opencv-matrix");
+	ck_assert_double_eq(ynum(ynode(&d, m, "rows")), 3);
+	ck_assert_double_eq(ynum(ynode(&d, m, "cols")), 3);
+	ck_assert_str_eq((char *)ynode(&d, m, "dt")->data.scalar.value, "d");
+	yvec(&d, ynode(&d, m, "data"), got, 9);
+	K_of(&c, K);
+	same(got, K, 9, "K");
+	m = ynode(&d, NULL, "distortion_coefficients");
+	ck_assert_double_eq(ynum(ynode(&d, m, "cols")), 5);
+	yvec(&d, ynode(&d, m, "data"), dist, 5);
+	same(dist, c.cam.dist.k, 5, "D");
+	ck_assert(ynum(ynode(&d, NULL, "avg_reprojection_error")) == c.final.rms);
+	yaml_document_delete(&d.doc);
+	fclose(f);
+}
+END_TEST
+
+START_TEST(ros_written_exactly)
+{
+	cc_calib c;
+	cc_error err;
+	ydoc d;
+	double K[9], got[12], P[12] = { 0 }, I[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+	FILE *f;
+	yaml_node_t *m;
+
+	make_calib(CAL_BROWN, 2, &c);
+	f = write_tmp(&c, CC_FMT_ROS, "left", CC_OK, &err);
+	ydoc_load(&d, f);
+	ck_assert_str_eq((char *)ynode(&d, NULL, "camera_name")->data.scalar.value,
+	                 "left");
+	ck_assert_str_eq((char *)ynode(&d, NULL, "distortion_model")
+	                         ->data.scalar.value, "plumb_bob");
+	ck_assert_double_eq(ynum(ynode(&d, NULL, "image_width")), 640);
+	K_of(&c, K);
+	yvec(&d, ynode(&d, ynode(&d, NULL, "camera_matrix"), "data"), got, 9);
+	same(got, K, 9, "K");
+	yvec(&d, ynode(&d, ynode(&d, NULL, "distortion_coefficients"), "data"),
+	     got, 5);
+	same(got, c.cam.dist.k, 5, "D");
+	yvec(&d, ynode(&d, ynode(&d, NULL, "rectification_matrix"), "data"),
+	     got, 9);
+	same(got, I, 9, "R");
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			P[4 * i + j] = K[3 * i + j];
+	m = ynode(&d, NULL, "projection_matrix");
+	ck_assert_double_eq(ynum(ynode(&d, m, "cols")), 4);
+	yvec(&d, ynode(&d, m, "data"), got, 12);
+	same(got, P, 12, "P");
+	yaml_document_delete(&d.doc);
+	fclose(f);
+}
+END_TEST
+
+START_TEST(ros_camera_name_default)
+{
+	cc_calib c;
+	cc_error err;
+	FILE *f;
+	char *text;
+
+	make_calib(CAL_BROWN, 3, &c);
+	f = write_tmp(&c, CC_FMT_ROS, NULL, CC_OK, &err);
+	text = slurp(f);
+	ck_assert_ptr_nonnull(strstr(text, "\ncamera_name: camera\n"));
+	free(text);
+	fclose(f);
+	strcpy(c.camera_name, "wrist");
+	f = write_tmp(&c, CC_FMT_ROS, NULL, CC_OK, &err);
+	text = slurp(f);
+	ck_assert_ptr_nonnull(strstr(text, "\ncamera_name: wrist\n"));
+	free(text);
+	fclose(f);
+}
+END_TEST
+
+START_TEST(camcal_written_exactly)
+{
+	cc_calib c;
+	cc_error err;
+	ydoc d;
+	double K[9], got[9], in[5];
+	FILE *f;
+	yaml_node_t *m, *row;
+
+	make_calib(CAL_FP_SKEW, 4, &c);
+	f = write_tmp(&c, CC_FMT_CAMCAL, NULL, CC_OK, &err);
+	ydoc_load(&d, f);
+	K_of(&c, K);
+	m = ynode(&d, NULL, "K");
+	for (int i = 0; i < 3; i++) {
+		row = yaml_document_get_node(&d.doc, m->data.sequence.items.start[i]);
+		yvec(&d, row, got + 3 * i, 3);
+	}
+	same(got, K, 9, "K");
+	m = ynode(&d, NULL, "intrinsics");
+	in[0] = ynum(ynode(&d, m, "alpha")), in[1] = ynum(ynode(&d, m, "beta"));
+	in[2] = ynum(ynode(&d, m, "theta_deg"));
+	in[3] = ynum(ynode(&d, m, "x0")), in[4] = ynum(ynode(&d, m, "y0"));
+	same(in, (double[]){ c.cam.in.alpha, c.cam.in.beta, c.cam.in.theta_deg,
+	                     c.cam.in.x0, c.cam.in.y0 }, 5, "intrinsics");
+	yaml_document_delete(&d.doc);
+	fclose(f);
+}
+END_TEST
+
+/* ------------------------------------------------------------------ */
+/* Round trips                                                         */
+
+/* What OpenCV and ROS hold comes back to the last bit. */
+static void check_held(const cc_calib *a, const cc_calib *b, int rms)
+{
+	double Ka[9], Kb[9];
+
+	K_of(a, Ka);
+	K_of(b, Kb);
+	same(Kb, Ka, 9, "K");
+	same(b->cam.dist.k, a->cam.dist.k, 5, "D");
+	ck_assert_int_eq(b->cam.dist.model, CC_DIST_BROWN);
+	ck_assert_int_eq(b->cam.dist.nrad, a->cam.dist.nrad);
+	ck_assert_int_eq(b->cam.dist.tangential, a->cam.dist.tangential);
+	ck_assert_int_eq(b->cam.width, a->cam.width);
+	ck_assert_int_eq(b->cam.height, a->cam.height);
+	ck_assert(b->cam.in.theta_deg == 90);
+	ck_assert_int_eq(b->cam.mirrored, a->cam.mirrored);
+	ck_assert_int_eq(b->has_pose, 0);
+	if (rms)
+		ck_assert(b->final.rms == a->final.rms);
+}
+
+START_TEST(camcal_opencv_camcal)
+{
+	cc_calib c, a, b;
+
+	make_calib(CAL_BROWN, 5, &c);
+	round_trip(&c, CC_FMT_CAMCAL, &a); /* camcal file -> cc_calib */
+	round_trip(&a, CC_FMT_OPENCV, &b);
+	check_held(&a, &b, 1);
+	ck_assert(b.cam.R[0][0] == 1 && b.cam.R[0][1] == 0 && b.cam.t[2] == 0);
+	round_trip(&b, CC_FMT_CAMCAL, &c);
+	check_held(&a, &c, 1);
+}
+END_TEST
+
+START_TEST(camcal_ros_camcal)
+{
+	cc_calib c, a, b;
+
+	make_calib(CAL_BROWN, 6, &c);
+	round_trip(&c, CC_FMT_CAMCAL, &a);
+	strcpy(a.camera_name, "head_camera");
+	round_trip(&a, CC_FMT_ROS, &b);
+	check_held(&a, &b, 0);
+	ck_assert_str_eq(b.camera_name, "head_camera");
+	round_trip(&b, CC_FMT_CAMCAL, &c);
+	check_held(&a, &c, 0);
+	ck_assert_str_eq(c.camera_name, "head_camera");
+}
+END_TEST
+
+/* Reading a file and writing it again gives the same bytes. */
+static void same_bytes(const cc_calib *c, cc_format fmt)
+{
+	cc_calib r;
+	cc_error err;
+	FILE *f1 = write_tmp(c, fmt, NULL, CC_OK, &err), *f2;
+	char *t1 = slurp(f1), *t2;
+
+	ck_assert_msg(cc_camera_read(f1, "f1", &r, NULL, &err) == CC_OK, "%s",
+	              err.msg);
+	f2 = write_tmp(&r, fmt, NULL, CC_OK, &err);
+	t2 = slurp(f2);
+	ck_assert_str_eq(t2, t1);
+	free(t1);
+	free(t2);
+	fclose(f1);
+	fclose(f2);
+}
+
+START_TEST(camcal_rewrite_same_bytes)
+{
+	static const cal_kind kinds[] = { CAL_BROWN, CAL_FP_SKEW, CAL_LINEAR,
+	                                  CAL_MIRROR };
+	cc_calib c;
+
+	for (int k = 0; k < 4; k++)
+		for (uint64_t seed = 10; seed < 14; seed++) {
+			make_calib(kinds[k], seed, &c);
+			same_bytes(&c, CC_FMT_CAMCAL);
+		}
+}
+END_TEST
+
+START_TEST(opencv_ros_rewrite_same_bytes)
+{
+	cc_calib c;
+
+	make_calib(CAL_BROWN, 20, &c);
+	same_bytes(&c, CC_FMT_OPENCV);
+	same_bytes(&c, CC_FMT_ROS);
+	c.cam.width = c.cam.height = 0;
+	same_bytes(&c, CC_FMT_OPENCV);
+}
+END_TEST
+
+START_TEST(mirrored_is_written)
+{
+	cc_calib c, b;
+	double K[9];
+
+	make_calib(CAL_MIRROR, 21, &c);
+	ck_assert(c.cam.in.beta < 0);
+	round_trip(&c, CC_FMT_OPENCV, &b);
+	K_of(&b, K);
+	ck_assert(K[4] < 0);
+	ck_assert_int_eq(b.cam.mirrored, 1);
+	check_held(&c, &b, 1);
+	round_trip(&c, CC_FMT_ROS, &b);
+	check_held(&c, &b, 0);
+}
+END_TEST
+
+START_TEST(none_is_five_zeros)
+{
+	cc_calib c, b;
+	cc_error err;
+	FILE *f;
+	char *text;
+
+	make_calib(CAL_LINEAR, 22, &c);
+	ck_assert_int_eq(c.cam.dist.model, CC_DIST_NONE);
+	c.cam.in.theta_deg = 90; /* a linear fit has skew: not writable */
+	f = write_tmp(&c, CC_FMT_OPENCV, NULL, CC_OK, &err);
+	text = slurp(f);
+	ck_assert_ptr_nonnull(strstr(text, "data: [0, 0, 0, 0, 0]\n"));
+	free(text);
+	ck_assert_int_eq(cc_camera_read(f, "none", &b, NULL, &err), CC_OK);
+	ck_assert_int_eq(b.cam.dist.model, CC_DIST_BROWN);
+	ck_assert_int_eq(b.cam.dist.nrad, 0);
+	ck_assert_int_eq(b.cam.dist.tangential, 0);
+	fclose(f);
+}
+END_TEST
+
+/* ------------------------------------------------------------------ */
+/* Refusals                                                            */
+
+static void refused(const cc_calib *c, cc_format fmt, cc_status want,
+                    const char *needle)
+{
+	cc_error err;
+	FILE *f = write_tmp(c, fmt, NULL, want, &err);
+
+	ck_assert_msg(strstr(err.msg, needle) != NULL, "'%s' not in '%s'",
+	              needle, err.msg);
+	fseek(f, 0, SEEK_END);
+	ck_assert_int_eq(ftell(f), 0); /* nothing half-written */
+	fclose(f);
+}
+
+START_TEST(refuse_skew)
+{
+	cc_calib c;
+
+	make_calib(CAL_BROWN, 30, &c);
+	c.cam.in.theta_deg = 89.5;
+	refused(&c, CC_FMT_OPENCV, CC_ERR_UNSUPPORTED, "skew");
+	refused(&c, CC_FMT_ROS, CC_ERR_UNSUPPORTED, "skew");
+	refused(&c, CC_FMT_OPENCV, CC_ERR_UNSUPPORTED,
+	        "--distortion brown --zero-skew");
+}
+END_TEST
+
+START_TEST(refuse_fp)
+{
+	cc_calib c;
+
+	make_calib(CAL_FP_SKEW, 31, &c);
+	c.cam.in.theta_deg = 90;
+	refused(&c, CC_FMT_OPENCV, CC_ERR_UNSUPPORTED, "fp distortion");
+	refused(&c, CC_FMT_ROS, CC_ERR_UNSUPPORTED, "fp distortion");
+	refused(&c, CC_FMT_ROS, CC_ERR_UNSUPPORTED,
+	        "--distortion brown --zero-skew");
+	c.cam.in.theta_deg = 91;
+	refused(&c, CC_FMT_OPENCV, CC_ERR_UNSUPPORTED, "skew (theta = 91 deg) "
+	        "and fp");
+}
+END_TEST
+
+START_TEST(ros_needs_image_size)
+{
+	cc_calib c;
+
+	make_calib(CAL_BROWN, 32, &c);
+	c.cam.width = c.cam.height = 0;
+	refused(&c, CC_FMT_ROS, CC_ERR_INVAL, "--image-size WxH");
+}
+END_TEST
+
+START_TEST(affine_camera)
+{
+	enum { N = 60 };
+	static cc_corr pts[N];
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_calib c, r;
+	cc_camera cam;
+	cc_error err;
+	tu_rng rng;
+	FILE *f;
+	char *text;
+
+	memset(&err, 0, sizeof err);
+	tu_seed(&rng, 50);
+	tu_camera(&rng, 0, 100, &cam);
+	ck_assert_int_eq(tu_points(&rng, &cam, 100, N, 0.2, pts), 0);
+	o.affine = 1;
+	ck_assert_int_eq(cc_calibrate(pts, N, &o, &c, &err), CC_OK);
+	f = write_tmp(&c, CC_FMT_CAMCAL, NULL, CC_OK, &err);
+	text = slurp(f);
+	ck_assert_ptr_nonnull(strstr(text, "\nmodel: affine\n"));
+	ck_assert_ptr_nonnull(strstr(text, "\naffine_matrix:\n"));
+	ck_assert_ptr_null(strstr(text, "nan"));
+	ck_assert_ptr_null(strstr(text, "\nK:"));
+	free(text);
+	/* reading affine files is not there yet: refused, not misread */
+	ck_assert_int_eq(cc_camera_read(f, "aff", &r, NULL, &err),
+	                 CC_ERR_UNSUPPORTED);
+	fclose(f);
+	c.cam.width = 640, c.cam.height = 480;
+	refused(&c, CC_FMT_OPENCV, CC_ERR_UNSUPPORTED, "affine");
+	refused(&c, CC_FMT_ROS, CC_ERR_UNSUPPORTED, "affine");
+}
+END_TEST
+
+/* ------------------------------------------------------------------ */
+/* Reading files written by others                                     */
+
+/* As OpenCV 4.6's cv::FileStorage writes it (3-space indent, "0."). */
+static const char opencv_native[] =
+	"%YAML:1.0\n"
+	"---\n"
+	"image_width: 768\n"
+	"image_height: 576\n"
+	"camera_matrix: !!opencv-matrix\n"
+	"   rows: 3\n"
+	"   cols: 3\n"
+	"   dt: d\n"
+	"   data: [ 1.0064755493134669e+03, 0., 3.8831199132822002e+02, 0.,\n"
+	"       1.0013731302733842e+03, 2.7952680726659435e+02, 0., 0., 1. ]\n"
+	"distortion_coefficients: !!opencv-matrix\n"
+	"   rows: 5\n"
+	"   cols: 1\n"
+	"   dt: d\n"
+	"   data: [ -1.3668378500707204e-01, -3.2126335677894413e-02, 0., 0.,\n"
+	"       1.0000000000000000e-03 ]\n"
+	"avg_reprojection_error: 2.8806834931889769e-01\n";
+
+START_TEST(read_opencv_native)
+{
+	cc_calib c;
+	cc_error err;
+	cc_format fmt;
+
+	ck_assert_msg(read_text(opencv_native, sizeof opencv_native - 1, &c,
+	                        &fmt, &err) == CC_OK, "%s", err.msg);
+	ck_assert_int_eq(fmt, CC_FMT_OPENCV);
+	ck_assert(c.cam.in.alpha == 1006.4755493134669);
+	ck_assert(c.cam.in.beta == 1001.3731302733842);
+	ck_assert(c.cam.in.theta_deg == 90);
+	ck_assert(c.cam.in.x0 == 388.31199132822002);
+	ck_assert(c.cam.in.y0 == 279.52680726659435);
+	ck_assert(c.cam.dist.k[4] == 1e-3);
+	ck_assert_int_eq(c.cam.dist.nrad, 3);
+	ck_assert_int_eq(c.cam.dist.tangential, 0);
+	ck_assert(c.final.rms == 0.28806834931889769);
+	ck_assert_int_eq(c.cam.width, 768);
+	ck_assert_int_eq(c.has_pose, 0);
+}
+END_TEST
+
+static const char ros_native[] =
+	"image_width: 640\n"
+	"image_height: 480\n"
+	"camera_name: narrow_stereo\n"
+	"camera_matrix:\n"
+	"  rows: 3\n"
+	"  cols: 3\n"
+	"  data: [800, 0, 320, 0, 810, 240, 0, 0, 1]\n"
+	"distortion_model: plumb_bob\n"
+	"distortion_coefficients:\n"
+	"  rows: 1\n"
+	"  cols: 5\n"
+	"  data: [-0.1, 0.01, 0.001, -0.002, 0]\n"
+	"rectification_matrix:\n"
+	"  rows: 3\n"
+	"  cols: 3\n"
+	"  data: [0.99, 0.1, 0, -0.1, 0.99, 0, 0, 0, 1]\n"
+	"projection_matrix:\n"
+	"  rows: 3\n"
+	"  cols: 4\n"
+	"  data: [790, 0, 322, -40, 0, 790, 241, 0, 0, 0, 1, 0]\n";
+
+START_TEST(read_ros_native)
+{
+	cc_calib c;
+	cc_error err;
+	cc_format fmt;
+
+	ck_assert_msg(read_text(ros_native, sizeof ros_native - 1, &c, &fmt,
+	                        &err) == CC_OK, "%s", err.msg);
+	ck_assert_int_eq(fmt, CC_FMT_ROS);
+	ck_assert_str_eq(c.camera_name, "narrow_stereo");
+	ck_assert(c.cam.in.alpha == 800 && c.cam.in.beta == 810);
+	ck_assert_int_eq(c.cam.dist.nrad, 2);
+	ck_assert_int_eq(c.cam.dist.tangential, 1);
+	ck_assert(c.cam.dist.k[3] == -0.002);
+	ck_assert_int_eq(c.cam.height, 480);
+}
+END_TEST
+
+START_TEST(read_opencv_skewed_K)
+{
+	static const char text[] =
+		"%YAML:1.0\n---\n"
+		"camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+		"   data: [ 800., -8., 320., 0., 810., 240., 0., 0., 1. ]\n"
+		"distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 4\n"
+		"   dt: d\n   data: [ 0., 0., 0., 0. ]\n";
+	cc_calib c;
+	cc_error err;
+	double K[9];
+
+	ck_assert_int_eq(read_text(text, sizeof text - 1, &c, NULL, &err), CC_OK);
+	ck_assert(c.cam.in.theta_deg != 90);
+	K_of(&c, K);
+	ck_assert(fabs(K[1] + 8) < 1e-12 && fabs(K[4] - 810) < 1e-12);
+	ck_assert_int_eq(c.cam.width, 0);
+	refused(&c, CC_FMT_OPENCV, CC_ERR_UNSUPPORTED, "skew");
+}
+END_TEST
+
+START_TEST(read_sample_truth)
+{
+	cc_calib c;
+	cc_error err;
+	cc_format fmt;
+
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_camera_load("data/sample_truth.yaml", &c, &fmt, &err)
+	              == CC_OK, "%s:%ld: %s", err.where, err.line, err.msg);
+	ck_assert_int_eq(fmt, CC_FMT_CAMCAL);
+	ck_assert(c.cam.in.alpha == 1005 && c.cam.in.theta_deg == 90);
+	ck_assert_int_eq(c.cam.dist.model, CC_DIST_FP);
+	ck_assert_int_eq(c.cam.dist.nrad, 2);
+	ck_assert(c.cam.dist.k[0] == 0.15);
+	ck_assert_int_eq(c.has_pose, 1);
+	ck_assert_int_eq((int)c.final.n, 507);
+	ck_assert_int_eq(c.cam.width, 768);
+}
+END_TEST
+
+START_TEST(load_missing_file)
+{
+	cc_calib c;
+	cc_error err;
+
+	memset(&err, 0, sizeof err);
+	ck_assert_int_eq(cc_camera_load("/nonexistent/cam.yaml", &c, NULL, &err),
+	                 CC_ERR_IO);
+	ck_assert_str_eq(err.where, "/nonexistent/cam.yaml");
+}
+END_TEST
+
+START_TEST(long_camera_name_warns)
+{
+	const char *at = strstr(ros_native, "narrow_stereo");
+	char text[1024], name[101];
+	cc_calib c;
+	cc_error err;
+	int n;
+
+	memset(name, 'x', 100);
+	name[100] = '\0';
+	n = snprintf(text, sizeof text, "%.*s%s%s", (int)(at - ros_native),
+	             ros_native, name, at + strlen("narrow_stereo"));
+	ck_assert_int_eq(read_text(text, (size_t)n, &c, NULL, &err), CC_OK);
+	ck_assert_int_eq((int)strlen(c.camera_name), 63);
+	ck_assert_ptr_nonnull(strstr(err.warn, "cut"));
+	/* 62 ASCII bytes and a 2-byte character: cut before the character */
+	memset(name, 'x', 62);
+	strcpy(name + 62, "\xc3\xa9");
+	n = snprintf(text, sizeof text, "%.*s%s%s", (int)(at - ros_native),
+	             ros_native, name, at + strlen("narrow_stereo"));
+	ck_assert_int_eq(read_text(text, (size_t)n, &c, NULL, &err), CC_OK);
+	ck_assert_int_eq((int)strlen(c.camera_name), 62);
+}
+END_TEST
+
+/* "-0" reads as 0: the writers never write -0, so rereading agrees. */
+START_TEST(negative_zero)
+{
+	static const char text[] =
+		"%YAML:1.0\n---\n"
+		"camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n   dt: d\n"
+		"   data: [ 800., -0., -0., 0., 810., -0., 0., 0., 1. ]\n"
+		"distortion_coefficients: !!opencv-matrix\n   rows: 1\n   cols: 5\n"
+		"   dt: d\n   data: [ -0., 0., 0., 0., 0. ]\n";
+	cc_calib c;
+	cc_error err;
+
+	ck_assert_int_eq(read_text(text, sizeof text - 1, &c, NULL, &err), CC_OK);
+	ck_assert(c.cam.in.theta_deg == 90);
+	ck_assert(!signbit(c.cam.in.x0) && !signbit(c.cam.in.y0));
+	ck_assert(!signbit(c.cam.dist.k[0]));
+}
+END_TEST
+
+START_TEST(partial_results_untouched)
+{
+	static const char bad[] = "camcal: 1\nmodel: perspective\nK: 5\n";
+	cc_calib c;
+	cc_error err;
+
+	memset(&c, 0x5a, sizeof c);
+	ck_assert_int_eq(read_text(bad, sizeof bad - 1, &c, NULL, &err),
+	                 CC_ERR_FORMAT);
+	ck_assert_int_eq(((unsigned char *)&c)[0], 0x5a);
+	ck_assert_str_eq(err.where, "test.yaml");
+}
+END_TEST
+
+/* Every cut of a good file: a clean status, never a crash (valgrind). */
+START_TEST(truncated_files)
+{
+	cc_calib c, r;
+	cc_error err;
+	FILE *f;
+	char *text;
+	size_t len;
+
+	make_calib(CAL_BROWN, 40, &c);
+	f = write_tmp(&c, CC_FMT_CAMCAL, NULL, CC_OK, &err);
+	text = slurp(f);
+	fclose(f);
+	len = strlen(text);
+	for (size_t cut = 0; cut < len; cut += 7) {
+		cc_status s = read_text(text, cut, &r, NULL, &err);
+		ck_assert_msg(s == CC_OK || s == CC_ERR_FORMAT, "cut %zu: %s", cut,
+		              cc_strerror(s));
+		if (s != CC_OK)
+			ck_assert(err.msg[0] != '\0');
+	}
+	/* cut inside K: intrinsics never come */
+	ck_assert_int_eq(read_text(text, (size_t)(strstr(text, "K:") - text) + 20,
+	                           &r, NULL, &err), CC_ERR_FORMAT);
+	free(text);
+}
+END_TEST
+
+/* ------------------------------------------------------------------ */
+/* Malformed files, one loop iteration each                            */
+
+#define CC1 "camcal: 1\n"
+#define CC2 "model: perspective\n"
+#define CC3 "image_size: [640, 480]\n"
+#define CCK "K:\n- [800, 0, 320]\n- [0, 810, 240]\n- [0, 0, 1]\n" /* 4-7 */
+#define CCI "intrinsics: {alpha: 800, beta: 810, theta_deg: 90, x0: 320, " \
+	"y0: 240}\n"                                               /* 8 */
+#define CCD "distortion: {model: brown, coefficients: [-0.1, 0.01, 0, 0, " \
+	"0]}\n"                                                     /* 9 */
+#define CCBASE CC1 CC2 CC3 CCK CCI CCD
+#define CCT "t: [0, 0, 5]\n"
+
+#define CVH "%YAML:1.0\n---\n"
+#define CVK(data) "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n" \
+	"   dt: d\n   data: [ " data " ]\n"                            /* 3-7 */
+#define CVK0 CVK("800., 0., 320., 0., 810., 240., 0., 0., 1.")
+#define CVD(n, data) "distortion_coefficients: !!opencv-matrix\n" \
+	"   rows: 1\n   cols: " n "\n   dt: d\n   data: [ " data " ]\n" /* 8-12 */
+#define CVD0 CVD("5", "-0.1, 0.01, 0., 0., 0.")
+
+#define RS1 "image_width: 640\nimage_height: 480\n"
+#define RSK "camera_matrix:\n  rows: 3\n  cols: 3\n" \
+	"  data: [800, 0, 320, 0, 810, 240, 0, 0, 1]\n"            /* 3-6 */
+#define RSM "distortion_model: plumb_bob\n"                     /* 7 */
+#define RSD "distortion_coefficients:\n  rows: 1\n  cols: 5\n" \
+	"  data: [-0.1, 0.01, 0, 0, 0]\n"                         /* 8-11 */
+
+typedef struct {
+	const char *name;
+	const char *text;
+	cc_status status;
+	long line;          /* 0: not checked */
+	const char *needle; /* in the message */
+} bad_case;
+
+static const bad_case bad[] = {
+	{ "valid base", CCBASE, CC_OK, 0, NULL },
+	{ "empty", "", CC_ERR_FORMAT, 0, "empty" },
+	{ "root list", "- 1\n- 2\n", CC_ERR_FORMAT, 1, "mapping" },
+	{ "not a camera", "foo: 1\nbar: 2\n", CC_ERR_FORMAT, 1,
+	  "not a camera file" },
+	{ "syntax", CC1 "K: [1, 2\nmodel: x\n", CC_ERR_FORMAT, 0, "YAML" },
+	{ "K scalar", CC1 CC2 CC3 "K: 5\n" CCI CCD, CC_ERR_FORMAT, 4,
+	  "'K' must be a list" },
+	{ "intrinsics list", CC1 CC2 CC3 CCK "intrinsics: [1, 2]\n" CCD,
+	  CC_ERR_FORMAT, 8, "'intrinsics' must be a mapping" },
+	{ "no alpha", CC1 CC2 CC3 CCK "intrinsics: {beta: 810, theta_deg: 90, "
+	  "x0: 320, y0: 240}\n" CCD, CC_ERR_FORMAT, 8, "'intrinsics.alpha'" },
+	{ "no distortion", CC1 CC2 CC3 CCK CCI, CC_ERR_FORMAT, 1,
+	  "missing key 'distortion'" },
+	{ "K 3x4", CC1 CC2 CC3 "K:\n- [800, 0, 320, 1]\n- [0, 810, 240, 1]\n"
+	  "- [0, 0, 1, 1]\n" CCI CCD, CC_ERR_FORMAT, 4, "3 rows of 3" },
+	{ "K ragged", CC1 CC2 CC3 "K:\n- [800, 0, 320]\n- [0, 810]\n"
+	  "- [0, 0, 1, 240]\n" CCI CCD, CC_ERR_FORMAT, 4, "3 rows of 3" },
+	{ "K flat", CC1 CC2 CC3 "K: [800, 0, 320, 0, 810, 240, 0, 0, 1]\n"
+	  "\n\n\n" CCI CCD, CC_ERR_FORMAT, 4, "3 rows of 3" },
+	{ "nan", CC1 CC2 CC3 CCK "intrinsics: {alpha: .nan, beta: 810, "
+	  "theta_deg: 90, x0: 320, y0: 240}\n" CCD, CC_ERR_FORMAT, 8,
+	  "'intrinsics.alpha' is not a finite number" },
+	{ "inf", CC1 CC2 CC3 CCK "intrinsics: {alpha: 800, beta: inf, "
+	  "theta_deg: 90, x0: 320, y0: 240}\n" CCD, CC_ERR_FORMAT, 8,
+	  "'intrinsics.beta' is not a finite number" },
+	{ "overflow", CC1 CC2 CC3 CCK CCI "distortion: {model: brown, "
+	  "coefficients: [1e999, 0, 0, 0, 0]}\n", CC_ERR_FORMAT, 9,
+	  "distortion.coefficients" },
+	{ "string number", CC1 CC2 "image_size: [640, wide]\n" CCK CCI CCD,
+	  CC_ERR_FORMAT, 3, "image_size" },
+	{ "image size 1", CC1 CC2 "image_size: [640]\n" CCK CCI CCD,
+	  CC_ERR_FORMAT, 3, "image_size" },
+	{ "image size 0", CC1 CC2 "image_size: [0, 480]\n" CCK CCI CCD,
+	  CC_ERR_FORMAT, 3, "image_size" },
+	{ "affine", CC1 "model: affine\n" CC3 CCK CCI CCD, CC_ERR_UNSUPPORTED,
+	  2, "affine" },
+	{ "version 2", "camcal: 2\n" CC2 CC3 CCK CCI CCD, CC_ERR_UNSUPPORTED,
+	  1, "version 2" },
+	{ "K disagrees", CC1 CC2 CC3 CCK "intrinsics: {alpha: 800.001, beta: "
+	  "810, theta_deg: 90, x0: 320, y0: 240}\n" CCD, CC_ERR_FORMAT, 4,
+	  "disagrees" },
+	{ "R not orthonormal", CCBASE "R: [[1, 0, 0], [0, 1, 0], [0, 0, "
+	  "1.001]]\n" CCT, CC_ERR_FORMAT, 10, "proper rotation" },
+	{ "R reflection", CCBASE "R: [[1, 0, 0], [0, 1, 0], [0, 0, -1]]\n" CCT,
+	  CC_ERR_FORMAT, 10, "proper rotation" },
+	{ "R without t", CCBASE "R: [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n",
+	  CC_ERR_FORMAT, 1, "missing key 't'" },
+	{ "distortion model", CC1 CC2 CC3 CCK CCI "distortion: {model: fisheye, "
+	  "coefficients: []}\n", CC_ERR_FORMAT, 9, "fisheye" },
+	{ "brown 4", CC1 CC2 CC3 CCK CCI "distortion: {model: brown, "
+	  "coefficients: [0, 0, 0, 0]}\n", CC_ERR_FORMAT, 9, "brown with 5" },
+	{ "mirrored maybe", CCBASE "mirrored: maybe\n", CC_ERR_FORMAT, 10,
+	  "'mirrored' must be true or false" },
+	{ "termination", CCBASE "fit: {points: 10, rms_px: 0.1, max_px: 0.2, "
+	  "method: nonlinear, iterations: 3, termination: bored, "
+	  "linear_rms_px: 0.2, sigma_px: 0.1}\n", CC_ERR_FORMAT, 10,
+	  "fit.termination" },
+	{ "fit rms", CCBASE "fit: {rms_px: -0.1}\n", CC_ERR_FORMAT, 10,
+	  "'fit.rms_px' must not be negative" },
+	{ "fit points", CCBASE "fit: {points: -3, rms_px: 0.1, max_px: 0.2}\n",
+	  CC_ERR_FORMAT, 10, "fit.points" },
+	{ "duplicate key", CCBASE CCI, CC_ERR_FORMAT, 10,
+	  "duplicate key 'intrinsics'" },
+	{ "billion laughs",
+	  "a: &a [lol, lol, lol, lol, lol, lol, lol, lol, lol]\n"
+	  "b: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a]\n"
+	  "c: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b]\n"
+	  "d: &d [*c, *c, *c, *c, *c, *c, *c, *c, *c]\n"
+	  "e: &e [*d, *d, *d, *d, *d, *d, *d, *d, *d]\n"
+	  "f: &f [*e, *e, *e, *e, *e, *e, *e, *e, *e]\n"
+	  "g: &g [*f, *f, *f, *f, *f, *f, *f, *f, *f]\n"
+	  "h: &h [*g, *g, *g, *g, *g, *g, *g, *g, *g]\n"
+	  "i: &i [*h, *h, *h, *h, *h, *h, *h, *h, *h]\n"
+	  CC1 CC2 "K: *i\n" CCI CCD, CC_ERR_FORMAT, 12, "aliases" },
+	{ "alias cycle", CC1 CC2 "K: &k [*k, *k, *k]\n" CCI CCD, CC_ERR_FORMAT,
+	  3, "aliases" },
+	{ "alias value", CC1 CC2 CC3 CCK "intrinsics: &in {alpha: 800, beta: "
+	  "810, theta_deg: 90, x0: 320, y0: 240}\n" CCD "extra: *in\n",
+	  CC_ERR_FORMAT, 10, "aliases" },
+	{ "cv huge", CVH "camera_matrix: !!opencv-matrix\n   rows: 100000\n"
+	  "   cols: 100000\n   dt: d\n   data: [ 1. ]\n" CVD0, CC_ERR_FORMAT, 4,
+	  "camera_matrix.rows" },
+	{ "cv dt", CVH "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 3\n"
+	  "   dt: u\n   data: [ 800., 0., 320., 0., 810., 240., 0., 0., 1. ]\n"
+	  CVD0, CC_ERR_FORMAT, 6, "dt" },
+	{ "cv count", CVH CVK("800., 0., 320., 0., 810., 240., 0., 0.") CVD0,
+	  CC_ERR_FORMAT, 7, "8 numbers" },
+	{ "cv 3x4", CVH "camera_matrix: !!opencv-matrix\n   rows: 3\n   cols: 4\n"
+	  "   dt: d\n   data: [ 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0 ]\n" CVD0,
+	  CC_ERR_FORMAT, 3, "not 3x3" },
+	{ "cv lower", CVH CVK("800., 0., 320., 5., 810., 240., 0., 0., 1.") CVD0,
+	  CC_ERR_FORMAT, 3, "upper triangular" },
+	{ "cv fx", CVH CVK("-800., 0., 320., 0., 810., 240., 0., 0., 1.") CVD0,
+	  CC_ERR_FORMAT, 3, "fx > 0" },
+	{ "cv word", CVH CVK("800., 0., 320., 0., abc, 240., 0., 0., 1.") CVD0,
+	  CC_ERR_FORMAT, 7, "camera_matrix.data" },
+	{ "cv word line", CVH "camera_matrix: !!opencv-matrix\n   rows: 3\n"
+	  "   cols: 3\n   dt: d\n   data: [ 800., 0., 320., 0.,\n"
+	  "       810., 240., 0., 0., 1.x ]\n" CVD0, CC_ERR_FORMAT, 8,
+	  "not a finite number: '1.x'" },
+	{ "K nested", CC1 CC2 CC3 "K:\n- [800, 0, 320]\n- [0, [810], 240]\n"
+	  "- [0, 0, 1]\n" CCI CCD, CC_ERR_FORMAT, 4, "3 rows of 3" },
+	{ "K word", CC1 CC2 CC3 "K:\n- [800, 0, 320]\n- [0, 810, 240]\n"
+	  "- [0, 0, one]\n" CCI CCD, CC_ERR_FORMAT, 7, "'one'" },
+	{ "cv rational", CVH CVK0 CVD("8", "-0.1, 0.01, 0., 0., 0., 0.5, 0., 0."),
+	  CC_ERR_UNSUPPORTED, 8, "plumb_bob" },
+	{ "cv 7 coefficients", CVH CVK0 CVD("7", "0., 0., 0., 0., 0., 0., 0."),
+	  CC_ERR_FORMAT, 8, "7 distortion coefficients" },
+	{ "cv no distortion", CVH CVK0, CC_ERR_FORMAT, 3,
+	  "missing key 'distortion_coefficients'" },
+	{ "cv distortion matrix", CVH CVK0 "distortion_coefficients: "
+	  "!!opencv-matrix\n   rows: 2\n   cols: 3\n   dt: d\n"
+	  "   data: [ 0., 0., 0., 0., 0., 0. ]\n", CC_ERR_FORMAT, 8,
+	  "not a vector" },
+	{ "cv untagged distortion", CVH CVK0 "distortion_coefficients:\n"
+	  "   rows: 1\n   cols: 5\n   dt: d\n   data: [ 0., 0., 0., 0., 0. ]\n",
+	  CC_ERR_FORMAT, 8, "!!opencv-matrix" },
+	{ "ros valid", RS1 RSK RSM RSD, CC_OK, 0, NULL },
+	{ "ros equidistant", RS1 RSK "distortion_model: equidistant\n" RSD,
+	  CC_ERR_UNSUPPORTED, 7, "equidistant" },
+	{ "ros width", "image_width: -5\nimage_height: 480\n" RSK RSM RSD,
+	  CC_ERR_FORMAT, 1, "image_width" },
+	{ "ros height", "image_width: 640\nimage_height: 480.5\n" RSK RSM RSD,
+	  CC_ERR_FORMAT, 2, "image_height" },
+	{ "ros no K", RS1 RSM RSD, CC_ERR_FORMAT, 1,
+	  "missing key 'camera_matrix'" },
+	{ "ros P 3x3", RS1 RSK RSM RSD "projection_matrix:\n  rows: 3\n"
+	  "  cols: 3\n  data: [1, 0, 0, 0, 1, 0, 0, 0, 1]\n", CC_ERR_FORMAT, 12,
+	  "not 3x4" },
+	{ "ros data map", RS1 "camera_matrix:\n  rows: 3\n  cols: 3\n"
+	  "  data: {a: 1}\n" RSM RSD, CC_ERR_FORMAT, 6,
+	  "'camera_matrix.data' must be a list" },
+};
+
+START_TEST(malformed)
+{
+	const bad_case *b = &bad[_i];
+	cc_calib c;
+	cc_error err;
+	cc_status s = read_text(b->text, strlen(b->text), &c, NULL, &err);
+
+	ck_assert_msg(s == b->status, "%s: %s, not %s (%s)", b->name,
+	              cc_strerror(s), cc_strerror(b->status), err.msg);
+	if (s == CC_OK)
+		return;
+	ck_assert_str_eq(err.where, "test.yaml");
+	if (b->line > 0)
+		ck_assert_msg(err.line == b->line, "%s: line %ld, not %ld (%s)",
+		              b->name, err.line, b->line, err.msg);
+	if (b->needle != NULL)
+		ck_assert_msg(strstr(err.msg, b->needle) != NULL,
+		              "%s: '%s' not in '%s'", b->name, b->needle, err.msg);
+}
+END_TEST
+
+/* Generated inputs: too big, too deep, too wide, binary. */
+START_TEST(hostile_inputs)
+{
+	size_t big = (1u << 20) + 1, deep = 200000;
+	char *t = malloc(big + 1);
+	cc_calib c;
+	cc_error err;
+	int n = 0;
+
+	ck_assert_ptr_nonnull(t);
+	memset(t, '#', big); /* one long comment */
+	ck_assert_int_eq(read_text(t, big, &c, NULL, &err), CC_ERR_LIMIT);
+	for (size_t i = 0; i < deep; i++)
+		t[i] = '[', t[2 * deep - 1 - i] = ']';
+	ck_assert_int_eq(read_text(t, 2 * deep, &c, NULL, &err), CC_ERR_LIMIT);
+	ck_assert_int_eq(read_text(t, 33, &c, NULL, &err), CC_ERR_LIMIT);
+	ck_assert_int_eq(read_text(t, 32, &c, NULL, &err), CC_ERR_FORMAT);
+	for (int i = 0; i < 300; i++)
+		n += sprintf(t + n, "k%d: %d\n", i, i);
+	ck_assert_int_eq(read_text(t, (size_t)n, &c, NULL, &err), CC_ERR_LIMIT);
+	memcpy(t, CCBASE, sizeof CCBASE);
+	t[5] = '\0';
+	ck_assert_int_eq(read_text(t, sizeof CCBASE - 1, &c, NULL, &err),
+	                 CC_ERR_FORMAT);
+	ck_assert_ptr_nonnull(strstr(err.msg, "NUL"));
+	free(t);
+}
+END_TEST
+
+/* ------------------------------------------------------------------ */
+
+static Suite *yaml_suite(void)
+{
+	Suite *s = suite_create("yaml");
+	TCase *w = tcase_create("write"), *rt = tcase_create("round_trip");
+	TCase *no = tcase_create("refuse"), *rd = tcase_create("read");
+	TCase *bd = tcase_create("malformed");
+
+	tcase_add_test(w, opencv_written_exactly);
+	tcase_add_test(w, ros_written_exactly);
+	tcase_add_test(w, ros_camera_name_default);
+	tcase_add_test(w, camcal_written_exactly);
+	tcase_add_test(rt, camcal_opencv_camcal);
+	tcase_add_test(rt, camcal_ros_camcal);
+	tcase_add_test(rt, camcal_rewrite_same_bytes);
+	tcase_add_test(rt, opencv_ros_rewrite_same_bytes);
+	tcase_add_test(rt, mirrored_is_written);
+	tcase_add_test(rt, none_is_five_zeros);
+	tcase_add_test(no, refuse_skew);
+	tcase_add_test(no, refuse_fp);
+	tcase_add_test(no, ros_needs_image_size);
+	tcase_add_test(no, affine_camera);
+	tcase_add_test(rd, read_opencv_native);
+	tcase_add_test(rd, read_ros_native);
+	tcase_add_test(rd, read_opencv_skewed_K);
+	tcase_add_test(rd, read_sample_truth);
+	tcase_add_test(rd, load_missing_file);
+	tcase_add_test(rd, long_camera_name_warns);
+	tcase_add_test(rd, negative_zero);
+	tcase_add_test(rd, partial_results_untouched);
+	tcase_add_test(bd, truncated_files);
+	tcase_add_loop_test(bd, malformed, 0, (int)(sizeof bad / sizeof bad[0]));
+	tcase_add_test(bd, hostile_inputs);
+	tcase_set_timeout(rt, 60);
+	tcase_set_timeout(bd, 60);
+	suite_add_tcase(s, w);
+	suite_add_tcase(s, rt);
+	suite_add_tcase(s, no);
+	suite_add_tcase(s, rd);
+	suite_add_tcase(s, bd);
+	return s;
+}
+
+int main(void)
+{
+	SRunner *sr = srunner_create(yaml_suite());
+	int failed;
+
+	srunner_run_all(sr, CK_NORMAL);
+	failed = srunner_ntests_failed(sr);
+	srunner_free(sr);
+	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
+}
