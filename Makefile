@@ -126,6 +126,19 @@ uninstall:
 	    $(DESTDIR)$(INCDIR)/camcal.h $(DESTDIR)$(PCDIR)/camcal.pc \
 	    $(DESTDIR)$(MANDIR)/man1/camcal.1 $(DESTDIR)$(MANDIR)/man5/camcal.5
 
+# The benchmark (bench/README.md); not part of check.
+$(B)/bench: bench/bench.c tests/testutil.c tests/testutil.h $(HDR) \
+            $(B)/libcamcal.a
+	@mkdir -p $(B)
+	$(CC) $(ALL_CFLAGS) -Itests -o $@ bench/bench.c tests/testutil.c \
+	    $(B)/libcamcal.a $(LDLIBS)
+
+bench: deps
+	@$(MAKE) --no-print-directory camcal $(B)/bench
+	./$(B)/bench --camcal ./camcal --sample data/sample.txt
+	python3 bench/compare_opencv.py --camcal ./camcal --bench ./$(B)/bench \
+	    data/sample.txt
+
 # libFuzzer targets (clang): make fuzz FUZZ_SECONDS=600
 FUZZ_SECONDS = 60
 fuzz: deps
@@ -134,4 +147,4 @@ fuzz: deps
 clean:
 	rm -rf build build-san build-fuzz camcal libcamcal.a camcal.pc
 
-.PHONY: all deps check test-run demo sanitize valgrind fuzz install uninstall clean
+.PHONY: all deps check test-run demo sanitize valgrind bench fuzz install uninstall clean

@@ -439,7 +439,8 @@ typedef struct {
 	int ransac_iterations; /* samples drawn */
 	int affine;            /* an affine camera (model affine): see aff */
 	cc_affine aff;
-	double loss_scale;     /* the robust loss's scale used, pixels */
+	cc_loss loss;          /* the robust loss used */
+	double loss_scale;     /* and its scale, pixels */
 	char camera_name[64];  /* from a ROS file, else empty */
 	int nviews;            /* joint calibration: the views' results */
 	const struct cc_view_result *views;

@@ -262,6 +262,9 @@ cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
 		if (mask != o->inliers)
 			free(mask);
 	}
+	out->loss = o->nonlinear ? o->loss : CC_LOSS_NONE;
+	if (out->loss != CC_LOSS_NONE && out->loss_scale == 0)
+		out->loss_scale = 1; /* what refine.c used (reject, ransac) */
 	if (s == CC_OK && out->cam.mirrored)
 		cc_warn(err, "the pixel frame is mirrored relative to the world "
 		        "(e.g. image y measured upwards): beta is negative");

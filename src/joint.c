@@ -175,7 +175,8 @@ static void initial_fit(init_view *iv, const cc_view_data *d, int nv,
 	                   ? sqrt(out->sse / (double)(out->n - out->failed)) : 0;
 }
 
-static void results(cc_view *v, int nv, const cc_refine_result *rr,
+static void results(cc_view *v, int nv, const cc_calib_opts *o,
+                    const cc_refine_result *rr,
                     cc_calib *out, cc_view_result *vr)
 {
 	double sse = 0, mx = 0;
@@ -183,6 +184,8 @@ static void results(cc_view *v, int nv, const cc_refine_result *rr,
 
 	out->nviews = nv;
 	out->views = vr;
+	out->loss = o->loss;
+	out->loss_scale = o->loss_scale > 0 ? o->loss_scale : 1;
 	out->nonlinear = 1;
 	out->lm = rr->lm;
 	memcpy(out->sigma, rr->sigma, sizeof out->sigma);
@@ -281,7 +284,7 @@ cc_status cc_calibrate_joint(const cc_view_data *views, int nviews,
 	if (s == CC_OK)
 		s = refine_views(v, nviews, total, o, &rr, err);
 	if (s == CC_OK)
-		results(v, nviews, &rr, out, vres);
+		results(v, nviews, o, &rr, out, vres);
 	for (int k = 0; s == CC_OK && k < nviews; k++)
 		vres[k].planar = iv[k].planar;
 out:

@@ -66,6 +66,54 @@ static void put_geometry(cc_ye *y, const cc_camera *cam, int pose)
 	cc_ye_str(y, "mirrored"), cc_ye_bool(y, cam->mirrored);
 }
 
+/* The robust options' record: loss, RANSAC, the rejected points. */
+static void put_robust(cc_ye *y, const cc_calib *c)
+{
+	if (c->loss != CC_LOSS_NONE) {
+		cc_ye_str(y, "loss");
+		cc_ye_str(y, c->loss == CC_LOSS_HUBER ? "huber" : "cauchy");
+		cc_ye_str(y, "loss_scale_px"), cc_ye_num(y, c->loss_scale);
+	}
+	if (c->ransac_iterations > 0) {
+		cc_ye_str(y, "ransac_iterations");
+		cc_ye_int(y, c->ransac_iterations);
+	}
+	if (c->inliers == NULL || c->nviews > 0)
+		return;
+	cc_ye_str(y, "rejected");
+	cc_ye_seq(y, 1);
+	for (size_t i = 0; i < c->final.n + c->nrejected; i++)
+		if (!c->inliers[i])
+			cc_ye_int(y, (long)i);
+	cc_ye_seq_end(y);
+}
+
+/* Joint calibration: each view's pose and errors. */
+static void put_views(cc_ye *y, const cc_calib *c)
+{
+	cc_ye_str(y, "views");
+	cc_ye_seq(y, 0);
+	for (int k = 0; k < c->nviews; k++) {
+		const cc_view_result *v = &c->views[k];
+		double w[3];
+		char name[32];
+		snprintf(name, sizeof name, "view %d", k + 1);
+		cc_rotation_log(&v->cam.R[0][0], w);
+		cc_ye_map(y, 0);
+		cc_ye_str(y, "name");
+		cc_ye_str(y, c->view_names ? c->view_names[k] : name);
+		cc_ye_str(y, "planar"), cc_ye_bool(y, v->planar);
+		cc_ye_str(y, "R"), cc_ye_mat(y, &v->cam.R[0][0], 3, 3);
+		cc_ye_str(y, "rvec"), cc_ye_vec(y, w, 3);
+		cc_ye_str(y, "t"), cc_ye_vec(y, v->cam.t, 3);
+		cc_ye_str(y, "points"), cc_ye_int(y, (long)v->fit.n);
+		cc_ye_str(y, "rms_px"), cc_ye_num(y, v->fit.rms);
+		cc_ye_str(y, "max_px"), cc_ye_num(y, v->fit.max);
+		cc_ye_map_end(y);
+	}
+	cc_ye_seq_end(y);
+}
+
 static void put_fit(cc_ye *y, const cc_calib *c)
 {
 	if (c->final.n == 0) {
@@ -91,6 +139,7 @@ static void put_fit(cc_ye *y, const cc_calib *c)
 		cc_ye_str(y, "linear_rms_px"), cc_ye_num(y, c->linear.rms);
 		cc_ye_str(y, "sigma_px"), cc_ye_num(y, c->sigma_hat);
 	}
+	put_robust(y, c);
 	cc_ye_map_end(y);
 }
 
@@ -184,10 +233,13 @@ static void put_perspective(cc_ye *y, const cc_calib *c)
 	put_fit(y, c);
 	if (c->nonlinear)
 		put_uncertainty(y, c);
-	if (c->dlt.sv[0] > 0) { /* the diagnostics are of the DLT's M */
+	if (c->nviews > 0)
+		put_views(y, c);
+	if (c->dlt.sv[0] > 0)
 		put_linear(y, c);
+	/* Theorem 1 of the DLT's M, or of the matrix `decompose` was given */
+	if (c->dlt.sv[0] > 0 || c->diag.det_a != 0)
 		put_diagnostics(y, &c->diag);
-	}
 }
 
 cc_status cc_yaml_write_camcal(FILE *f, const cc_calib *c, cc_error *err)

@@ -1,0 +1,952 @@
+/*
+ * bench.c - camcal's benchmark (`make bench`; see bench/README.md).
+ *
+ *   build/bench [--camcal PATH] [--sample FILE] [--min-time S]
+ *       the whole table, in one run:
+ *       1. in-process cc_calibrate for n = 6 ... 10^6 synthetic points and
+ *          three configurations, each size in a forked child whose peak
+ *          RSS comes from wait4();
+ *       2. whole-process wall time of `camcal calibrate` on the sample,
+ *          with and without OPENBLAS_NUM_THREADS=1;
+ *       3. batch throughput: one `camcal calibrate -O DIR` call on 1000
+ *          inputs of 500 points;
+ *       4. 10^6 points end to end (parse + calibrate + write), wall time and
+ *          peak RSS.
+ *   build/bench --one FILE [--min-time S]
+ *       in-process median time and RMS of one calibration of FILE with
+ *       brown k1 k2, zero skew (the model OpenCV's calibrateCamera fits);
+ *       one key=value line, read by bench/compare_opencv.py.
+ *
+ * All data are synthetic and seeded: the same binary prints the same
+ * numbers except for the times.  Times are CLOCK_MONOTONIC.
+ */
+#define _DEFAULT_SOURCE /* wait4(), struct rusage in <sys/wait.h> */
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/time.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "camcal.h"
+#include "testutil.h"
+
+#define MB 1e6 /* decimal megabytes throughout */
+
+/* Targets printed next to the figures. */
+#define T_N500_BROWN_MS 0.3
+#define T_PROC_MS       3.0
+#define T_1E6_WALL_S    5.0
+#define T_1E6_RSS_MB    (2 * 40e6 / MB + 32) /* 112 */
+#define T_BATCH_PER_S   1000.0
+
+static const char *camcal_path = "./camcal";
+static const char *sample_path = "data/sample.txt";
+static double min_time = 0.2; /* seconds of repeats per in-process cell */
+static char tmpdir[4096];
+static const char *only = NULL; /* --only LIST: the sections to run */
+
+static int want(int section)
+{
+	return only == NULL || strchr(only, '0' + section) != NULL;
+}
+
+static double now(void)
+{
+	struct timespec ts;
+
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int cmp_double(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+
+	return (x > y) - (x < y);
+}
+
+static double median(double *v, size_t n)
+{
+	qsort(v, n, sizeof *v, cmp_double);
+	return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+/* "12.3 us", "1.234 ms", "2.345 s" in a 12-character field. */
+static const char *fmt_time(double s, char *buf)
+{
+	if (s < 1e-3)
+		sprintf(buf, "%8.2f us", s * 1e6);
+	else if (s < 1)
+		sprintf(buf, "%8.3f ms", s * 1e3);
+	else
+		sprintf(buf, "%8.3f s ", s);
+	return buf;
+}
+
+static const char *verdict(int ok)
+{
+	return ok ? "PASS" : "FAIL";
+}
+
+static void *xmalloc(size_t n)
+{
+	void *p = malloc(n ? n : 1);
+
+	if (p == NULL) {
+		fprintf(stderr, "bench: out of memory (%zu bytes)\n", n);
+		exit(1);
+	}
+	return p;
+}
+
+/* ------------------------------------------------------------------ */
+/* Synthetic data                                                      */
+
+#define SIZE 100.0 /* half-width of the point box, world units */
+#define NOISE 0.2  /* pixel noise sigma */
+
+/*
+ * The benchmark camera: tu_camera with a fixed seed, square pixels (so that
+ * the n = 6 fits, which tie alpha to beta, fit the true model), mild
+ * barrel distortion in the brown model.
+ */
+static void bench_camera(cc_camera *cam)
+{
+	tu_rng r;
+
+	tu_seed(&r, 20240613);
+	tu_camera(&r, 0, SIZE, cam);
+	cam->in.beta = cam->in.alpha;
+	cam->dist.model = CC_DIST_BROWN;
+	cam->dist.nrad = 2;
+	cam->dist.k[0] = -0.10;
+	cam->dist.k[1] = 0.02;
+}
+
+/*
+ * Six well-spread points in [-1, 1]^3: no four of them are coplanar (the
+ * smallest |det| of the three edge vectors over all 15 quadruples is 1.1).
+ */
+static const double SIX[6][3] = {
+	{ 0.14, -0.92, 0.64 }, { 0.96, 0.96, 0.66 }, { -0.92, -0.77, 0.96 },
+	{ 0.08, -0.78, -0.99 }, { -0.77, 0.76, -0.40 }, { 0.49, 0.87, -0.29 }
+};
+
+static int six_points(const cc_camera *cam, cc_corr *out)
+{
+	tu_rng r;
+
+	tu_seed(&r, 6);
+	for (int i = 0; i < 6; i++) {
+		double P[3] = { SIX[i][0] * SIZE, SIX[i][1] * SIZE,
+		                SIX[i][2] * SIZE }, p[2];
+		if (cc_project(cam, P, p) != CC_OK)
+			return -1;
+		out[i].X = P[0], out[i].Y = P[1], out[i].Z = P[2];
+		out[i].x = p[0] + NOISE * tu_gauss(&r);
+		out[i].y = p[1] + NOISE * tu_gauss(&r);
+	}
+	return 0;
+}
+
+/* n points of the benchmark camera (the first n of one seeded stream). */
+static cc_corr *bench_points(size_t n)
+{
+	cc_camera cam;
+	cc_corr *p = xmalloc(n * sizeof *p);
+	tu_rng r;
+
+	bench_camera(&cam);
+	if (n == 6) {
+		if (six_points(&cam, p) != 0)
+			goto bad;
+		return p;
+	}
+	tu_seed(&r, 1);
+	if (tu_points(&r, &cam, SIZE, n, NOISE, p) != 0)
+		goto bad;
+	return p;
+bad:
+	fprintf(stderr, "bench: a synthetic point could not be projected\n");
+	exit(1);
+}
+
+/* ------------------------------------------------------------------ */
+/* In-process timing                                                   */
+
+typedef struct {
+	const char *name;
+	int nonlinear;
+	cc_dist_model dist;
+	int nrad;
+} config;
+
+static const config CONFIGS[] = {
+	{ "linear only", 0, CC_DIST_NONE, 0 },
+	{ "linear + LM fp q=2", 1, CC_DIST_FP, 2 },
+	{ "linear + LM brown k1 k2", 1, CC_DIST_BROWN, 2 },
+};
+enum { NCONF = sizeof CONFIGS / sizeof CONFIGS[0] };
+
+typedef struct {
+	int status;       /* cc_status of the calibration */
+	int nfree;        /* free parameters of the LM (0: linear) */
+	unsigned fix;     /* CC_FIX_* used */
+	long runs;
+	double med, min;  /* seconds per calibration */
+	int iterations;   /* LM trial steps */
+	double rms;       /* px, final */
+	char msg[512];    /* the error message when status != CC_OK */
+} cell;
+
+static cc_calib_opts config_opts(const config *c, size_t n)
+{
+	cc_calib_opts o = cc_calib_default_opts();
+
+	o.nonlinear = c->nonlinear;
+	if (c->nonlinear) {
+		o.dist = c->dist;
+		o.nrad = c->nrad;
+		/*
+		 * 13 free parameters need 2n > 13 residuals: at n = 6 (12
+		 * residuals) tie alpha to beta and fix the skew, leaving 11.
+		 */
+		if (2 * n <= 13)
+			o.fix = CC_FIX_SKEW | CC_FIX_ASPECT;
+	}
+	return o;
+}
+
+/*
+ * Median time of cc_calibrate(pts, n, o): one untimed warm-up (small n),
+ * then at least 3 timed runs and at least min_time seconds of them.
+ */
+static void time_calib(const cc_corr *pts, size_t n, const cc_calib_opts *o,
+                       double mintime, cell *c)
+{
+	cc_calib *out = xmalloc(sizeof *out);
+	size_t cap = 1024;
+	double *t = xmalloc(cap * sizeof *t), total = 0;
+	cc_error err;
+	long runs = 0;
+
+	memset(c, 0, sizeof *c);
+	c->fix = o->fix;
+	memset(&err, 0, sizeof err);
+	if (n < 100000) {
+		c->status = cc_calibrate(pts, n, o, out, &err);
+		if (c->status != CC_OK)
+			goto fail;
+	}
+	while (runs < 3 || total < mintime) {
+		double t0 = now(), dt;
+		memset(&err, 0, sizeof err);
+		c->status = cc_calibrate(pts, n, o, out, &err);
+		dt = now() - t0;
+		if (c->status != CC_OK)
+			goto fail;
+		if ((size_t)runs == cap)
+			t = realloc(t, (cap *= 2) * sizeof *t);
+		if (t == NULL) {
+			fprintf(stderr, "bench: out of memory\n");
+			exit(1);
+		}
+		t[runs++] = dt;
+		total += dt;
+	}
+	c->runs = runs;
+	c->min = t[0];
+	for (long i = 1; i < runs; i++)
+		if (t[i] < c->min)
+			c->min = t[i];
+	c->med = median(t, (size_t)runs);
+	c->nfree = out->nonlinear ? out->nfree : 0;
+	c->iterations = out->nonlinear ? out->lm.iterations : 0;
+	c->rms = out->final.rms;
+	free(t);
+	free(out);
+	return;
+fail:
+	snprintf(c->msg, sizeof c->msg, "%s", err.msg[0] ? err.msg
+	                                                  : cc_strerror(c->status));
+	free(t);
+	free(out);
+}
+
+/* ------------------------------------------------------------------ */
+/* Child processes                                                     */
+
+typedef struct {
+	double wall;   /* seconds, fork to reaped */
+	long maxrss;   /* KiB, ru_maxrss of the child */
+	int status;    /* wait status */
+} proc;
+
+static int proc_ok(const proc *p)
+{
+	return WIFEXITED(p->status) && WEXITSTATUS(p->status) == 0;
+}
+
+static void proc_describe(const proc *p, char *buf, size_t len)
+{
+	if (WIFEXITED(p->status) && WEXITSTATUS(p->status) == 127)
+		snprintf(buf, len, "exit status 127: could not be executed");
+	else if (WIFEXITED(p->status))
+		snprintf(buf, len, "exit status %d", WEXITSTATUS(p->status));
+	else if (WIFSIGNALED(p->status))
+		snprintf(buf, len, "killed by signal %d", WTERMSIG(p->status));
+	else
+		snprintf(buf, len, "wait status %d", p->status);
+}
+
+static void reap(pid_t pid, double t0, proc *p)
+{
+	struct rusage ru;
+
+	while (wait4(pid, &p->status, 0, &ru) < 0) {
+		if (errno != EINTR) {
+			perror("bench: wait4");
+			exit(1);
+		}
+	}
+	p->wall = now() - t0;
+	p->maxrss = ru.ru_maxrss;
+}
+
+/*
+ * fork + exec argv (argv[0] a path), wait4.  one_thread sets
+ * OPENBLAS_NUM_THREADS=1 in the child; stdout goes to /dev/null.
+ */
+static void run_exec(char *const argv[], int one_thread, proc *p)
+{
+	double t0;
+	pid_t pid;
+
+	fflush(NULL);
+	t0 = now();
+	pid = fork();
+	if (pid < 0) {
+		perror("bench: fork");
+		exit(1);
+	}
+	if (pid == 0) {
+		int fd = open("/dev/null", O_WRONLY);
+		if (fd >= 0)
+			dup2(fd, STDOUT_FILENO);
+		if (one_thread)
+			setenv("OPENBLAS_NUM_THREADS", "1", 1);
+		else
+			unsetenv("OPENBLAS_NUM_THREADS");
+		execv(argv[0], argv);
+		_exit(127);
+	}
+	reap(pid, t0, p);
+}
+
+/*
+ * Run fn(arg, fd) in a forked child that writes `len` bytes of results to
+ * the pipe fd; read them into res.  Returns 0 when the child exited 0 and
+ * wrote everything.
+ */
+static int run_child(void (*fn)(const void *arg, int fd), const void *arg,
+                     void *res, size_t len, proc *p)
+{
+	int fds[2];
+	size_t got = 0;
+	double t0;
+	pid_t pid;
+
+	if (pipe(fds) != 0) {
+		perror("bench: pipe");
+		exit(1);
+	}
+	fflush(NULL);
+	t0 = now();
+	pid = fork();
+	if (pid < 0) {
+		perror("bench: fork");
+		exit(1);
+	}
+	if (pid == 0) {
+		close(fds[0]);
+		fn(arg, fds[1]);
+		_exit(0);
+	}
+	close(fds[1]);
+	while (got < len) {
+		ssize_t k = read(fds[0], (char *)res + got, len - got);
+		if (k < 0 && errno == EINTR)
+			continue;
+		if (k <= 0)
+			break;
+		got += (size_t)k;
+	}
+	close(fds[0]);
+	reap(pid, t0, p);
+	return proc_ok(p) && got == len ? 0 : -1;
+}
+
+static void write_all(int fd, const void *buf, size_t len)
+{
+	const char *b = buf;
+
+	while (len > 0) {
+		ssize_t k = write(fd, b, len);
+		if (k < 0 && errno == EINTR)
+			continue;
+		if (k <= 0)
+			_exit(1);
+		b += k, len -= (size_t)k;
+	}
+}
+
+/* ------------------------------------------------------------------ */
+/* 1. In-process scaling                                               */
+
+static void child_idle(const void *arg, int fd)
+{
+	char c = 0;
+
+	(void)arg;
+	write_all(fd, &c, 1);
+}
+
+static void child_size(const void *arg, int fd)
+{
+	size_t n = *(const size_t *)arg;
+	cc_corr *pts = bench_points(n);
+	cell cells[NCONF];
+
+	for (int k = 0; k < NCONF; k++) {
+		cc_calib_opts o = config_opts(&CONFIGS[k], n);
+		time_calib(pts, n, &o, min_time, &cells[k]);
+	}
+	write_all(fd, cells, sizeof cells);
+	free(pts);
+}
+
+static void section_inprocess(void)
+{
+	static const size_t sizes[] = { 6, 50, 500, 5000, 50000, 500000,
+	                                1000000 };
+	cc_camera cam;
+	proc idle;
+	char c, b1[64], b2[32];
+	int n500_ok = -1;
+	double n500 = 0;
+
+	bench_camera(&cam);
+	printf("== 1. In-process cc_calibrate, per calibration\n");
+	printf("   Synthetic data: one camera (tu_camera seed 20240613, alpha = "
+	       "beta = %.1f px,\n", cam.in.alpha);
+	printf("   brown k1 = %.2f, k2 = %.2f), points uniform in [-%g, %g]^3 "
+	       "(seed 1), noise %.1f px;\n", cam.dist.k[0], cam.dist.k[1],
+	       SIZE, SIZE, NOISE);
+	printf("   n = 6: fixed well-spread points (no 4 coplanar).  Median "
+	       "of >= 3 runs and >= %.2f s\n", min_time);
+	printf("   per cell, after one warm-up run (n < 1e5).  p = free LM "
+	       "parameters.  Each size runs\n");
+	printf("   in its own forked child; peak RSS = ru_maxrss from "
+	       "wait4(), the child's whole process.\n");
+	if (run_child(child_idle, NULL, &c, 1, &idle) != 0) {
+		fprintf(stderr, "bench: the idle child failed\n");
+		exit(1);
+	}
+	printf("   An idle forked child (no data) peaks at %.1f MB: that "
+	       "baseline is inside every RSS figure.\n\n", idle.maxrss * 1024 / MB);
+	printf("  %9s  %-24s %3s %7s %12s %12s %5s %8s  %9s %9s\n", "n",
+	       "configuration", "p", "runs", "time/calib", "time/point", "iter",
+	       "rms_px", "peak RSS", "40 B/pt");
+	for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+		size_t n = sizes[s];
+		cell cells[NCONF];
+		proc p;
+		int rc = run_child(child_size, &n, cells, sizeof cells, &p);
+
+		if (rc != 0) {
+			proc_describe(&p, b1, sizeof b1);
+			printf("  %9zu  the child failed (%s)\n", n, b1);
+			continue;
+		}
+		for (int k = 0; k < NCONF; k++) {
+			const cell *ce = &cells[k];
+			char rss[16] = "", pb[16] = "";
+			if (k == 0) {
+				snprintf(rss, sizeof rss, "%6.1f MB", p.maxrss * 1024 / MB);
+				snprintf(pb, sizeof pb, "%6.2f MB", n * 40 / MB);
+			}
+			if (ce->status != CC_OK) {
+				printf("  %9zu  %-24s %3s %7s %12s %12s %5s %8s  %9s %9s\n"
+				       "             n/a: %s: %s\n", n, CONFIGS[k].name,
+				       "-", "-", "n/a", "n/a", "-", "-", rss, pb,
+				       cc_strerror((cc_status)ce->status), ce->msg);
+				continue;
+			}
+			printf("  %9zu  %-24s %3s %7ld %12s %9.1f ns %5d %8.4f  %9s "
+			       "%9s\n", n, CONFIGS[k].name,
+			       ce->nfree ? (sprintf(b2, "%d", ce->nfree), b2) : "-",
+			       ce->runs, fmt_time(ce->med, b1),
+			       ce->med / (double)n * 1e9, ce->iterations, ce->rms,
+			       rss, pb);
+			if (ce->fix & CC_FIX_ASPECT)
+				printf("             (p = %d: 2n = %zu residuals cannot "
+				       "fit the 13 parameters, so zero skew and unit "
+				       "aspect)\n", ce->nfree, 2 * n);
+			if (n == 500 && k == 2)
+				n500 = ce->med, n500_ok = ce->med * 1e3 <= T_N500_BROWN_MS;
+		}
+	}
+	printf("\n   target: n = 500, linear + LM brown k1 k2 <= %.1f ms "
+	       "in-process: ", T_N500_BROWN_MS);
+	if (n500_ok < 0)
+		printf("n/a\n\n");
+	else
+		printf("%.3f ms  %s\n\n", n500 * 1e3, verdict(n500_ok));
+}
+
+/* ------------------------------------------------------------------ */
+/* 2. Whole process on the sample                                      */
+
+static int exists_exec(const char *path)
+{
+	return access(path, X_OK) == 0;
+}
+
+static void section_process(void)
+{
+	enum { RUNS = 101 };
+	char out[4200], b1[64], b2[32], b3[32], b4[32];
+	char *cal[] = { (char *)camcal_path, "calibrate", (char *)sample_path,
+	                "-o", out, NULL };
+	char *ver[] = { (char *)camcal_path, "--version", NULL };
+	char *tru[] = { "/bin/true", NULL };
+	struct { const char *what; char **argv; int one; } rows[] = {
+		{ "/bin/true (fork/exec floor)", tru, 0 },
+		{ "camcal --version (start-up)", ver, 0 },
+		{ "camcal --version, OPENBLAS_NUM_THREADS=1", ver, 1 },
+		{ "camcal calibrate sample", cal, 0 },
+		{ "camcal calibrate sample, OPENBLAS_NUM_THREADS=1", cal, 1 },
+	};
+	enum { NR = sizeof rows / sizeof rows[0] };
+	double t[NR][RUNS], med[NR], mn[NR];
+	long rss[NR] = { 0 };
+
+	snprintf(out, sizeof out, "%s/x.yaml", tmpdir);
+	printf("== 2. Whole process: `%s calibrate %s -o %s`\n", camcal_path,
+	       sample_path, out);
+	printf("   fork + exec + wait4, wall time, median of %d runs per row "
+	       "(rows interleaved,\n   one warm-up round first); stdout to "
+	       "/dev/null.\n\n", RUNS);
+	for (int round = -1; round < RUNS; round++)
+		for (int r = 0; r < NR; r++) {
+			proc p;
+			run_exec(rows[r].argv, rows[r].one, &p);
+			if (!proc_ok(&p)) {
+				proc_describe(&p, b1, sizeof b1);
+				printf("   %s failed (%s)\n\n", rows[r].what, b1);
+				unlink(out);
+				return;
+			}
+			if (round >= 0)
+				t[r][round] = p.wall;
+			if (p.maxrss > rss[r])
+				rss[r] = p.maxrss;
+		}
+	unlink(out);
+	printf("   %-50s %12s %12s %9s\n", "command", "median", "min",
+	       "peak RSS");
+	for (int r = 0; r < NR; r++) {
+		mn[r] = t[r][0];
+		for (int i = 1; i < RUNS; i++)
+			mn[r] = t[r][i] < mn[r] ? t[r][i] : mn[r];
+		med[r] = median(t[r], RUNS);
+		printf("   %-50s %12s %12s %6.1f MB\n", rows[r].what,
+		       fmt_time(med[r], b1), fmt_time(mn[r], b2),
+		       rss[r] * 1024 / MB);
+	}
+	printf("\n   start-up over the fork/exec floor (--version - /bin/true): "
+	       "%s median\n", fmt_time(med[1] - med[0], b1));
+	printf("   OpenBLAS thread start-up (default - OPENBLAS_NUM_THREADS=1): "
+	       "calibrate %s median,\n   %s min; --version %s median, %s min\n",
+	       fmt_time(med[3] - med[4], b1), fmt_time(mn[3] - mn[4], b2),
+	       fmt_time(med[1] - med[2], b3), fmt_time(mn[1] - mn[2], b4));
+	printf("   target: whole process on the sample <= %.1f ms: %.3f ms  "
+	       "%s\n\n", T_PROC_MS, med[3] * 1e3,
+	       verdict(med[3] * 1e3 <= T_PROC_MS));
+}
+
+/* ------------------------------------------------------------------ */
+/* Writing inputs                                                      */
+
+static int write_points(const char *path, const cc_corr *p, size_t n)
+{
+	FILE *f = fopen(path, "w");
+
+	if (f == NULL)
+		return -1;
+	fprintf(f, "# camcal bench: synthetic X Y Z x y\n");
+	for (size_t i = 0; i < n; i++)
+		fprintf(f, "%.6f %.6f %.6f %.6f %.6f\n", p[i].X, p[i].Y, p[i].Z,
+		        p[i].x, p[i].y);
+	return fclose(f);
+}
+
+/* ------------------------------------------------------------------ */
+/* 3. Batch                                                            */
+
+enum { NBATCH = 1000, NBATCH_PTS = 500 };
+
+static int batch_camera(int i, cc_camera *cam)
+{
+	tu_rng r;
+
+	tu_seed(&r, 7000 + (uint64_t)i);
+	tu_camera(&r, 0, SIZE, cam);
+	cam->dist.model = CC_DIST_FP;
+	cam->dist.nrad = 2;
+	cam->dist.k[0] = tu_uniform(&r, 0, 0.2);
+	cam->dist.k[1] = tu_uniform(&r, 0, 0.05);
+	return 0;
+}
+
+static void section_batch(void)
+{
+	enum { ROUNDS = 3 };
+	char **argv = xmalloc((NBATCH + 5) * sizeof *argv);
+	char outdir[4200], b1[64], b2[32];
+	cc_corr *p = xmalloc(NBATCH_PTS * sizeof *p);
+	double t[ROUNDS], med;
+	long bytes = 0;
+
+	printf("== 3. Batch: one `camcal calibrate -O DIR f1 ... f%d` call, "
+	       "%d points each\n", NBATCH, NBATCH_PTS);
+	printf("   %d different cameras (tu_camera seeds 7000..%d, fp "
+	       "distortion kappa1 in [0, 0.2],\n   kappa2 in [0, 0.05]), noise "
+	       "%.1f px, default options (linear + LM fp q=2);\n   the summary "
+	       "on stdout to /dev/null.  %d calls, median.\n\n", NBATCH,
+	       7000 + NBATCH - 1, NOISE, ROUNDS);
+	snprintf(outdir, sizeof outdir, "%s/out", tmpdir);
+	if (mkdir(outdir, 0700) != 0 && errno != EEXIST) {
+		perror(outdir);
+		exit(1);
+	}
+	argv[0] = (char *)camcal_path;
+	argv[1] = "calibrate";
+	argv[2] = "-O";
+	argv[3] = outdir;
+	for (int i = 0; i < NBATCH; i++) {
+		cc_camera cam;
+		tu_rng r;
+		struct stat st;
+		char *path = xmalloc(strlen(tmpdir) + 32);
+
+		sprintf(path, "%s/b%04d.txt", tmpdir, i);
+		batch_camera(i, &cam);
+		tu_seed(&r, 9000 + (uint64_t)i);
+		if (tu_points(&r, &cam, SIZE, NBATCH_PTS, NOISE, p) != 0 ||
+		    write_points(path, p, NBATCH_PTS) != 0) {
+			fprintf(stderr, "bench: cannot write %s\n", path);
+			exit(1);
+		}
+		if (stat(path, &st) == 0)
+			bytes += (long)st.st_size;
+		argv[4 + i] = path;
+	}
+	argv[4 + NBATCH] = NULL;
+	for (int k = 0; k < ROUNDS; k++) {
+		proc pr;
+		run_exec(argv, 0, &pr);
+		if (!proc_ok(&pr)) {
+			proc_describe(&pr, b1, sizeof b1);
+			printf("   the batch failed (%s)\n\n", b1);
+			goto out;
+		}
+		t[k] = pr.wall;
+		printf("   call %d: %s  (%.0f calibrations/s, peak RSS %.1f MB)\n",
+		       k + 1, fmt_time(pr.wall, b1), NBATCH / pr.wall,
+		       pr.maxrss * 1024 / MB);
+	}
+	med = median(t, ROUNDS);
+	printf("   inputs: %.1f MB in %d files; median %s per call = %s per "
+	       "calibration\n", bytes / MB, NBATCH, fmt_time(med, b1),
+	       fmt_time(med / NBATCH, b2));
+	printf("   target: batch >= %.0f calibrations/s: %.0f/s  %s\n\n",
+	       T_BATCH_PER_S, NBATCH / med, verdict(NBATCH / med >= T_BATCH_PER_S));
+out:
+	for (int i = 0; i < NBATCH; i++) {
+		char o[4300];
+		snprintf(o, sizeof o, "%s/b%04d.yaml", outdir, i);
+		unlink(o);
+		unlink(argv[4 + i]);
+		free(argv[4 + i]);
+	}
+	rmdir(outdir);
+	free(argv);
+	free(p);
+}
+
+/* ------------------------------------------------------------------ */
+/* 4. 10^6 points end to end                                           */
+
+typedef struct {
+	int status;
+	size_t n;
+	double t_load, t_calib; /* seconds */
+	double rms;
+	int iterations;
+	char msg[512];
+} e2e;
+
+/* In-process breakdown: cc_points_load, then cc_calibrate (defaults). */
+static void child_e2e(const void *arg, int fd)
+{
+	const char *path = arg;
+	cc_points pts = { 0 };
+	cc_calib *c = xmalloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_error err;
+	e2e r;
+	double t0;
+
+	memset(&r, 0, sizeof r);
+	memset(&err, 0, sizeof err);
+	t0 = now();
+	r.status = cc_points_load(path, &pts, &err);
+	r.t_load = now() - t0;
+	r.n = pts.n;
+	if (r.status == CC_OK) {
+		t0 = now();
+		r.status = cc_calibrate(pts.p, pts.n, &o, c, &err);
+		r.t_calib = now() - t0;
+		r.rms = c->final.rms;
+		r.iterations = c->lm.iterations;
+	}
+	snprintf(r.msg, sizeof r.msg, "%s", err.msg);
+	write_all(fd, &r, sizeof r);
+	cc_points_free(&pts);
+	free(c);
+}
+
+static void section_million(void)
+{
+	enum { N = 1000000, CHUNK = 10000, ROUNDS = 3 };
+	char path[4200], out[4200], b1[64], b2[32];
+	char *argv[] = { (char *)camcal_path, "calibrate", path, "-o", out,
+	                 NULL };
+	cc_corr *p = xmalloc(CHUNK * sizeof *p);
+	cc_camera cam;
+	tu_rng r;
+	FILE *f;
+	struct stat st;
+	double t[ROUNDS], med, rss_mb, tw;
+	long rss = 0;
+	proc pr;
+	e2e br;
+
+	snprintf(path, sizeof path, "%s/million.txt", tmpdir);
+	snprintf(out, sizeof out, "%s/million.yaml", tmpdir);
+	printf("== 4. n = 10^6 end to end: `camcal calibrate FILE -o OUT` "
+	       "(parse + calibrate + write)\n");
+	/* the section-1 camera and point stream, written as %.6f */
+	bench_camera(&cam);
+	tu_seed(&r, 1);
+	tw = now();
+	f = fopen(path, "w");
+	if (f == NULL) {
+		perror(path);
+		exit(1);
+	}
+	fprintf(f, "# camcal bench: %d synthetic points X Y Z x y\n", N);
+	for (int done = 0; done < N; done += CHUNK) {
+		if (tu_points(&r, &cam, SIZE, CHUNK, NOISE, p) != 0) {
+			fprintf(stderr, "bench: projection failed\n");
+			exit(1);
+		}
+		for (int i = 0; i < CHUNK; i++)
+			fprintf(f, "%.6f %.6f %.6f %.6f %.6f\n", p[i].X, p[i].Y,
+			        p[i].Z, p[i].x, p[i].y);
+	}
+	if (fclose(f) != 0 || stat(path, &st) != 0) {
+		perror(path);
+		exit(1);
+	}
+	tw = now() - tw;
+	free(p);
+	printf("   input: %d points, %.1f MB of text (%.1f B/line), written "
+	       "in %.2f s (not timed below)\n", N, st.st_size / MB,
+	       (double)st.st_size / N, tw);
+	printf("   default options (linear + LM fp q=2); %d runs, median wall; "
+	       "peak RSS = max ru_maxrss\n\n", ROUNDS);
+	for (int k = 0; k < ROUNDS; k++) {
+		run_exec(argv, 0, &pr);
+		if (!proc_ok(&pr)) {
+			proc_describe(&pr, b1, sizeof b1);
+			printf("   camcal failed (%s)\n\n", b1);
+			goto out;
+		}
+		t[k] = pr.wall;
+		rss = pr.maxrss > rss ? pr.maxrss : rss;
+		printf("   run %d: wall %s, peak RSS %.1f MB\n", k + 1,
+		       fmt_time(pr.wall, b1), pr.maxrss * 1024 / MB);
+	}
+	med = median(t, ROUNDS);
+	rss_mb = rss * 1024 / MB;
+	if (run_child(child_e2e, path, &br, sizeof br, &pr) == 0 &&
+	    br.status == CC_OK)
+		printf("   in-process breakdown (forked child): cc_points_load "
+		       "%s (%.0f ns/point), cc_calibrate %s\n   (%d LM "
+		       "iterations, rms %.4f px); child peak RSS %.1f MB\n",
+		       fmt_time(br.t_load, b1), br.t_load / N * 1e9,
+		       fmt_time(br.t_calib, b2), br.iterations, br.rms,
+		       pr.maxrss * 1024 / MB);
+	else
+		printf("   in-process breakdown failed: %s\n", br.msg);
+	printf("   parsed points: %.1f MB (40 B/point); RSS / parsed = %.2f\n",
+	       N * 40 / MB, rss_mb / (N * 40 / MB));
+	printf("   target: wall <= %.1f s: %.3f s  %s\n", T_1E6_WALL_S, med,
+	       verdict(med <= T_1E6_WALL_S));
+	printf("   target: RSS <= 2 x 40 MB + 32 MB = %.0f MB: %.1f MB  %s\n\n",
+	       T_1E6_RSS_MB, rss_mb, verdict(rss_mb <= T_1E6_RSS_MB));
+out:
+	unlink(path);
+	unlink(out);
+}
+
+/* ------------------------------------------------------------------ */
+/* --one FILE                                                          */
+
+static int one(const char *path)
+{
+	cc_points pts = { 0 };
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_calib *c = xmalloc(sizeof *c);
+	cc_error err;
+	cell ce;
+	cc_status s;
+	double K[3][3];
+
+	memset(&err, 0, sizeof err);
+	if ((s = cc_points_load(path, &pts, &err)) != CC_OK) {
+		fprintf(stderr, "bench: %s: %s\n", path, err.msg);
+		return 1;
+	}
+	/* OpenCV's model: fx, fy, cx, cy, k1, k2 free; no skew, p = k3 = 0 */
+	o.dist = CC_DIST_BROWN;
+	o.nrad = 2;
+	o.tangential = 0;
+	o.fix = CC_FIX_SKEW;
+	time_calib(pts.p, pts.n, &o, min_time, &ce);
+	if (ce.status != CC_OK) {
+		fprintf(stderr, "bench: %s: %s\n", path, ce.msg);
+		return 1;
+	}
+	memset(&err, 0, sizeof err);
+	cc_calibrate(pts.p, pts.n, &o, c, &err);
+	cc_camera_K(&c->cam.in, K);
+	printf("camcal_one file=%s n=%zu runs=%ld median_ms=%.6f min_ms=%.6f "
+	       "rms_px=%.9f iterations=%d nfree=%d fx=%.9g fy=%.9g cx=%.9g "
+	       "cy=%.9g k1=%.9g k2=%.9g\n", path, pts.n, ce.runs, ce.med * 1e3,
+	       ce.min * 1e3, c->final.rms, c->lm.iterations, c->nfree,
+	       K[0][0], K[1][1], K[0][2], K[1][2], c->cam.dist.k[0],
+	       c->cam.dist.k[1]);
+	cc_points_free(&pts);
+	free(c);
+	return 0;
+}
+
+/* ------------------------------------------------------------------ */
+
+/*
+ * The load average, to show how busy the machine was (Linux only); own is
+ * the benchmark's own share (about 1 at the end of a run).
+ */
+static void print_load(const char *when, double own)
+{
+	FILE *f = fopen("/proc/loadavg", "r");
+	double a, b, c;
+
+	if (f == NULL)
+		return;
+	if (fscanf(f, "%lf %lf %lf", &a, &b, &c) == 3)
+		printf("load average %s: %.2f %.2f %.2f (1, 5, 15 min)%s\n", when,
+		       a, b, c, a > own + 0.5 ? "; other processes compete for the "
+		       "CPUs, times are inflated" : "");
+	fclose(f);
+}
+
+static void usage(FILE *f)
+{
+	fprintf(f, "usage: bench [--camcal PATH] [--sample FILE] "
+	           "[--min-time SECONDS] [--only 1234]\n"
+	           "       bench --one FILE [--min-time SECONDS]\n");
+}
+
+int main(int argc, char **argv)
+{
+	const char *onefile = NULL, *td;
+	double t0 = now();
+
+	for (int i = 1; i < argc; i++) {
+		if (strcmp(argv[i], "--camcal") == 0 && i + 1 < argc)
+			camcal_path = argv[++i];
+		else if (strcmp(argv[i], "--sample") == 0 && i + 1 < argc)
+			sample_path = argv[++i];
+		else if (strcmp(argv[i], "--one") == 0 && i + 1 < argc)
+			onefile = argv[++i];
+		else if (strcmp(argv[i], "--min-time") == 0 && i + 1 < argc)
+			min_time = atof(argv[++i]);
+		else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc)
+			only = argv[++i];
+		else if (strcmp(argv[i], "-h") == 0 ||
+		         strcmp(argv[i], "--help") == 0) {
+			usage(stdout);
+			return 0;
+		} else {
+			usage(stderr);
+			return 2;
+		}
+	}
+	if (onefile != NULL)
+		return one(onefile);
+
+	td = getenv("TMPDIR");
+	snprintf(tmpdir, sizeof tmpdir, "%s/camcal-bench.XXXXXX",
+	         td && *td ? td : "/tmp");
+	if (mkdtemp(tmpdir) == NULL) {
+		perror("bench: mkdtemp");
+		return 1;
+	}
+	printf("camcal %s benchmark: %ld online CPUs; times are "
+	       "CLOCK_MONOTONIC; MB = 10^6 bytes\n", CAMCAL_VERSION,
+	       sysconf(_SC_NPROCESSORS_ONLN));
+	print_load("at start", 0);
+	printf("\n");
+	if (want(1))
+		section_inprocess();
+	if (!want(2) && !want(3) && !want(4))
+		;
+	else if (!exists_exec(camcal_path))
+		printf("== 2-4: n/a: %s is not an executable (build it, or pass "
+		       "--camcal PATH)\n", camcal_path);
+	else {
+		if (want(2))
+			section_process();
+		if (want(3))
+			section_batch();
+		if (want(4))
+			section_million();
+	}
+	rmdir(tmpdir);
+	print_load("at the end", 1);
+	printf("total benchmark time %.1f s\n", now() - t0);
+	return 0;
+}
