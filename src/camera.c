@@ -152,13 +152,21 @@ void cc_reprojection_masked(const cc_camera *cam, const cc_corr *pts,
                             size_t n, const unsigned char *mask,
                             cc_reproj *out)
 {
+	double intr[CC_NI] = { cam->in.alpha, cam->in.beta,
+	                       cc_rad(cam->in.theta_deg), cam->in.x0,
+	                       cam->in.y0 };
+	double pose[CC_NPOSE] = { 0, 0, 0, cam->t[0], cam->t[1], cam->t[2] };
+	cc_model_view v;
+
+	cc_model_prepare(cam->dist.model, intr, cam->dist.k, pose,
+	                 &cam->R[0][0], &v);
 	memset(out, 0, sizeof *out);
 	for (size_t i = 0; i < n; i++) {
 		double r[2];
 		if (mask && !mask[i])
 			continue;
 		out->n++;
-		if (cc_residual(cam, &pts[i], r) != CC_OK) {
+		if (cc_model_residual_v(&v, &pts[i], r, NULL) != 0) {
 			out->failed++;
 			continue;
 		}

@@ -134,34 +134,19 @@ static void left_jacobian(const double w[3], double Jl[3][3])
 		}
 }
 
-/* Camera point and d Xc / d pose (3 x 6). */
-static void pose_point(const double pose[CC_NPOSE], const double *R0,
-                       const cc_corr *c, double Xc[3], double dX[3][6])
+/* d Xc / d pose (3 x 6): d(R P) = -[R P]x Jl dw, d t = I. */
+static void pose_jacobian(const double RP[3], double Jl[3][3],
+                          double dX[3][6])
 {
-	double R[3][3], Y[3], RY[3], Jl[3][3];
-	double P[3] = { c->X, c->Y, c->Z };
+	double S[3][3] = { { 0, RP[2], -RP[1] }, { -RP[2], 0, RP[0] },
+	                   { RP[1], -RP[0], 0 } }; /* -[RP]x */
 
 	for (int i = 0; i < 3; i++)
-		Y[i] = cc_dot3(R0 + 3 * i, P);
-	cc_rodrigues(pose, R);
-	for (int i = 0; i < 3; i++) {
-		RY[i] = cc_dot3(R[i], Y);
-		Xc[i] = RY[i] + pose[3 + i];
-	}
-	if (dX == NULL)
-		return;
-	/* d(R Y) = -[RY]x Jl dw */
-	left_jacobian(pose, Jl);
-	{
-		double S[3][3] = { { 0, RY[2], -RY[1] }, { -RY[2], 0, RY[0] },
-		                   { RY[1], -RY[0], 0 } }; /* -[RY]x */
-		for (int i = 0; i < 3; i++)
-			for (int j = 0; j < 3; j++) {
-				dX[i][j] = S[i][0] * Jl[0][j] + S[i][1] * Jl[1][j] +
-				           S[i][2] * Jl[2][j];
-				dX[i][3 + j] = i == j;
-			}
-	}
+		for (int j = 0; j < 3; j++) {
+			dX[i][j] = S[i][0] * Jl[0][j] + S[i][1] * Jl[1][j] +
+			           S[i][2] * Jl[2][j];
+			dX[i][3 + j] = i == j;
+		}
 }
 
 static void intrinsics_k5(const double in[CC_NI], double k5[5],
@@ -222,31 +207,64 @@ static void jacobian(const double k5[5], double dk5[5][3],
 	}
 }
 
+void cc_model_prepare(cc_dist_model dm, const double intr[CC_NI],
+                      const double dist[CC_ND], const double pose[CC_NPOSE],
+                      const double *R0, cc_model_view *v)
+{
+	double Rw[3][3];
+
+	v->dm = dm;
+	memcpy(v->dist, dist, sizeof v->dist);
+	cc_rodrigues(pose, Rw);
+	for (int i = 0; i < 3; i++) {
+		for (int j = 0; j < 3; j++)
+			v->R[i][j] = Rw[i][0] * R0[j] + Rw[i][1] * R0[3 + j] +
+			             Rw[i][2] * R0[6 + j];
+		v->t[i] = pose[3 + i];
+	}
+	left_jacobian(pose, v->Jl);
+	intrinsics_k5(intr, v->k5, v->dk5);
+}
+
+int cc_model_residual_v(const cc_model_view *v, const cc_corr *c, double r[2],
+                        double J[2][CC_NVIEW])
+{
+	double P[3] = { c->X, c->Y, c->Z }, RP[3], Xc[3], dX[3][6], n[2];
+	cc_model_view *mv = (cc_model_view *)v; /* jacobian() reads only */
+	distorted o;
+
+	for (int i = 0; i < 3; i++) {
+		RP[i] = cc_dot3(v->R[i], P);
+		Xc[i] = RP[i] + v->t[i];
+	}
+	if (!(Xc[2] > 0))
+		return -1;
+	n[0] = Xc[0] / Xc[2];
+	n[1] = Xc[1] / Xc[2];
+	if (v->dm == CC_DIST_BROWN)
+		brown(v->dist, n, &o);
+	else if (v->dm == CC_DIST_FP)
+		fp(v->dist, v->k5, c, n, &o);
+	else
+		none(n, &o);
+	r[0] = c->x - (v->k5[FX] * o.xd[0] + v->k5[SK] * o.xd[1] + v->k5[CX]);
+	r[1] = c->y - (v->k5[FY] * o.xd[1] + v->k5[CY]);
+	if (J != NULL) {
+		pose_jacobian(RP, mv->Jl, dX);
+		jacobian(v->k5, mv->dk5, &o, Xc, dX, J);
+	}
+	return 0;
+}
+
 int cc_model_residual(cc_dist_model dm, const double intr[CC_NI],
                       const double dist[CC_ND], const double pose[CC_NPOSE],
                       const double *R0, const cc_corr *c, double r[2],
                       double J[2][CC_NVIEW])
 {
-	double Xc[3], dX[3][6], k5[5], dk5[5][3], n[2];
-	distorted o;
+	cc_model_view v;
 
-	pose_point(pose, R0, c, Xc, J ? dX : NULL);
-	if (!(Xc[2] > 0))
-		return -1;
-	intrinsics_k5(intr, k5, J ? dk5 : NULL);
-	n[0] = Xc[0] / Xc[2];
-	n[1] = Xc[1] / Xc[2];
-	if (dm == CC_DIST_BROWN)
-		brown(dist, n, &o);
-	else if (dm == CC_DIST_FP)
-		fp(dist, k5, c, n, &o);
-	else
-		none(n, &o);
-	r[0] = c->x - (k5[FX] * o.xd[0] + k5[SK] * o.xd[1] + k5[CX]);
-	r[1] = c->y - (k5[FY] * o.xd[1] + k5[CY]);
-	if (J != NULL)
-		jacobian(k5, dk5, &o, Xc, dX, J);
-	return 0;
+	cc_model_prepare(dm, intr, dist, pose, R0, &v);
+	return cc_model_residual_v(&v, c, r, J);
 }
 
 int cc_fp_undistort_radius(const double kappa[3], double r_ideal,

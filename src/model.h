@@ -33,6 +33,25 @@ int cc_model_residual(cc_dist_model dm, const double intr[CC_NI],
                       const double *R0, const cc_corr *c, double r[2],
                       double J[2][CC_NVIEW]);
 
+/*
+ * A view's constants, computed once per evaluation rather than per point:
+ * R = exp([w]x) R0, the rotation's left Jacobian, K's entries and their
+ * derivatives.  cc_model_residual() is cc_model_prepare() followed by
+ * cc_model_residual_v().
+ */
+typedef struct {
+	cc_dist_model dm;
+	double dist[CC_ND];
+	double R[3][3], t[3], Jl[3][3];
+	double k5[5], dk5[5][3];
+} cc_model_view;
+
+void cc_model_prepare(cc_dist_model dm, const double intr[CC_NI],
+                      const double dist[CC_ND], const double pose[CC_NPOSE],
+                      const double *R0, cc_model_view *v);
+int cc_model_residual_v(const cc_model_view *v, const cc_corr *c, double r[2],
+                        double J[2][CC_NVIEW]);
+
 /* Apply the distortion to the ideal normalised point (brown, forward). */
 void cc_brown_distort(const double k[CC_ND], const double xn[2],
                       double xd[2]);

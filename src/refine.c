@@ -63,34 +63,86 @@ static void shared_full(const problem *pr, const double *p, double full[NS])
 		                          : pr->base[i];
 }
 
-/* Add one point's weighted contribution to the upper triangle. */
-static void accumulate(const problem *pr, int nf, int base, double w,
-                       const double r[2], double J[2][CC_NVIEW],
-                       double *JtJ, double *Jtr)
+/*
+ * One view's columns of the full vector that are free: their index in
+ * the free vector and their coefficient (shared entries through the map,
+ * the view's six pose entries directly).
+ */
+static int view_columns(const problem *pr, int base, int col[CC_NVIEW],
+                        int idx[CC_NVIEW], double cf[CC_NVIEW])
 {
-	double Jf[2][NS + CC_NPOSE];
-	int idx[NS + CC_NPOSE], k = 0;
+	int m = 0;
 
-	memset(Jf, 0, sizeof Jf);
-	for (int i = 0; i < NS; i++)
-		if (pr->map[i] >= 0) {
-			Jf[0][pr->map[i]] += pr->coef[i] * J[0][i];
-			Jf[1][pr->map[i]] += pr->coef[i] * J[1][i];
+	for (int i = 0; i < CC_NVIEW; i++) {
+		int fi = i < NS ? pr->map[i] : base + (i - NS);
+		if (fi < 0)
+			continue;
+		col[m] = i;
+		idx[m] = fi;
+		cf[m] = i < NS ? pr->coef[i] : 1;
+		m++;
+	}
+	return m;
+}
+
+/*
+ * Add a view's sums, gathered over its live columns in A (upper, m x m,
+ * leading dimension CC_NVIEW) and g, into J^T J and J^T r.  Two columns
+ * tied to one parameter (unit aspect) meet on its diagonal twice.
+ */
+static void scatter(int m, const int *idx, const double *cf, const double *A,
+                    const double *g, int nf, double *JtJ, double *Jtr)
+{
+	for (int b = 0; b < m; b++) {
+		Jtr[idx[b]] += cf[b] * g[b];
+		for (int a = 0; a <= b; a++) {
+			int lo = idx[a] < idx[b] ? idx[a] : idx[b];
+			int hi = idx[a] < idx[b] ? idx[b] : idx[a];
+			double v = cf[a] * cf[b] * A[a + CC_NVIEW * b];
+			JtJ[lo + (size_t)nf * hi] += v;
+			if (a != b && lo == hi)
+				JtJ[lo + (size_t)nf * hi] += v;
 		}
-	for (k = 0; k < pr->ns; k++)
-		idx[k] = k;
-	for (int j = 0; j < CC_NPOSE; j++, k++) {
-		Jf[0][k] = J[0][CC_J_POSE + j];
-		Jf[1][k] = J[1][CC_J_POSE + j];
-		idx[k] = base + j;
 	}
-	for (int a = 0; a < k; a++) {
-		double wa0 = w * Jf[0][a], wa1 = w * Jf[1][a];
-		Jtr[idx[a]] += wa0 * r[0] + wa1 * r[1];
-		for (int b = a; b < k; b++)
-			JtJ[idx[a] + (size_t)nf * idx[b]] += wa0 * Jf[0][b] +
-			                                      wa1 * Jf[1][b];
+}
+
+/* One view's cost and, when JtJ is not NULL, its normal equations. */
+static int view_normal(const problem *pr, int v, const double *p,
+                       const double full[NS], double *cost, double *JtJ,
+                       double *Jtr)
+{
+	const cc_view *vw = &pr->views[v];
+	int base = pr->ns + CC_NPOSE * v, nf = pr->ns + CC_NPOSE * pr->nviews;
+	int col[CC_NVIEW], idx[CC_NVIEW], m;
+	double cf[CC_NVIEW], A[CC_NVIEW * CC_NVIEW], g[CC_NVIEW];
+	cc_model_view mv;
+
+	cc_model_prepare(pr->dm, full, full + CC_NI, p + base, &pr->R0[v][0][0],
+	                 &mv);
+	m = view_columns(pr, base, col, idx, cf);
+	memset(A, 0, sizeof A);
+	memset(g, 0, sizeof g);
+	for (size_t k = 0; k < vw->n; k++) {
+		double r[2], J[2][CC_NVIEW], w, f0[CC_NVIEW], f1[CC_NVIEW];
+		if (vw->mask && !vw->mask[k])
+			continue;
+		if (cc_model_residual_v(&mv, &vw->pts[k], r, JtJ ? J : NULL))
+			return -1;
+		*cost += loss(pr, r[0] * r[0] + r[1] * r[1], &w);
+		if (JtJ == NULL)
+			continue;
+		for (int a = 0; a < m; a++)
+			f0[a] = J[0][col[a]], f1[a] = J[1][col[a]];
+		for (int b = 0; b < m; b++) {
+			double u = w * f0[b], t = w * f1[b];
+			g[b] += u * r[0] + t * r[1];
+			for (int a = 0; a <= b; a++)
+				A[a + CC_NVIEW * b] += f0[a] * u + f1[a] * t;
+		}
 	}
+	if (JtJ != NULL)
+		scatter(m, idx, cf, A, g, nf, JtJ, Jtr);
+	return 0;
 }
 
 /* The LM's normal-equation callback (see cc_lm_normal_fn). */
@@ -102,23 +154,9 @@ static int normal_eq(const double *p, double *sse, double *JtJ, double *Jtr,
 	double full[NS], cost = 0;
 
 	shared_full(pr, p, full);
-	for (int v = 0; v < pr->nviews; v++) {
-		const cc_view *vw = &pr->views[v];
-		int base = pr->ns + CC_NPOSE * v;
-		const double *pose = p + base;
-		for (size_t k = 0; k < vw->n; k++) {
-			double r[2], J[2][CC_NVIEW], w;
-			if (vw->mask && !vw->mask[k])
-				continue;
-			if (cc_model_residual(pr->dm, full, full + CC_NI, pose,
-			                      &pr->R0[v][0][0], &vw->pts[k], r,
-			                      JtJ ? J : NULL) != 0)
-				return -1;
-			cost += loss(pr, r[0] * r[0] + r[1] * r[1], &w);
-			if (JtJ != NULL)
-				accumulate(pr, nf, base, w, r, J, JtJ, Jtr);
-		}
-	}
+	for (int v = 0; v < pr->nviews; v++)
+		if (view_normal(pr, v, p, full, &cost, JtJ, Jtr) != 0)
+			return -1;
 	if (JtJ != NULL)
 		for (int a = 0; a < nf; a++)
 			for (int b = a + 1; b < nf; b++)
