@@ -473,6 +473,39 @@ static char *batch_path(const char *dir, const char *path)
 	return out;
 }
 
+static int cmp_str(const void *a, const void *b)
+{
+	return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* Two inputs with one base name would write one DIR/NAME.yaml. */
+static int batch_names_unique(const char *dir, int nfiles, char **files)
+{
+	char **names = calloc((size_t)nfiles, sizeof *names);
+	int dup = -1;
+
+	if (names == NULL) {
+		cli_msg("out of memory");
+		return -1;
+	}
+	for (int i = 0; i < nfiles; i++)
+		if ((names[i] = batch_path(dir, files[i])) == NULL)
+			dup = i;
+	if (dup < 0) {
+		qsort(names, (size_t)nfiles, sizeof *names, cmp_str);
+		for (int i = 1; i < nfiles && dup < 0; i++)
+			if (strcmp(names[i - 1], names[i]) == 0)
+				dup = i;
+		if (dup >= 0)
+			cli_msg("two inputs would both write %s: rename one",
+			        names[dup]);
+	}
+	for (int i = 0; i < nfiles; i++)
+		free(names[i]);
+	free(names);
+	return dup >= 0 ? -1 : 0;
+}
+
 static int batch(options *o, int nfiles, char **files)
 {
 	cc_points pts = { 0 };
@@ -523,6 +556,31 @@ static int batch(options *o, int nfiles, char **files)
 	return failed ? EXIT_FAIL : EXIT_OK;
 }
 
+/* Options that cannot go together are a usage error (exit 2). */
+static int check_combination(const options *o)
+{
+	const cc_calib_opts *c = &o->co;
+	int robust = c->reject > 0 || c->ransac || c->loss != CC_LOSS_NONE;
+	const char *why = NULL;
+
+	if (c->tangential && c->dist != CC_DIST_BROWN)
+		why = "--tangential needs --distortion brown";
+	else if (c->affine && (robust || o->joint))
+		why = "--model affine takes no --reject, --loss, --ransac or "
+		      "--joint";
+	else if (o->joint && (c->ransac || !c->nonlinear))
+		why = "--joint is a refinement: not with --ransac or --linear";
+	if (why != NULL) {
+		cli_msg("%s", why);
+		cmd_usage(CMD_CALIBRATE_USAGE, stderr);
+		return EXIT_USAGE;
+	}
+	if (!c->nonlinear && (c->fix || c->loss != CC_LOSS_NONE))
+		cli_msg("warning: --linear ignores --zero-skew, --unit-aspect, "
+		        "--fix-center and --loss");
+	return 0;
+}
+
 int cmd_calibrate(int argc, char **argv)
 {
 	options o;
@@ -539,10 +597,8 @@ int cmd_calibrate(int argc, char **argv)
 			return rc;
 	}
 	argc -= optind, argv += optind;
-	if (o.co.tangential && o.co.dist != CC_DIST_BROWN) {
-		cli_msg("--tangential needs --distortion brown");
-		return EXIT_USAGE;
-	}
+	if ((rc = check_combination(&o)) != 0)
+		return rc;
 	if (o.joint) {
 		if (o.outdir != NULL || argc == 0) {
 			cli_msg("--joint takes one or more input files (one view "
@@ -557,6 +613,8 @@ int cmd_calibrate(int argc, char **argv)
 			        "-o, --residuals or --plot");
 			return EXIT_USAGE;
 		}
+		if (batch_names_unique(o.outdir, argc, argv) != 0)
+			return EXIT_USAGE;
 		rc = batch(&o, argc, argv);
 		free(o.mask);
 		return rc;

@@ -71,5 +71,11 @@ int main(int argc, char **argv)
 		usage_all(stderr);
 		return EXIT_USAGE;
 	}
-	return c->fn(argc - 1, argv + 1);
+	{
+		/* getopt names the program by argv[0]: "camcal calibrate" */
+		char prog[64];
+		snprintf(prog, sizeof prog, "camcal %s", c->name);
+		argv[1] = prog;
+		return c->fn(argc - 1, argv + 1);
+	}
 }
