@@ -40,7 +40,7 @@ LIB_SRC = src/status.c src/io.c src/dlt.c src/camera.c src/decompose.c \
 CLI_SRC = src/main.c src/cli.c src/cmd_calibrate.c src/cmd_tools.c \
           src/cmd_camera.c
 HDR     = include/camcal.h src/internal.h src/model.h src/refine.h \
-          src/robust.h src/planar.h src/yaml_util.h \
+          src/robust.h src/planar.h src/yaml_util.h src/camfile.h \
           src/cli.h src/cmd.h
 
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/%.o)

@@ -17,45 +17,7 @@
 #include "internal.h"
 #include "yaml_util.h"
 
-/*
- * Shared by the camera-file modules (camfile.c, yaml_camcal.c,
- * yaml_opencv.c, yaml_ros.c).  They belong in yaml_util.h; until they
- * move there, each module repeats the prototypes it uses word for word.
- */
-long cc_camfile_line(yaml_node_t *n);
-long cc_camfile_at(cc_yr *r, yaml_node_t *m, const char *key);
-cc_status cc_camfile_check(const cc_calib *c, cc_format fmt, cc_error *err);
-cc_status cc_camfile_get(cc_yr *r, yaml_node_t *m, const char *in,
-                         const char *key, yaml_node_type_t type,
-                         int required, yaml_node_t **out, cc_error *err);
-cc_status cc_camfile_num(cc_yr *r, yaml_node_t *m, const char *in,
-                         const char *key, double *v, cc_error *err);
-cc_status cc_camfile_int(cc_yr *r, yaml_node_t *m, const char *in,
-                         const char *key, long lo, long hi, long *v,
-                         cc_error *err);
-cc_status cc_camfile_name(cc_yr *r, yaml_node_t *root, cc_calib *c,
-                          cc_error *err);
-cc_status cc_camfile_seq(cc_yr *r, yaml_node_t *m, const char *in,
-                         const char *key, double *v, int maxn, int *n,
-                         cc_error *err);
-cc_status cc_camfile_vec(cc_yr *r, yaml_node_t *m, const char *in,
-                         const char *key, double *v, int n, cc_error *err);
-cc_status cc_camfile_rows(cc_yr *r, yaml_node_t *m, const char *in,
-                          const char *key, double *v, int rows, int cols,
-                          cc_error *err);
-cc_status cc_camfile_matrix(cc_yr *r, yaml_node_t *m, const char *key,
-                            int opencv, double *v, int maxn, int *rows,
-                            int *cols, cc_error *err);
-cc_status cc_camfile_K(cc_yr *r, long at, const double *k9,
-                       cc_intrinsics *in, cc_error *err);
-cc_status cc_camfile_dist(cc_yr *r, long at, const double *k, int n,
-                          cc_distortion *d, cc_error *err);
-cc_status cc_yaml_read_camcal(cc_yr *r, yaml_node_t *root, cc_calib *c,
-                              cc_error *err);
-cc_status cc_yaml_read_opencv(cc_yr *r, yaml_node_t *root, cc_calib *c,
-                              cc_error *err);
-cc_status cc_yaml_read_ros(cc_yr *r, yaml_node_t *root, cc_calib *c,
-                           cc_error *err);
+#include "camfile.h"
 
 /* Largest mapping accepted: camera files have a few dozen keys at most,
    and the bound keeps the duplicate-key check linear in the file size. */

@@ -223,11 +223,31 @@ static void print_distortion(FILE *f, const cc_distortion *d)
 	fputc('\n', f);
 }
 
+/* An affine camera: its weak-perspective forms (1.22), both signs. */
+static void print_affine(FILE *f, const cc_calib *c)
+{
+	const cc_affine_wp *w[2] = { &c->aff.wp, &c->aff.wp_alt };
+
+	fprintf(f, "model: affine\n");
+	for (int i = 0; i < 2; i++)
+		fprintf(f, "weak perspective%s: k %.15g, s %.15g, scale %.15g "
+		        "px/unit, t2 (%.15g, %.15g)\n", i ? " (other sign)" : "",
+		        w[i]->k, w[i]->s, w[i]->scale, w[i]->t2[0], w[i]->t2[1]);
+	fprintf(f, "field of view: undefined for an affine camera\n");
+}
+
 static void print_info(FILE *f, const cc_calib *c, cc_format fmt,
                        const double *sensor)
 {
 	double K[3][3];
 
+	if (c->affine) {
+		fprintf(f, "format: %s\n", cc_format_name(fmt));
+		print_affine(f, c);
+		if (c->final.n > 0 || c->final.rms > 0)
+			fprintf(f, "fit rms (px): %.15g\n", c->final.rms);
+		return;
+	}
 	cc_camera_K(&c->cam.in, K);
 	fprintf(f, "format: %s\n", cc_format_name(fmt));
 	if (c->camera_name[0] != '\0')

@@ -63,6 +63,7 @@ static int small_opts(int argc, char **argv, const char *usage, int allow_o,
 }
 
 typedef struct {
+	const cc_calib *c;
 	const cc_camera *cam;
 	FILE *out;
 	const char *name;
@@ -75,7 +76,9 @@ static cc_status project_row(const double *v, int k, long line, void *ctx,
 	double p[2];
 
 	(void)k;
-	if (cc_project(pc->cam, v, p) != CC_OK)
+	if (pc->c->affine)
+		cc_affine_project(&pc->c->aff, v, p);
+	else if (cc_project(pc->cam, v, p) != CC_OK)
 		return cc_fail(err, CC_ERR_NUMERIC, pc->name, line,
 		               "the point is behind the camera or outside the "
 		               "range where its distortion can be inverted");
@@ -112,7 +115,7 @@ int cmd_project(int argc, char **argv)
 	}
 	memset(&err, 0, sizeof err);
 	s = cc_camera_load(argv[optind], c, NULL, &err);
-	if (s == CC_OK && !c->has_pose)
+	if (s == CC_OK && !c->has_pose && !c->affine)
 		s = cc_fail(&err, CC_ERR_FORMAT, argv[optind], 0,
 		            "the camera file has no pose (R, t): it cannot "
 		            "project world points");
@@ -127,7 +130,7 @@ int cmd_project(int argc, char **argv)
 	if (f == NULL) {
 		cli_msg("%s: %s", in, strerror(errno));
 	} else if (cli_out_open(&out, NULL) == 0) {
-		pc.cam = &c->cam, pc.out = out.f, pc.name = name;
+		pc.c = c, pc.cam = &c->cam, pc.out = out.f, pc.name = name;
 		s = cc_table_read(f, name, 3, "X Y Z", project_row, &pc, &err);
 		if (s != CC_OK) {
 			cli_out_abort(&out);

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "internal.h"
+#include "camfile.h"
 #include "yaml_util.h"
 
 static const char *dist_name(cc_dist_model m)
@@ -269,31 +270,6 @@ cc_status cc_yaml_write_camcal(FILE *f, const cc_calib *c, cc_error *err)
 /* ------------------------------------------------------------------ */
 /* Reading                                                             */
 
-/* From camfile.c; they belong in yaml_util.h (see camfile.c). */
-long cc_camfile_line(yaml_node_t *n);
-long cc_camfile_at(cc_yr *r, yaml_node_t *m, const char *key);
-cc_status cc_camfile_get(cc_yr *r, yaml_node_t *m, const char *in,
-                         const char *key, yaml_node_type_t type,
-                         int required, yaml_node_t **out, cc_error *err);
-cc_status cc_camfile_num(cc_yr *r, yaml_node_t *m, const char *in,
-                         const char *key, double *v, cc_error *err);
-cc_status cc_camfile_int(cc_yr *r, yaml_node_t *m, const char *in,
-                         const char *key, long lo, long hi, long *v,
-                         cc_error *err);
-cc_status cc_camfile_name(cc_yr *r, yaml_node_t *root, cc_calib *c,
-                          cc_error *err);
-cc_status cc_camfile_seq(cc_yr *r, yaml_node_t *m, const char *in,
-                         const char *key, double *v, int maxn, int *n,
-                         cc_error *err);
-cc_status cc_camfile_vec(cc_yr *r, yaml_node_t *m, const char *in,
-                         const char *key, double *v, int n, cc_error *err);
-cc_status cc_camfile_rows(cc_yr *r, yaml_node_t *m, const char *in,
-                          const char *key, double *v, int rows, int cols,
-                          cc_error *err);
-cc_status cc_camfile_dist(cc_yr *r, long at, const double *k, int n,
-                          cc_distortion *d, cc_error *err);
-cc_status cc_yaml_read_camcal(cc_yr *r, yaml_node_t *root, cc_calib *c,
-                              cc_error *err);
 
 /* Tolerances of the consistency checks: far above the rounding of the
    %.17g values the writer derives, far below any real disagreement. */
@@ -343,10 +319,8 @@ static cc_status get_header(cc_yr *r, yaml_node_t *root, cc_calib *c,
 	if ((s = cc_camfile_get(r, root, NULL, "model", YAML_SCALAR_NODE, 1, &n,
 	                        err)) != CC_OK)
 		return s;
-	if (strcmp(cc_yr_text(n), "affine") == 0)
-		return cc_fail(err, CC_ERR_UNSUPPORTED, r->name, cc_camfile_line(n),
-		               "affine camera files cannot be read yet");
-	if (strcmp(cc_yr_text(n), "perspective") != 0)
+	c->affine = strcmp(cc_yr_text(n), "affine") == 0;
+	if (!c->affine && strcmp(cc_yr_text(n), "perspective") != 0)
 		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_line(n),
 		               "'model' must be perspective or affine");
 	if (cc_yr_get(r, root, "image_size") == NULL)
@@ -670,12 +644,55 @@ static cc_status get_extras(cc_yr *r, yaml_node_t *root, cc_calib *c,
  * matrix are derived from them and R, t; K is checked against them, the
  * others are left to the writer to derive again.
  */
+/*
+ * An affine camera: the matrix is primary, its weak-perspective forms are
+ * derived from it again (they are written for the reader's benefit).
+ */
+static cc_status get_affine(cc_yr *r, yaml_node_t *root, cc_calib *c,
+                            cc_error *err)
+{
+	cc_affine *a = &c->aff;
+	double M[2][4];
+	yaml_node_t *f;
+	cc_status s;
+
+	if ((s = cc_camfile_rows(r, root, NULL, "affine_matrix", &M[0][0], 2, 4,
+	                         err)) != CC_OK)
+		return s;
+	memcpy(a->M, M, sizeof M);
+	s = cc_affine_decompose(M, &a->wp, &a->wp_alt, &a->rebuild, err);
+	if (s != CC_OK)
+		return cc_fail(err, CC_ERR_FORMAT, r->name,
+		               cc_camfile_at(r, root, "affine_matrix"),
+		               "'affine_matrix' is not an affine camera: %s",
+		               err ? err->msg : cc_strerror(s));
+	c->has_pose = 0;
+	if ((s = get_fit(r, root, c, err)) != CC_OK ||
+	    (s = cc_camfile_get(r, root, NULL, "affine_fit", YAML_MAPPING_NODE,
+	                        0, &f, err)) != CC_OK)
+		return s;
+	if (f != NULL &&
+	    ((s = cc_camfile_vec(r, f, "affine_fit", "singular_values", a->sv, 2,
+	                         err)) != CC_OK ||
+	     (s = cc_camfile_num(r, f, "affine_fit", "planarity", &a->planarity,
+	                         err)) != CC_OK ||
+	     (s = cc_camfile_num(r, f, "affine_fit", "rebuild", &a->rebuild,
+	                         err)) != CC_OK))
+		return s;
+	a->rms = c->final.rms, a->max = c->final.max;
+	return cc_camfile_name(r, root, c, err);
+}
+
 cc_status cc_yaml_read_camcal(cc_yr *r, yaml_node_t *root, cc_calib *c,
                               cc_error *err)
 {
 	cc_status s;
 
-	if ((s = get_header(r, root, c, err)) ||
+	if ((s = get_header(r, root, c, err)) != CC_OK)
+		return s;
+	if (c->affine)
+		return get_affine(r, root, c, err);
+	if (
 	    (s = get_intrinsics(r, root, c, err)) ||
 	    (s = get_pose(r, root, c, err)) ||
 	    (s = get_distortion(r, root, c, err)) ||

@@ -17,26 +17,9 @@
 #include <string.h>
 
 #include "internal.h"
+#include "camfile.h"
 #include "yaml_util.h"
 
-/* From camfile.c; they belong in yaml_util.h (see camfile.c). */
-long cc_camfile_line(yaml_node_t *n);
-long cc_camfile_at(cc_yr *r, yaml_node_t *m, const char *key);
-cc_status cc_camfile_check(const cc_calib *c, cc_format fmt, cc_error *err);
-cc_status cc_camfile_num(cc_yr *r, yaml_node_t *m, const char *in,
-                         const char *key, double *v, cc_error *err);
-cc_status cc_camfile_int(cc_yr *r, yaml_node_t *m, const char *in,
-                         const char *key, long lo, long hi, long *v,
-                         cc_error *err);
-cc_status cc_camfile_matrix(cc_yr *r, yaml_node_t *m, const char *key,
-                            int opencv, double *v, int maxn, int *rows,
-                            int *cols, cc_error *err);
-cc_status cc_camfile_K(cc_yr *r, long at, const double *k9,
-                       cc_intrinsics *in, cc_error *err);
-cc_status cc_camfile_dist(cc_yr *r, long at, const double *k, int n,
-                          cc_distortion *d, cc_error *err);
-cc_status cc_yaml_read_opencv(cc_yr *r, yaml_node_t *root, cc_calib *c,
-                              cc_error *err);
 
 /* The YAML form of OpenCV's tag "!!opencv-matrix". */
 #define OPENCV_TAG "tag:yaml.org,2002:opencv-matrix"

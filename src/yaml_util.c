@@ -199,6 +199,12 @@ static cc_status slurp(FILE *f, const char *name, char **out, size_t *len,
 		return cc_fail(err, CC_ERR_IO, name, 0, "read error: %s",
 		               strerror(errno));
 	}
+	if (n > CC_YAML_MAX_BYTES) { /* the buffer may hold up to twice that */
+		free(b);
+		return cc_fail(err, CC_ERR_LIMIT, name, 0,
+		               "camera file larger than %u bytes",
+		               CC_YAML_MAX_BYTES);
+	}
 	b[n] = '\0';
 	*out = b;
 	*len = n;

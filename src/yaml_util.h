@@ -48,8 +48,8 @@ typedef struct {
 #define CC_YAML_MAX_BYTES (1u << 20)
 
 /*
- * Load the first document of f.  When opencv is set, a leading
- * "%YAML:1.0" line (OpenCV's non-standard directive) is accepted.
+ * Load the first document of f.  A leading "%YAML:1.0" line (OpenCV's
+ * non-standard directive) is accepted.
  */
 cc_status cc_yr_load(cc_yr *r, FILE *f, const char *name, cc_error *err);
 void cc_yr_free(cc_yr *r);

@@ -537,9 +537,12 @@ START_TEST(affine_camera)
 	ck_assert_ptr_null(strstr(text, "nan"));
 	ck_assert_ptr_null(strstr(text, "\nK:"));
 	free(text);
-	/* reading affine files is not there yet: refused, not misread */
-	ck_assert_int_eq(cc_camera_read(f, "aff", &r, NULL, &err),
-	                 CC_ERR_UNSUPPORTED);
+	/* read back: the matrix to the last bit, its forms derived again */
+	ck_assert_int_eq(cc_camera_read(f, "aff", &r, NULL, &err), CC_OK);
+	ck_assert(r.affine && !r.has_pose);
+	ck_assert(memcmp(r.aff.M, c.aff.M, sizeof r.aff.M) == 0);
+	ck_assert(r.aff.wp.k == c.aff.wp.k && r.aff.wp.scale == c.aff.wp.scale);
+	ck_assert(r.final.rms == c.final.rms && r.final.n == c.final.n);
 	fclose(f);
 	c.cam.width = 640, c.cam.height = 480;
 	refused(&c, CC_FMT_OPENCV, CC_ERR_UNSUPPORTED, "affine");
@@ -845,8 +848,8 @@ static const bad_case bad[] = {
 	  CC_ERR_FORMAT, 3, "image_size" },
 	{ "image size 0", CC1 CC2 "image_size: [0, 480]\n" CCK CCI CCD,
 	  CC_ERR_FORMAT, 3, "image_size" },
-	{ "affine", CC1 "model: affine\n" CC3 CCK CCI CCD, CC_ERR_UNSUPPORTED,
-	  2, "affine" },
+	{ "affine without its matrix", CC1 "model: affine\n" CC3 CCK CCI CCD,
+	  CC_ERR_FORMAT, 1, "affine_matrix" },
 	{ "version 2", "camcal: 2\n" CC2 CC3 CCK CCI CCD, CC_ERR_UNSUPPORTED,
 	  1, "version 2" },
 	{ "K disagrees", CC1 CC2 CC3 CCK "intrinsics: {alpha: 800.001, beta: "
