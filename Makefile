@@ -25,7 +25,7 @@ CHECK_CFLAGS = $(shell pkg-config --cflags check 2>/dev/null)
 CHECK_LIBS   = $(shell pkg-config --libs check 2>/dev/null)
 
 WARN    = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes
-CFLAGS  = -O2 -g
+CFLAGS  = -O3 -g
 ALL_CFLAGS = -std=c99 -D_POSIX_C_SOURCE=200809L $(WARN) $(CFLAGS) \
              -Iinclude -Isrc $(PKG_CFLAGS)
 LDLIBS  = $(PKG_LIBS) -lm

@@ -34,6 +34,7 @@ typedef struct {
 	const cc_lm_problem *pb;
 	int n, m, dense;
 	double *pnew, *dp, *D, *g, *A, *F, *lwork;
+	double *A2, *g2; /* normal form: the trial point's A and g */
 	lapack_int *iwork;
 	size_t lw;
 	/* dense only */
@@ -76,6 +77,8 @@ static size_t ws_doubles(int n, int m, int dense, size_t *lw)
 	if (dense)
 		d += 2 * (size_t)m + (size_t)m * (size_t)n + 5 * (size_t)n +
 		     2 * nn;
+	else
+		d += nn + (size_t)n; /* the trial point's normal equations */
 	return d;
 }
 
@@ -106,8 +109,11 @@ static void ws_carve(lm_ws *w, const cc_lm_problem *pb, double *base)
 	w->F = base, base += nn;
 	w->lwork = base, base += w->lw;
 	w->iwork = (lapack_int *)(void *)base, base += n;
-	if (!w->dense)
+	if (!w->dense) {
+		w->A2 = base, base += nn;
+		w->g2 = base;
 		return;
+	}
 	w->r = base, base += m;
 	w->rnew = base, base += m;
 	w->J = base, base += m * n;
@@ -414,6 +420,37 @@ static void update_scale(lm_ws *w)
 	}
 }
 
+/*
+ * The trial point's cost.  In normal form its J^T J and J^T r are made in
+ * the same pass (into A2, g2): most steps are accepted, and the pass over
+ * the data is the expensive part.
+ */
+static int trial(lm_ws *w, double *sse)
+{
+	int n = w->n;
+
+	if (w->dense)
+		return eval_sse(w, w->pnew, w->rnew, sse);
+	memset(w->A2, 0, sizeof(double) * (size_t)n * (size_t)n);
+	memset(w->g2, 0, sizeof(double) * (size_t)n);
+	if (w->pb->normal(w->pnew, sse, w->A2, w->g2, w->pb->ctx) != 0)
+		return 1;
+	return isfinite(*sse) ? 0 : 1;
+}
+
+/* Move to the accepted point: its linearisation is made (normal form)
+   or made now (dense form). */
+static int accept(lm_ws *w, const double *p, double *sse)
+{
+	double *t;
+
+	if (w->dense)
+		return linearise(w, p, sse);
+	t = w->A, w->A = w->A2, w->A2 = t;
+	t = w->g, w->g = w->g2, w->g2 = t;
+	return 0;
+}
+
 static int is_converged(cc_lm_reason r)
 {
 	return r == CC_LM_SMALL_STEP || r == CC_LM_SMALL_COST_CHANGE ||
@@ -450,7 +487,7 @@ static cc_lm_reason iterate(lm_ws *w, double *p, const cc_lm_params *par,
 		step = dnorm(w->D, w->dp, n);
 		pn = dnorm(w->D, p, n);
 		pred = predicted(w);
-		if (eval_sse(w, w->pnew, w->dense ? w->rnew : NULL, &sse_new))
+		if (trial(w, &sse_new) != 0)
 			sse_new = HUGE_VAL;
 		act = sse - sse_new;
 		rho = pred > 0 ? act / pred : -1;
@@ -459,8 +496,8 @@ static cc_lm_reason iterate(lm_ws *w, double *p, const cc_lm_params *par,
 			memcpy(p, w->pnew, sizeof(double) * (size_t)n);
 			mu *= fmax(1.0 / 3, 1 - c * c * c);
 			nu = 2;
-			info->sse = sse_new;
-			if (linearise(w, p, &sse) != 0)
+			info->sse = sse = sse_new;
+			if (accept(w, p, &sse) != 0)
 				return CC_LM_NUMERIC;
 			info->jacobians++;
 			update_scale(w);
