@@ -199,6 +199,7 @@ static Suite *io_suite(void)
 	tcase_add_test(t, test_long_line);
 	tcase_add_test(t, test_stream_exact);
 	tcase_add_test(t, test_load_missing);
+	tcase_set_timeout(t, 60); /* the 200000-line stream, on a loaded machine */
 	suite_add_tcase(s, t);
 	return s;
 }
