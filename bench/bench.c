@@ -869,6 +869,86 @@ static int one(const char *path)
  * The load average, to show how busy the machine was (Linux only); own is
  * the benchmark's own share (about 1 at the end of a run).
  */
+/*
+ * Section 5: joint calibration of V views of a 10 x 7 board (30 mm
+ * pitch), brown k1 k2, zero skew, 0.2 px noise: time per calibration.
+ */
+enum { BGX = 10, BGY = 7, BNB = BGX * BGY };
+
+static void board_views(tu_rng *r, int nv, cc_corr *pts, cc_view_data *d)
+{
+	cc_camera K;
+
+	memset(&K, 0, sizeof K);
+	K.in.alpha = 820, K.in.beta = 818, K.in.theta_deg = 90;
+	K.in.x0 = 330, K.in.y0 = 245;
+	K.dist.model = CC_DIST_BROWN, K.dist.nrad = 2;
+	K.dist.k[0] = -0.2, K.dist.k[1] = 0.05;
+	for (int v = 0; v < nv; v++) {
+		double w[3], ang = tu_uniform(r, 15, 45) * 3.14159265358979 / 180;
+		double a = tu_uniform(r, 0, 6.2831853), c[3] = { 135, 90, 0 };
+		cc_camera cam = K;
+		w[0] = ang * cos(a), w[1] = ang * sin(a);
+		w[2] = tu_uniform(r, -0.5, 0.5);
+		cc_rodrigues(w, cam.R);
+		for (int i = 0; i < 3; i++)
+			cam.t[i] = (i == 2 ? tu_uniform(r, 500, 800)
+			                   : tu_uniform(r, -30, 30)) -
+			           (cam.R[i][0] * c[0] + cam.R[i][1] * c[1]);
+		for (int j = 0; j < BNB; j++) {
+			double P[3] = { 30.0 * (j % BGX), 30.0 * (j / BGX), 0 }, p[2];
+			cc_corr *q = &pts[(size_t)v * BNB + j];
+			cc_project(&cam, P, p);
+			q->X = P[0], q->Y = P[1], q->Z = 0;
+			q->x = p[0] + 0.2 * tu_gauss(r);
+			q->y = p[1] + 0.2 * tu_gauss(r);
+		}
+		d[v].pts = pts + (size_t)v * BNB;
+		d[v].n = BNB;
+	}
+}
+
+static void section_joint(void)
+{
+	static const int sizes[] = { 3, 20, 200 };
+
+	printf("== 5. Joint calibration of V views of a 10 x 7 board (brown k1 "
+	       "k2, zero skew,\n   0.2 px noise; Zhang's closed form, then one "
+	       "LM with the poses eliminated)\n\n");
+	printf("      views  points  free   runs   time/calib   iter   rms_px  "
+	       "  fx +- sigma\n");
+	for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+		int nv = sizes[s], runs = 0;
+		cc_corr *pts = xmalloc((size_t)nv * BNB * sizeof *pts);
+		cc_view_data *d = xmalloc((size_t)nv * sizeof *d);
+		cc_view_result *vr = xmalloc((size_t)nv * sizeof *vr);
+		cc_calib *c = xmalloc(sizeof *c);
+		cc_calib_opts o = cc_calib_default_opts();
+		double t[64], t0 = now();
+		char buf[32];
+		tu_rng r;
+		tu_seed(&r, 99);
+		board_views(&r, nv, pts, d);
+		o.dist = CC_DIST_BROWN, o.nrad = 2, o.fix = CC_FIX_SKEW;
+		while (runs < 64 && (runs < 3 || now() - t0 < min_time)) {
+			double a = now();
+			if (cc_calibrate_joint(d, nv, &o, c, vr, NULL) != CC_OK) {
+				printf("%11d  failed\n", nv);
+				break;
+			}
+			t[runs++] = now() - a;
+		}
+		if (runs > 0)
+			printf("%11d %7d %5d %6d %12s %6d %8.4f  %.3f +- %.3f\n", nv,
+			       nv * BNB, c->nfree, runs,
+			       fmt_time(median(t, (size_t)runs), buf),
+			       c->lm.iterations, c->final.rms, c->cam.in.alpha,
+			       c->sigma[CC_P_ALPHA]);
+		free(pts), free(d), free(vr), free(c);
+	}
+	printf("\n");
+}
+
 static void print_load(const char *when, double own)
 {
 	FILE *f = fopen("/proc/loadavg", "r");
@@ -932,6 +1012,8 @@ int main(int argc, char **argv)
 	printf("\n");
 	if (want(1))
 		section_inprocess();
+	if (want(5))
+		section_joint();
 	if (!want(2) && !want(3) && !want(4))
 		;
 	else if (!exists_exec(camcal_path))

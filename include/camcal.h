@@ -245,7 +245,8 @@ typedef struct {
 	 * arrow_block that couple only to themselves and the shared ones (a
 	 * pose per view).  When set (and there are two blocks or more),
 	 * steps eliminate the blocks (Schur complement) instead of factoring
-	 * the whole matrix.  Zero for a dense problem.
+	 * the whole matrix, and cov receives only its leading shared block
+	 * (the rest is zero).  Zero for a dense problem.
 	 */
 	int arrow_shared, arrow_block;
 } cc_lm_problem;

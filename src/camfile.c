@@ -199,7 +199,7 @@ cc_status cc_camfile_int(cc_yr *r, yaml_node_t *m, const char *in,
                          const char *key, long lo, long hi, long *v,
                          cc_error *err)
 {
-	double d;
+	double d = 0;
 	cc_status s = cc_camfile_num(r, m, in, key, &d, err);
 	char b[128];
 

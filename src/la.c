@@ -22,6 +22,26 @@ static int imax1(int a)
 }
 
 /*
+ * x . y with four partial sums: the dependency chain of one sum would cost
+ * a floating-point add latency per element.
+ */
+static double dot(int n, const double *x, const double *y)
+{
+	double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+	int i = 0;
+
+	for (; i + 4 <= n; i += 4) {
+		s0 += x[i] * y[i];
+		s1 += x[i + 1] * y[i + 1];
+		s2 += x[i + 2] * y[i + 2];
+		s3 += x[i + 3] * y[i + 3];
+	}
+	for (; i < n; i++)
+		s0 += x[i] * y[i];
+	return (s0 + s2) + (s1 + s3);
+}
+
+/*
  * dnrm2 by Blue's algorithm (as LAPACK 3.10's dnrm2.f90): the squares are
  * summed in three ranges so that none overflows or underflows.  The
  * thresholds are those of dnrm2 for IEEE double.
@@ -127,10 +147,9 @@ static void larf_left(int len, const double *v, double tau, double *c,
 	if (tau == 0)
 		return;
 	for (int j = 0; j < ncols; j++) {
-		double *cj = c + (size_t)ldc * (size_t)j, w = cj[0];
-		for (int i = 1; i < len; i++)
-			w += v[i] * cj[i];
-		w *= tau;
+		double *cj = c + (size_t)ldc * (size_t)j;
+		double w = tau * (cj[0] + dot(len - 1, v + 1, cj + 1));
+
 		cj[0] -= w;
 		for (int i = 1; i < len; i++)
 			cj[i] -= w * v[i];
@@ -201,10 +220,7 @@ static void trsm_ut(int n, int nrhs, const double *a, int lda, double *b,
 		double *bj = b + (size_t)ldb * (size_t)j;
 		for (int i = 0; i < n; i++) {
 			const double *ai = a + (size_t)lda * (size_t)i;
-			double t = bj[i];
-			for (int k = 0; k < i; k++)
-				t -= ai[k] * bj[k];
-			bj[i] = t / ai[i];
+			bj[i] = (bj[i] - dot(i, ai, bj)) / ai[i];
 		}
 	}
 }
@@ -235,9 +251,8 @@ int cc_la_potrf_u(int n, double *a, int lda)
 		return -3;
 	/* dpotf2: row j of U from the rows above it */
 	for (int j = 0; j < n; j++) {
-		double *aj = a + (size_t)lda * (size_t)j, ajj = aj[j];
-		for (int k = 0; k < j; k++)
-			ajj -= aj[k] * aj[k];
+		double *aj = a + (size_t)lda * (size_t)j;
+		double ajj = aj[j] - dot(j, aj, aj);
 		if (!(ajj > 0)) {
 			aj[j] = ajj;
 			return j + 1;
@@ -245,10 +260,8 @@ int cc_la_potrf_u(int n, double *a, int lda)
 		ajj = sqrt(ajj);
 		aj[j] = ajj;
 		for (int c = j + 1; c < n; c++) {
-			double *ac = a + (size_t)lda * (size_t)c, t = ac[j];
-			for (int k = 0; k < j; k++)
-				t -= aj[k] * ac[k];
-			ac[j] = t / ajj;
+			double *ac = a + (size_t)lda * (size_t)c;
+			ac[j] = (ac[j] - dot(j, aj, ac)) / ajj;
 		}
 	}
 	return 0;
@@ -366,15 +379,6 @@ double cc_la_rcond_u(int n, const double *a, int lda, const double *inv,
  * are treated as zero: their rotations would work on subnormal numbers.
  */
 #define TINY (DBL_MIN / DBL_EPSILON)
-
-static double dot(int n, const double *x, const double *y)
-{
-	double s = 0;
-
-	for (int i = 0; i < n; i++)
-		s += x[i] * y[i];
-	return s;
-}
 
 /* (x, y) := (c x - s y, s x + c y) */
 static void rot(int n, double *x, double *y, double c, double s)

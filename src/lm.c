@@ -334,16 +334,32 @@ static double dnorm(const double *D, const double *v, int n)
 	return sqrt(s);
 }
 
-/* Predicted reduction of the SSE for the step dp: -2 dp.g - dp^T A dp. */
+/*
+ * Predicted reduction of the SSE for the step dp: -2 dp.g - dp^T A dp,
+ * over the nonzero blocks only when A has arrow structure.
+ */
 static double predicted(const lm_ws *w)
 {
-	int n = w->n;
+	int n = w->n, ns = 0, b = 0;
 	double lin = 0, quad = 0;
 
+	if (w->pb->normal != NULL && w->pb->arrow_block > 0) {
+		ns = w->pb->arrow_shared;
+		b = w->pb->arrow_block;
+	}
 	for (int j = 0; j < n; j++) {
 		double s = 0;
+		/* row j: all columns if shared or dense; else the shared ones
+		   and its own block */
+		int lo = 0, hi = n;
 		lin += w->dp[j] * w->g[j];
-		for (int k = 0; k < n; k++)
+		if (b > 0 && j >= ns) {
+			lo = ns + (j - ns) / b * b;
+			hi = lo + b;
+			for (int k = 0; k < ns; k++)
+				s += CM(w->A, n, j, k) * w->dp[k];
+		}
+		for (int k = lo; k < hi; k++)
 			s += CM(w->A, n, j, k) * w->dp[k];
 		quad += w->dp[j] * s;
 	}
@@ -367,6 +383,32 @@ static double grad_cosine(const lm_ws *w, double sse)
 }
 
 /*
+ * Arrow structure: the shared block of A^-1 is S^-1, S the Schur
+ * complement of the blocks, so the covariance of the shared parameters
+ * costs no more than a step.  The rest of cov is left zero.
+ */
+static int covariance_arrow(lm_ws *w, double *cov, double s2)
+{
+	int n = w->n, ns = w->pb->arrow_shared;
+
+	memset(cov, 0, sizeof(double) * (size_t)n * (size_t)n);
+	if (ns == 0)
+		return 0;
+	if (schur_reduce(w, 0) != 0 ||
+	    LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', ns, w->F, n) != 0 ||
+	    LAPACKE_dpotri_work(LAPACK_COL_MAJOR, 'U', ns, w->F, n) != 0)
+		return 1;
+	for (int j = 0; j < ns; j++)
+		for (int i = 0; i < ns; i++)
+			CM(cov, n, i, j) = s2 * (i <= j ? CM(w->F, n, i, j)
+			                                : CM(w->F, n, j, i));
+	for (int j = 0; j < ns; j++)
+		if (!(CM(cov, n, j, j) > 0) || !isfinite(CM(cov, n, j, j)))
+			return 1;
+	return 0;
+}
+
+/*
  * cov = s2 A^-1, A = J^T J at p, through a Jacobi-scaled Cholesky so that
  * badly scaled but well-posed problems still invert.
  */
@@ -377,6 +419,8 @@ static int covariance(lm_ws *w, const double *p, double *cov, double s2)
 
 	if (linearise(w, p, &sse) != 0)
 		return 1;
+	if (arrow(w))
+		return covariance_arrow(w, cov, s2);
 	for (int j = 0; j < n; j++) {
 		double d = CM(w->A, n, j, j);
 		if (!(d > 0))

@@ -320,7 +320,7 @@ cc_status cc_yr_num(cc_yr *r, yaml_node_t *m, const char *key, double *v,
 cc_status cc_yr_int(cc_yr *r, yaml_node_t *m, const char *key, long lo,
                     long hi, long *v, cc_error *err)
 {
-	double d;
+	double d = 0;
 	cc_status s = cc_yr_num(r, m, key, &d, err);
 
 	if (s != CC_OK)
