@@ -87,6 +87,7 @@ test-run: camcal $(TEST_BIN)
 	@set -e; for t in $(TEST_BIN); do echo "== $$t"; CK_DEFAULT_TIMEOUT=120 ./$$t; done
 	@echo "== tests/cli.sh"; sh tests/cli.sh ./camcal
 	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh ./camcal
+	@echo "== tests/install.sh"; sh tests/install.sh
 
 demo: deps
 	@$(MAKE) --no-print-directory camcal
@@ -104,12 +105,11 @@ valgrind: deps
 	CAMCAL_WRAP="valgrind -q --error-exitcode=99 --leak-check=full" \
 	    sh tests/cli.sh ./camcal
 
-camcal.pc: Makefile
+camcal.pc: Makefile FORCE
 	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$(LIBDIR)' 'includedir=$(INCDIR)' '' \
 	    'Name: camcal' 'Description: geometric camera calibration' \
-	    'Version: 0.1.0' 'Requires.private: $(PKGS)' \
-	    'Cflags: -I$${includedir}' 'Libs: -L$${libdir} -lcamcal' \
-	    'Libs.private: $(PKG_LIBS) -lm' > $@
+	    'Version: 0.1.0' 'Requires: $(PKGS)' \
+	    'Cflags: -I$${includedir}' 'Libs: -L$${libdir} -lcamcal -lm' > $@
 
 install: camcal libcamcal.a camcal.pc
 	mkdir -p $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(INCDIR) \
@@ -146,5 +146,7 @@ fuzz: deps
 
 clean:
 	rm -rf build build-san build-fuzz camcal libcamcal.a camcal.pc
+
+FORCE:
 
 .PHONY: all deps check test-run demo sanitize valgrind bench fuzz install uninstall clean
