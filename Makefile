@@ -86,6 +86,7 @@ check: deps
 test-run: camcal $(TEST_BIN)
 	@set -e; for t in $(TEST_BIN); do echo "== $$t"; CK_DEFAULT_TIMEOUT=120 ./$$t; done
 	@echo "== tests/cli.sh"; sh tests/cli.sh ./camcal
+	@echo "== tests/hostile.sh"; sh tests/hostile.sh ./camcal
 	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh ./camcal
 	@echo "== tests/install.sh"; sh tests/install.sh
 
@@ -104,6 +105,8 @@ valgrind: deps
 	@command -v valgrind >/dev/null || { echo "valgrind is not installed"; exit 1; }
 	CAMCAL_WRAP="valgrind -q --error-exitcode=99 --leak-check=full" \
 	    sh tests/cli.sh ./camcal
+	CAMCAL_WRAP="valgrind -q --error-exitcode=99 --leak-check=full" \
+	    sh tests/hostile.sh ./camcal
 
 camcal.pc: Makefile FORCE
 	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$(LIBDIR)' 'includedir=$(INCDIR)' '' \

@@ -357,7 +357,7 @@ cc_status cc_affine_fit(const cc_corr *pts, size_t n, cc_affine *a,
 	hartley h;
 	cc_status s;
 
-	if (pts == NULL || a == NULL)
+	if ((pts == NULL && n > 0) || a == NULL)
 		return CC_ERR_INVAL;
 	memset(a, 0, sizeof *a);
 	if (n < 4)

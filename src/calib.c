@@ -186,6 +186,18 @@ static cc_status fit_robust(const cc_corr *pts, size_t n,
 	if (e == NULL)
 		return cc_fail(err, CC_ERR_NOMEM, NULL, 0, "out of memory");
 	lin.nonlinear = 0;
+	/* the refusals of a plain DLT (too few, coplanar, coincident, ...)
+	   hold for RANSAC too, and say why better than "no consensus" */
+	if (o->ransac) {
+		cc_dlt_result d;
+		s = cc_dlt(pts, n, o->dlt_flags, &d, err);
+		if (s == CC_ERR_TOOFEW || s == CC_ERR_DEGENERATE ||
+		    s == CC_ERR_INVAL) {
+			free(e);
+			return s;
+		}
+		s = CC_OK;
+	}
 	if (o->ransac)
 		s = cc_ransac(pts, n, o->seed, o->ransac_threshold, mask,
 		              &out->ransac_iterations, err);
@@ -241,7 +253,7 @@ cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
 	unsigned char *mask = NULL;
 	cc_status s;
 
-	if (pts == NULL || o == NULL || out == NULL)
+	if ((pts == NULL && n > 0) || o == NULL || out == NULL)
 		return CC_ERR_INVAL;
 	memset(out, 0, sizeof *out);
 	out->has_pose = 1;

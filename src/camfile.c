@@ -308,13 +308,15 @@ cc_status cc_camfile_vec(cc_yr *r, yaml_node_t *m, const char *in,
 	cc_status s = cc_camfile_get(r, m, in, key, YAML_SEQUENCE_NODE, 1,
 	                             &node, err);
 	char b[128];
-	int got;
+	int got, rc;
 
 	if (s != CC_OK)
 		return s;
-	if (list(r, node, v, n, &got, &bad) != 0 && bad != NULL)
+	rc = list(r, node, v, n, &got, &bad);
+
+	if (rc != 0 && bad != NULL)
 		return bad_item(r, bad, qual(b, sizeof b, in, key), err);
-	if (got != n || bad != NULL)
+	if (rc != 0 || got != n) /* too long stops list() at n: refuse too */
 		return cc_fail(err, CC_ERR_FORMAT, r->name, cc_camfile_at(r, m, key),
 		               "'%s' must be a list of %d numbers",
 		               qual(b, sizeof b, in, key), n);

@@ -76,8 +76,10 @@ static int convert(const char *path, cc_format fmt, const char *output)
 	s = cc_camera_write(out.f, c, fmt, NULL, &err);
 	if (s != CC_OK) {
 		cli_out_abort(&out);
-		/* the refusals are about the camera, so name the input */
-		cli_error(&err, s, display_name(path));
+		/* a refusal is about the camera (name the input), a write
+		   error about the output */
+		cli_error(&err, s, s == CC_ERR_IO ? (output ? output : "<stdout>")
+		                                  : display_name(path));
 		goto done;
 	}
 	if (cli_out_commit(&out) == 0)

@@ -235,7 +235,7 @@ cc_status cc_dlt_masked(const cc_corr *pts, size_t n,
 	/* sigma_11 / sigma_1 below this: a null space of dimension > 1 */
 	double rank_tol;
 
-	if (pts == NULL || res == NULL)
+	if ((pts == NULL && n > 0) || res == NULL)
 		return CC_ERR_INVAL;
 	memset(res, 0, sizeof *res);
 	if (mask != NULL)

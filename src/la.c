@@ -437,10 +437,32 @@ static int jacobi_pair(int r, double *x, int ldx, double *v, int ldv,
 	return 1;
 }
 
+/* Move the longest of columns p.. of x (and v) to p: de Rijk's pivoting. */
+static void pivot(int r, int c, double *x, int ldx, double *v, int ldv,
+                  double *d, int p)
+{
+	int k = p;
+	double t;
+
+	for (int q = p + 1; q < c; q++)
+		if (d[q] > d[k])
+			k = q;
+	if (k == p)
+		return;
+	t = d[p], d[p] = d[k], d[k] = t;
+	swap_cols(r, x + (size_t)ldx * (size_t)p, x + (size_t)ldx * (size_t)k);
+	if (v)
+		swap_cols(c, v + (size_t)ldv * (size_t)p,
+		          v + (size_t)ldv * (size_t)k);
+}
+
 /*
  * Hestenes: rotate the columns of the r x c x (r >= c) until they are
  * mutually orthogonal, accumulating the rotations into v (c x c) unless it
- * is NULL.  d[c] is workspace.  Returns 0, or 1 after MAX_SWEEPS sweeps.
+ * is NULL.  Row-cyclic sweeps, each pivot column first made the longest
+ * of those left (de Rijk, 1989), which saves a sweep or two on random
+ * matrices and more on graded ones.  d[c] is workspace.  Returns 0, or 1
+ * after MAX_SWEEPS sweeps.
  */
 static int hestenes(int r, int c, double *x, int ldx, double *v, int ldv,
                     double *d)
@@ -453,10 +475,12 @@ static int hestenes(int r, int c, double *x, int ldx, double *v, int ldv,
 			const double *xj = x + (size_t)ldx * (size_t)j;
 			d[j] = dot(r, xj, xj);
 		}
-		for (int p = 0; p + 1 < c; p++)
+		for (int p = 0; p + 1 < c; p++) {
+			pivot(r, c, x, ldx, v, ldv, d, p);
 			for (int q = p + 1; q < c; q++)
 				rotated += jacobi_pair(r, x, ldx, v, ldv, c, d, p, q,
 				                       tol);
+		}
 		if (!rotated)
 			return 0;
 	}
@@ -606,16 +630,15 @@ static int gesvd_tall(int m, int n, double *a, int lda, double *s, double *u,
 }
 
 /*
- * m < n: Jacobi on the columns of A^T = V S U^T, copied into work scaled
- * by 2^-e (a is not touched), U accumulated; V's last n - m columns
- * complete the basis.
+ * m <= n: Jacobi on the columns of A^T = V S U^T, copied into work scaled
+ * by 2^-e (a is not touched), U accumulated only if wanted; V's last
+ * n - m columns complete the basis.
  */
 static int gesvd_wide(int m, int n, const double *a, int lda, int e,
                       double *s, double *u, int ldu, double *vt, int ldvt,
                       double *work)
 {
-	double *x = work, *w = work + (size_t)m * (size_t)n;
-	double *d = w + (size_t)m * (size_t)m;
+	double *x = work, *d = work + (size_t)m * (size_t)n, *w = d + m;
 	int info;
 
 	for (int j = 0; j < m; j++)
@@ -668,8 +691,12 @@ int cc_la_gesvd(int m, int n, double *a, int lda, double *s, double *u,
 		return -10;
 	if (scale_exponent(m, n, a, lda, &e) != 0)
 		return -3;
-	/* an exact scaling keeps the squares of the entries in range */
-	if (m >= n) {
+	/*
+	 * An exact scaling keeps the squares of the entries in range.  The
+	 * vectors taken from the columns need no accumulated rotations: a
+	 * square A goes by its transpose when only V is wanted.
+	 */
+	if (m > n || (m == n && (u || !vt))) {
 		for (int j = 0; j < n; j++)
 			for (int i = 0; i < m; i++)
 				CM(a, lda, i, j) = ldexp(CM(a, lda, i, j), -e);

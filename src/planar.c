@@ -143,7 +143,7 @@ cc_status cc_plane_frame(const cc_corr *pts, size_t n, double T[4][4],
 	double c[3] = { 0 }, sv[3], Vt[9], cmax, th;
 	reducer r;
 
-	if (pts == NULL || T == NULL)
+	if ((pts == NULL && n > 0) || T == NULL)
 		return CC_ERR_INVAL;
 	if (thickness != NULL)
 		*thickness = 1;
@@ -412,7 +412,7 @@ cc_status cc_homography(const cc_corr *pts, size_t n, double T[4][4],
 	double off, h[9], e = 0;
 	cc_status s;
 
-	if (pts == NULL || H == NULL)
+	if ((pts == NULL && n > 0) || H == NULL)
 		return CC_ERR_INVAL;
 	if (n < 4)
 		return cc_fail(err, CC_ERR_TOOFEW, NULL, 0,

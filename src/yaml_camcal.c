@@ -3,6 +3,7 @@
  * reader that gives back every value the writer used, so that reading a
  * file and writing it again reproduces it byte for byte.
  */
+#include <errno.h>
 #include <math.h>
 #include <string.h>
 
@@ -263,7 +264,8 @@ cc_status cc_yaml_write_camcal(FILE *f, const cc_calib *c, cc_error *err)
 	if (c->camera_name[0] != '\0')
 		cc_ye_str(&y, "camera_name"), cc_ye_str(&y, c->camera_name);
 	if (cc_ye_end(&y) != 0)
-		return cc_fail(err, CC_ERR_IO, NULL, 0, "write error");
+		return cc_fail(err, CC_ERR_IO, NULL, 0, "write error: %s",
+		               strerror(errno));
 	return CC_OK;
 }
 

@@ -14,6 +14,7 @@
  *   distortion_coefficients: !!opencv-matrix   (1 x 5: k1 k2 p1 p2 k3)
  *   avg_reprojection_error: rms
  */
+#include <errno.h>
 #include <string.h>
 
 #include "internal.h"
@@ -50,7 +51,8 @@ cc_status cc_yaml_write_opencv(FILE *f, const cc_calib *c, cc_error *err)
 		memcpy(d, cam->dist.k, sizeof d);
 	/* OpenCV's own directive, which libyaml cannot emit */
 	if (fputs("%YAML:1.0\n", f) == EOF)
-		return cc_fail(err, CC_ERR_IO, NULL, 0, "write error");
+		return cc_fail(err, CC_ERR_IO, NULL, 0, "write error: %s",
+		               strerror(errno));
 	if (cc_ye_begin(&y, f, 1) != 0)
 		return cc_fail(err, CC_ERR_NOMEM, NULL, 0, "YAML emitter failed");
 	if (cam->width > 0 && cam->height > 0) {
@@ -64,7 +66,8 @@ cc_status cc_yaml_write_opencv(FILE *f, const cc_calib *c, cc_error *err)
 		cc_ye_num(&y, c->final.rms);
 	}
 	if (cc_ye_end(&y) != 0)
-		return cc_fail(err, CC_ERR_IO, NULL, 0, "write error");
+		return cc_fail(err, CC_ERR_IO, NULL, 0, "write error: %s",
+		               strerror(errno));
 	return CC_OK;
 }
 

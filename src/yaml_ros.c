@@ -3,6 +3,7 @@
  * layout) of a monocular camera: plumb_bob distortion, rectification I,
  * projection [K | 0].
  */
+#include <errno.h>
 #include <string.h>
 
 #include "internal.h"
@@ -60,7 +61,8 @@ cc_status cc_yaml_write_ros(FILE *f, const cc_calib *c,
 	put_matrix(&y, "rectification_matrix", I, 3, 3);
 	put_matrix(&y, "projection_matrix", &P[0][0], 3, 4);
 	if (cc_ye_end(&y) != 0)
-		return cc_fail(err, CC_ERR_IO, NULL, 0, "write error");
+		return cc_fail(err, CC_ERR_IO, NULL, 0, "write error: %s",
+		               strerror(errno));
 	return CC_OK;
 }
 

@@ -211,6 +211,26 @@ static cc_status slurp(FILE *f, const char *name, char **out, size_t *len,
 	return CC_OK;
 }
 
+/* A camera file is one document: anything after it is an error. */
+static cc_status only_document(yaml_parser_t *p, const char *name,
+                               cc_error *err)
+{
+	yaml_document_t next;
+	int more;
+
+	if (!yaml_parser_load(p, &next))
+		return cc_fail(err, CC_ERR_FORMAT, name,
+		               (long)p->problem_mark.line + 1, "YAML error: %s",
+		               p->problem ? p->problem : "unknown");
+	more = yaml_document_get_root_node(&next) != NULL;
+	yaml_document_delete(&next);
+	if (more)
+		return cc_fail(err, CC_ERR_FORMAT, name, 0,
+		               "more than one YAML document: a camera file "
+		               "holds one");
+	return CC_OK;
+}
+
 cc_status cc_yr_load(cc_yr *r, FILE *f, const char *name, cc_error *err)
 {
 	yaml_parser_t p;
@@ -243,7 +263,9 @@ cc_status cc_yr_load(cc_yr *r, FILE *f, const char *name, cc_error *err)
 		s = cc_fail(err, CC_ERR_FORMAT, name, 0, "empty camera file");
 	} else {
 		r->loaded = 1;
-		s = CC_OK;
+		s = only_document(&p, name, err);
+		if (s != CC_OK)
+			cc_yr_free(r);
 	}
 	yaml_parser_delete(&p);
 	free(buf);
