@@ -44,13 +44,6 @@ static const xfail xfails[] = {
 	 * small_cost_change.
 	 */
 	{ "BoxBOD", 1, "converges to the plateau b2 -> inf, b1 = mean(y)" },
-	/*
-	 * From (2, 4e5, 2.5e4) nearly every step is accepted but short: the
-	 * solver crawls down the curved valley b1 exp(b2/(x+b3)) with b1
-	 * falling to ~1e-51 and climbing back.  It does reach the certified
-	 * point, after about 7700 trial steps, far beyond max_iter = 1000.
-	 */
-	{ "MGH10", 1, "needs ~7700 trial steps (max_iter 1000)" },
 	{ NULL, 0, NULL }
 };
 
@@ -258,7 +251,7 @@ static int residual(const double *b, double *r, double *J, void *ctx)
 
 /*
  * Solver settings.  max_iter: MGH17 from start 1 takes ~580 trial steps,
- * Bennett5 ~300, well past the default 200.  Tolerances: with the
+ * Bennett5 ~300, MGH10 ~7700, well past the default 200.  Tolerances: with the
  * defaults (xtol 1e-10, ftol 1e-14) every run off the xfail list passes,
  * but ENSO stops at 6.2 digits - where the SSE is flat a relative SSE change
  * of 1e-14 still leaves the weakly determined b8 moving in its 7th
@@ -271,7 +264,13 @@ static cc_lm_params test_params(void)
 {
 	cc_lm_params par = cc_lm_default_params();
 
-	par.max_iter = 1000;
+	/*
+	 * MGH10 from start 1: nearly every step is accepted but short, the
+	 * solver crawling down the curved valley b1 exp(b2/(x+b3)) with b1
+	 * falling to ~1e-51 and climbing back; it reaches the certified point
+	 * after ~7700 trial steps (16 data points: milliseconds).
+	 */
+	par.max_iter = 20000;
 	par.xtol = 1e-15;
 	par.ftol = 1e-16;
 	return par;
