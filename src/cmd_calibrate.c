@@ -221,66 +221,105 @@ static void summary(const char *name, const cc_calib *c)
 	}
 }
 
-/* Write the camera to path (stdout for NULL or "-"); 0 on success. */
+/*
+ * Write one output through fn (stdout for NULL or "-"), all or nothing;
+ * 0 on success, -1 after reporting the failure.
+ */
+typedef cc_status (*writer_fn)(FILE *f, const void *ctx, cc_error *err);
+
+static int write_out(const char *path, writer_fn fn, const void *ctx)
+{
+	cli_out out;
+	cc_error err;
+	cc_status s;
+
+	memset(&err, 0, sizeof err);
+	if (cli_out_open(&out, path) != 0)
+		return -1;
+	s = fn(out.f, ctx, &err);
+	if (s != CC_OK) {
+		cli_out_abort(&out);
+		cli_error(&err, s, path ? path : "<stdout>");
+		return -1;
+	}
+	return cli_out_commit(&out);
+}
+
+typedef struct {
+	const options *o;
+	const cc_calib *c;
+	const cc_points *pts;
+	const cc_view_data *d;
+} out_ctx;
+
+static cc_status put_camera(FILE *f, const void *ctx, cc_error *err)
+{
+	const out_ctx *x = ctx;
+
+	return cc_camera_write(f, x->c, x->o->format, x->o->camera_name, err);
+}
+
 static int write_camera(const options *o, const cc_calib *c, const char *path)
 {
-	cli_out out;
-	cc_error err;
-	cc_status s;
+	out_ctx x = { o, c, NULL, NULL };
 
-	memset(&err, 0, sizeof err);
-	if (cli_out_open(&out, path) != 0)
-		return -1;
-	s = cc_camera_write(out.f, c, o->format, o->camera_name, &err);
-	if (s != CC_OK) {
-		cli_out_abort(&out);
-		cli_error(&err, s, path);
-		return -1;
-	}
-	return cli_out_commit(&out);
+	return write_out(path, put_camera, &x);
 }
 
-/* Residual table: index, observed x y, predicted x y, error. */
-static int write_residuals(const char *path, const cc_calib *c,
-                           const cc_points *pts)
+/* One residual line: [view] index, observed x y, predicted x y, error. */
+static void residual_line(FILE *f, int view, size_t i, const cc_camera *cam,
+                          const cc_corr *p)
 {
-	cli_out out;
+	double r[2];
 
-	if (cli_out_open(&out, path) != 0)
-		return -1;
-	fprintf(out.f, "# index x y x_pred y_pred error_px\n");
-	for (size_t i = 0; i < pts->n; i++) {
-		double r[2], e;
-		const cc_corr *p = &pts->p[i];
-		if (cc_residual(&c->cam, p, r) != CC_OK) {
-			fprintf(out.f, "%zu %.17g %.17g nan nan nan\n", i, p->x,
-			        p->y);
-			continue;
-		}
-		e = hypot(r[0], r[1]);
-		fprintf(out.f, "%zu %.17g %.17g %.17g %.17g %.17g\n", i, p->x,
-		        p->y, p->x - r[0], p->y - r[1], e);
-	}
-	return cli_out_commit(&out);
+	if (view > 0)
+		fprintf(f, "%d ", view);
+	if (cc_residual(cam, p, r) != CC_OK)
+		fprintf(f, "%zu %.17g %.17g nan nan nan\n", i, p->x, p->y);
+	else
+		fprintf(f, "%zu %.17g %.17g %.17g %.17g %.17g\n", i, p->x, p->y,
+		        p->x - r[0], p->y - r[1], hypot(r[0], r[1]));
 }
 
-static int write_plot(const char *path, const cc_calib *c,
-                      const cc_points *pts)
+static cc_status put_residuals(FILE *f, const void *ctx, cc_error *err)
 {
-	cli_out out;
-	cc_error err;
-	cc_status s;
+	const out_ctx *x = ctx;
 
-	memset(&err, 0, sizeof err);
-	if (cli_out_open(&out, path) != 0)
-		return -1;
-	s = cc_svg_write(out.f, &c->cam, pts->p, pts->n, &err);
-	if (s != CC_OK) {
-		cli_out_abort(&out);
-		cli_error(&err, s, path);
-		return -1;
+	(void)err;
+	if (x->d == NULL) {
+		fprintf(f, "# index x y x_pred y_pred error_px\n");
+		for (size_t i = 0; i < x->pts->n; i++)
+			residual_line(f, 0, i, &x->c->cam, &x->pts->p[i]);
+		return CC_OK;
 	}
-	return cli_out_commit(&out);
+	fprintf(f, "# view index x y x_pred y_pred error_px\n");
+	for (int k = 0; k < x->c->nviews; k++)
+		for (size_t i = 0; i < x->d[k].n; i++)
+			residual_line(f, k + 1, i, &x->c->views[k].cam,
+			              &x->d[k].pts[i]);
+	return CC_OK;
+}
+
+static cc_status put_plot(FILE *f, const void *ctx, cc_error *err)
+{
+	const out_ctx *x = ctx;
+
+	if (x->d != NULL)
+		return cc_svg_write_views(f, x->c->views, x->d, x->c->nviews, err);
+	return cc_svg_write(f, &x->c->cam, x->pts->p, x->pts->n, err);
+}
+
+/* --residuals and --plot, for one input (d NULL) or for the views. */
+static int write_extras(const options *o, const cc_calib *c,
+                        const cc_points *pts, const cc_view_data *d)
+{
+	out_ctx x = { o, c, pts, d };
+
+	if (o->residuals && write_out(o->residuals, put_residuals, &x) != 0)
+		return -1;
+	if (o->plot && write_out(o->plot, put_plot, &x) != 0)
+		return -1;
+	return 0;
 }
 
 /* Read and calibrate one input; prints its own errors. */
@@ -328,11 +367,8 @@ static int single(options *o, const char *path)
 	}
 	if (run_one(o, path, &pts, c) != 0)
 		goto out;
-	if (o->residuals && write_residuals(o->residuals, c, &pts) != 0)
-		goto out;
-	if (o->plot && write_plot(o->plot, c, &pts) != 0)
-		goto out;
-	if (write_camera(o, c, o->output) != 0)
+	if (write_extras(o, c, &pts, NULL) != 0 ||
+	    write_camera(o, c, o->output) != 0)
 		goto out;
 	rc = EXIT_OK;
 out:
@@ -348,50 +384,6 @@ static void summary_views(const cc_calib *c, char **files)
 		        "max %.4f px\n", k + 1, files[k],
 		        c->views[k].planar ? "planar" : "3D", c->views[k].fit.n,
 		        c->views[k].fit.rms, c->views[k].fit.max);
-}
-
-static int write_plot_views(const char *path, const cc_calib *c,
-                            const cc_view_data *d)
-{
-	cli_out out;
-	cc_error err;
-	cc_status s;
-
-	memset(&err, 0, sizeof err);
-	if (cli_out_open(&out, path) != 0)
-		return -1;
-	s = cc_svg_write_views(out.f, c->views, d, c->nviews, &err);
-	if (s != CC_OK) {
-		cli_out_abort(&out);
-		cli_error(&err, s, path);
-		return -1;
-	}
-	return cli_out_commit(&out);
-}
-
-/* Residuals of every view: view, index, observed, predicted, error. */
-static int write_residuals_views(const char *path, const cc_calib *c,
-                                 const cc_view_data *d)
-{
-	cli_out out;
-
-	if (cli_out_open(&out, path) != 0)
-		return -1;
-	fprintf(out.f, "# view index x y x_pred y_pred error_px\n");
-	for (int k = 0; k < c->nviews; k++)
-		for (size_t i = 0; i < d[k].n; i++) {
-			double r[2];
-			const cc_corr *p = &d[k].pts[i];
-			if (cc_residual(&c->views[k].cam, p, r) != CC_OK) {
-				fprintf(out.f, "%d %zu %.17g %.17g nan nan nan\n",
-				        k + 1, i, p->x, p->y);
-				continue;
-			}
-			fprintf(out.f, "%d %zu %.17g %.17g %.17g %.17g %.17g\n",
-			        k + 1, i, p->x, p->y, p->x - r[0], p->y - r[1],
-			        hypot(r[0], r[1]));
-		}
-	return cli_out_commit(&out);
 }
 
 static int joint_load(int nfiles, char **files, cc_points *pts,
@@ -445,8 +437,7 @@ static int joint(options *o, int nfiles, char **files)
 		summary("joint", c);
 		summary_views(c, files);
 	}
-	if ((o->residuals && write_residuals_views(o->residuals, c, d) != 0) ||
-	    (o->plot && write_plot_views(o->plot, c, d) != 0) ||
+	if (write_extras(o, c, NULL, d) != 0 ||
 	    write_camera(o, c, o->output) != 0)
 		goto out;
 	rc = EXIT_OK;
