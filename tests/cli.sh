@@ -1078,6 +1078,83 @@ elif [ "$rc" -eq 1 ] && [ -s "$T/err" ] && [ ! -s "$T/out" ]; then ok "$N"
 else fail "$N" "$(what)"; fi
 
 # ---------------------------------------------------------------------------
+# Several views (--joint) and affine cameras (--model affine); added by the
+# lead with the features.
+
+# board VIEW AX AY TZ: a noise-free 10 x 7 board (30 mm) seen by the camera
+# alpha 820, beta 818, x0 330, y0 245, rotated AX about x then AY about y
+# (degrees) and pushed TZ mm away, the board centre on the optical axis.
+board() {
+	awk -v ax="$2" -v ay="$3" -v tz="$4" 'BEGIN {
+		pi = 3.14159265358979; a = ax * pi / 180; b = ay * pi / 180
+		# R = Ry(b) Rx(a)
+		r11 = cos(b); r12 = sin(b) * sin(a); r13 = sin(b) * cos(a)
+		r21 = 0;      r22 = cos(a);          r23 = -sin(a)
+		r31 = -sin(b); r32 = cos(b) * sin(a); r33 = cos(b) * cos(a)
+		cx = 135; cy = 90
+		t1 = -(r11 * cx + r12 * cy); t2 = -(r21 * cx + r22 * cy)
+		t3 = tz - (r31 * cx + r32 * cy)
+		for (j = 0; j < 70; j++) {
+			X = 30 * (j % 10); Y = 30 * int(j / 10)
+			x = r11 * X + r12 * Y + t1; y = r21 * X + r22 * Y + t2
+			z = r31 * X + r32 * Y + t3
+			printf "%.10g %.10g 0 %.12f %.12f\n", X, Y,
+			    820 * x / z + 330, 818 * y / z + 245
+		}
+	}' > "$1"
+}
+board "$T/v1.txt" 25 0 600
+board "$T/v2.txt" 0 30 650
+board "$T/v3.txt" -20 -25 700
+board "$T/v4.txt" 15 20 550
+
+run calibrate --joint --distortion brown --radial 0 --zero-skew "$T/v1.txt" "$T/v2.txt" "$T/v3.txt" "$T/v4.txt"
+N="--joint: 4 noise-free board views recover K to 1e-6"
+if [ "$rc" -eq 0 ] && relnear "$(yget "$T/out" intrinsics.alpha)" 820 1e-6 &&
+   relnear "$(yget "$T/out" intrinsics.beta)" 818 1e-6 &&
+   relnear "$(yget "$T/out" intrinsics.x0)" 330 1e-6 &&
+   relnear "$(yget "$T/out" intrinsics.y0)" 245 1e-6; then ok "$N"
+else fail "$N" "$(what) alpha $(yget "$T/out" intrinsics.alpha)"; fi
+N="--joint: a views list, one entry per file, planar, with its pose"
+if [ "$rc" -eq 0 ] && [ "$(grep -c '^- name: ' "$T/out")" -eq 4 ] &&
+   [ "$(grep -c '^  planar: true' "$T/out")" -eq 4 ] &&
+   grep -q "^- name: $T/v3.txt" "$T/out" && [ "$(grep -c '^  rvec: ' "$T/out")" -eq 4 ]; then ok "$N"
+else fail "$N" "$(what)"; fi
+
+run calibrate --joint "$T/v1.txt" "$T/v2.txt"
+N="--joint: two board views are too few without --zero-skew"
+if [ "$rc" -eq 1 ] && grep -q '3 or more' "$T/err" && [ ! -s "$T/out" ]; then ok "$N"
+else fail "$N" "$(what)"; fi
+
+run calibrate "$T/v1.txt"
+N="one board view alone: refused, pointing to --joint"
+if [ "$rc" -eq 1 ] && grep -q -- '--joint' "$T/err"; then ok "$N"
+else fail "$N" "$(what)"; fi
+
+run calibrate --joint -O "$T" "$T/v1.txt"
+N="--joint with -O: usage error"
+if [ "$rc" -eq 2 ]; then ok "$N"; else fail "$N" "$(what)"; fi
+
+run calibrate --model affine -o "$T/aff.yaml" "$SAMPLE"
+N="--model affine: model affine, its matrix and both weak-perspective forms"
+if [ "$rc" -eq 0 ] && grep -q '^model: affine$' "$T/aff.yaml" &&
+   grep -q '^affine_matrix:' "$T/aff.yaml" && grep -q '^weak_perspective:' "$T/aff.yaml" &&
+   grep -q '^weak_perspective_alt:' "$T/aff.yaml"; then ok "$N"
+else fail "$N" "$(what)"; fi
+run convert --format camcal "$T/aff.yaml"
+N="affine camera file: read back and written again byte for byte"
+if [ "$rc" -eq 0 ] && cmp -s "$T/out" "$T/aff.yaml"; then ok "$N"; else fail "$N" "$(what)"; fi
+run convert --format opencv "$T/aff.yaml"
+N="affine camera to OpenCV: refused with a reason"
+if [ "$rc" -eq 1 ] && grep -qi 'affine' "$T/err" && [ ! -s "$T/out" ]; then ok "$N"
+else fail "$N" "$(what)"; fi
+printf '0 0 0\n100 100 100\n' > "$T/p3.txt"
+run project "$T/aff.yaml" "$T/p3.txt"
+N="project through an affine camera: two lines of x y"
+if [ "$rc" -eq 0 ] && [ "$(awk 'NF == 2' "$T/out" | wc -l)" -eq 2 ]; then ok "$N"
+else fail "$N" "$(what)"; fi
+
+# ---------------------------------------------------------------------------
 [ "$SKIPN" -gt 0 ] && echo "# $SKIPN skipped"
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]
