@@ -6,6 +6,7 @@
  * exhaust memory; the points array doubles as it fills.
  */
 #include <errno.h>
+#include <stdint.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -101,6 +102,63 @@ static int is_sep(char c)
 }
 
 /*
+ * Clinger's fast path (1990): a decimal of at most 15 significant digits
+ * times a power of ten up to 10^22 is a product (or quotient) of two exact
+ * doubles, so one correctly rounded operation gives exactly what strtod
+ * gives, without strtod's locale and big-number machinery.  Returns the
+ * end of the number, or NULL to let strtod decide (more digits, a larger
+ * exponent, or not a plain decimal).
+ */
+static char *fast_decimal(char *p, double *v)
+{
+	static const double pow10[23] = {
+		1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
+		1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22
+	};
+	uint64_t m = 0;
+	int neg = 0, digits = 0, any = 0, e = 0;
+
+	if (*p == '+' || *p == '-')
+		neg = *p++ == '-';
+	for (; *p >= '0' && *p <= '9'; p++, any = 1)
+		if (m != 0 || *p != '0') {
+			if (++digits > 15)
+				return NULL;
+			m = 10 * m + (uint64_t)(*p - '0');
+		}
+	if (*p == '.')
+		for (p++; *p >= '0' && *p <= '9'; p++, any = 1) {
+			if (m != 0 || *p != '0') {
+				if (++digits > 15)
+					return NULL;
+				m = 10 * m + (uint64_t)(*p - '0');
+			}
+			e--;
+		}
+	if (!any)
+		return NULL;
+	if (*p == 'e' || *p == 'E') {
+		int es = 1, x = 0, ed = 0;
+		char *q = p + 1;
+		if (*q == '+' || *q == '-')
+			es = *q++ == '-' ? -1 : 1;
+		for (; *q >= '0' && *q <= '9'; q++, ed++)
+			if ((x = 10 * x + (*q - '0')) > 400)
+				return NULL;
+		if (ed == 0)
+			return NULL; /* "1e": strtod's call */
+		e += es * x;
+		p = q;
+	}
+	if (e < -22 || e > 22)
+		return NULL;
+	*v = e >= 0 ? (double)m * pow10[e] : (double)m / pow10[-e];
+	if (neg)
+		*v = -*v;
+	return p;
+}
+
+/*
  * Parse one number at *s into *v.  Returns NULL on success (advancing *s)
  * or a short description of what is wrong with the field.
  */
@@ -117,6 +175,10 @@ static const char *parse_number(char **s, double *v)
 		if (has_word(q, "nan") || has_word(q, "inf"))
 			return "NaN or infinity is not a coordinate";
 		return "not a number";
+	}
+	if ((end = fast_decimal(p, v)) != NULL) {
+		*s = end;
+		return NULL;
 	}
 	errno = 0;
 	*v = strtod(p, &end);

@@ -2,6 +2,7 @@
  * test_io.c - the correspondence parser (SPEC §1).
  */
 #include <check.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -174,6 +175,38 @@ START_TEST(test_stream_exact)
 }
 END_TEST
 
+/*
+ * The parser's fast path for short decimals must give strtod's double,
+ * bit for bit, in every format a tool is likely to write.
+ */
+START_TEST(test_fast_path_exact)
+{
+	static const char *const fmts[] = { "%.6f", "%.3f", "%.12g", "%.15g",
+	                                    "%g", "%.9e", "%.4e", "%.15e",
+	                                    "%.1f", "%.10f" };
+	tu_rng r;
+
+	tu_seed(&r, 8);
+	for (int k = 0; k < 200000; k++) {
+		char line[256], num[64];
+		double x = tu_uniform(&r, -1, 1) * pow(10, tu_uniform(&r, -25, 25));
+		double want;
+		cc_points pts = { 0 };
+		cc_error err;
+		FILE *f;
+		snprintf(num, sizeof num, fmts[k % 10], x);
+		want = strtod(num, NULL);
+		snprintf(line, sizeof line, "%s 0 0 0 0\n", num);
+		f = fmemopen(line, strlen(line), "r");
+		ck_assert_int_eq(cc_points_read(f, "f", &pts, &err), CC_OK);
+		ck_assert_msg(memcmp(&pts.p[0].X, &want, sizeof want) == 0,
+		              "%s: %.17g, strtod %.17g", num, pts.p[0].X, want);
+		fclose(f);
+		cc_points_free(&pts);
+	}
+}
+END_TEST
+
 START_TEST(test_load_missing)
 {
 	cc_points pts = { 0 };
@@ -199,6 +232,7 @@ static Suite *io_suite(void)
 	tcase_add_test(t, test_long_line);
 	tcase_add_test(t, test_stream_exact);
 	tcase_add_test(t, test_load_missing);
+	tcase_add_test(t, test_fast_path_exact);
 	tcase_set_timeout(t, 60); /* the 200000-line stream, on a loaded machine */
 	suite_add_tcase(s, t);
 	return s;
