@@ -16,13 +16,21 @@ MANDIR  = $(PREFIX)/share/man
 PCDIR   = $(LIBDIR)/pkgconfig
 
 CC      = cc
-PKGS    = lapacke openblas yaml-0.1
+# The dense kernels: la (C, the default: nothing to load at start-up) or
+# lapacke (LAPACKE/OpenBLAS).  The tests check la.c against LAPACKE either way.
+LA      = la
+LA_PKGS_la =
+LA_PKGS_lapacke = lapacke openblas
+LA_SRC_la = src/la.c
+LA_SRC_lapacke = src/la_lapacke.c
+PKGS    = yaml-0.1 $(LA_PKGS_$(LA))
+TEST_PKGS = check lapacke openblas
 # Flags are expanded when used, so that `make check` can install the
 # packages first and then find them.
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
-CHECK_CFLAGS = $(shell pkg-config --cflags check 2>/dev/null)
-CHECK_LIBS   = $(shell pkg-config --libs check 2>/dev/null)
+CHECK_CFLAGS = $(shell pkg-config --cflags $(TEST_PKGS) 2>/dev/null)
+CHECK_LIBS   = $(shell pkg-config --libs $(TEST_PKGS) 2>/dev/null)
 
 WARN    = -Wall -Wextra -Wpedantic -Wshadow -Wstrict-prototypes
 CFLAGS  = -O3 -g
@@ -34,19 +42,20 @@ B = build
 
 LIB_SRC = src/status.c src/io.c src/dlt.c src/camera.c src/decompose.c \
           src/model.c src/lm.c src/refine.c src/robust.c src/affine.c src/calib.c src/planar.c src/joint.c \
+          $(LA_SRC_$(LA)) \
           src/yaml_util.c \
           src/yaml_camcal.c src/yaml_opencv.c src/yaml_ros.c src/camfile.c \
           src/svg.c
 CLI_SRC = src/main.c src/cli.c src/cmd_calibrate.c src/cmd_tools.c \
           src/cmd_camera.c
 HDR     = include/camcal.h src/internal.h src/model.h src/refine.h \
-          src/robust.h src/planar.h src/yaml_util.h src/camfile.h \
+          src/robust.h src/planar.h src/la.h src/yaml_util.h src/camfile.h \
           src/cli.h src/cmd.h
 
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/%.o)
 CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)
 
-TESTS   = test_io test_dlt test_decompose test_model test_lm test_calib \
+TESTS   = test_la test_io test_dlt test_decompose test_model test_lm test_calib \
           test_affine test_planar test_joint \
           test_yaml test_nist
 TEST_BIN = $(TESTS:%=$(B)/tests/%)

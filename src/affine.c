@@ -10,11 +10,11 @@
  * (QR of the augmented matrix), and its leading 3 x 3 block has the
  * singular values of the centred points, which decides planarity.
  */
-#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
 #include "internal.h"
+#include "la.h"
 
 enum {
 	NC = 6,  /* columns: X Y Z 1 (unknowns) | x y (right-hand sides) */
@@ -79,10 +79,9 @@ static cc_status normalisation(const cc_corr *pts, size_t n, hartley *h,
 static int fold(double *W, int k)
 {
 	enum { LD = NC + BLK };
-	double tau[NC], work[NC * 64];
+	double tau[NC];
 
-	if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, NC + k, NC, W, LD, tau, work,
-	                        NC * 64) != 0)
+	if (cc_la_geqrf(NC + k, NC, W, LD, tau) != 0)
 		return -1;
 	for (int j = 0; j < NC; j++)
 		for (int i = j + 1; i < NC; i++)
@@ -127,13 +126,12 @@ static int reduce(const cc_corr *pts, size_t n, const hartley *h,
 static cc_status check_shape(const double T[NC * NC], double *planarity,
                              cc_error *err)
 {
-	double B[9], sv[3], work[64];
+	double B[9], sv[3], work[12];
 
 	for (int j = 0; j < 3; j++)
 		for (int i = 0; i < 3; i++)
 			B[i + 3 * j] = CM(T, NC, i, j);
-	if (LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'N', 3, 3, B, 3, sv,
-	                        NULL, 1, NULL, 1, work, 64) != 0)
+	if (cc_la_gesvd(3, 3, B, 3, sv, NULL, 1, NULL, 1, work) != 0)
 		return cc_fail(err, CC_ERR_NUMERIC, NULL, 0,
 		               "the SVD of the point scatter did not converge");
 	if (!(sv[0] > 0))
@@ -170,8 +168,7 @@ static cc_status solve(const double T[NC * NC], const hartley *h,
 	for (int r = 0; r < 2; r++)
 		for (int j = 0; j < NU; j++)
 			CM(B, NU, j, r) = CM(T, NC, j, NU + r);
-	if (LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'U', 'N', 'N', NU, 2, T, NC,
-	                        B, NU) != 0)
+	if (cc_la_trtrs_un(NU, 2, T, NC, B, NU) != 0)
 		return cc_fail(err, CC_ERR_NUMERIC, NULL, 0,
 		               "the affine least-squares triangle is singular");
 	for (int r = 0; r < 2; r++) {
@@ -186,13 +183,12 @@ static cc_status solve(const double T[NC * NC], const hartley *h,
 /* Singular values of the 2 x 3 block A of M, descending. */
 static int singular_values(double M[2][4], double sv[2])
 {
-	double A[6], work[64];
+	double A[6], work[12];
 
 	for (int r = 0; r < 2; r++)
 		for (int j = 0; j < 3; j++)
 			CM(A, 2, r, j) = M[r][j];
-	return LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'N', 2, 3, A, 2, sv,
-	                           NULL, 1, NULL, 1, work, 64);
+	return cc_la_gesvd(2, 3, A, 2, sv, NULL, 1, NULL, 1, work);
 }
 
 void cc_affine_wp_M(const cc_affine_wp *w, double M[2][4])

@@ -6,11 +6,11 @@
  * singular values and right singular vectors of the whole system, so the
  * SVD of R gives m, and memory stays constant in n.
  */
-#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
 #include "internal.h"
+#include "la.h"
 
 enum { NP = 12, BLK = 128 /* rows per block, an even number */ };
 
@@ -25,7 +25,7 @@ static cc_status check_geometry(const cc_corr *pts, size_t n,
                                 const unsigned char *mask, size_t m,
                                 hartley *h, double *planarity, cc_error *err)
 {
-	double S[9] = { 0 }, ev[3], work[64], d3 = 0, d2 = 0;
+	double S[9] = { 0 }, ev[3], d3 = 0, d2 = 0;
 
 	for (size_t i = 0; i < n; i++) {
 		if (mask && !mask[i])
@@ -39,8 +39,7 @@ static cc_status check_geometry(const cc_corr *pts, size_t n,
 		d3 += sqrt(cc_dot3(d, d));
 		d2 += hypot(e[0], e[1]);
 	}
-	if (LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'N', 'U', 3, S, 3, ev, work,
-	                       64) != 0)
+	if (cc_la_syev_n(3, S, 3, ev) != 0)
 		return cc_fail(err, CC_ERR_NUMERIC, NULL, 0,
 		               "eigenvalues of the point scatter failed");
 	/* ev ascending; singular values of the centred points are sqrt(ev) */
@@ -106,10 +105,9 @@ static void put_rows(double *W, int ld, int r, const double P[4], double x,
 static int fold(double *W, int k)
 {
 	enum { LD = NP + BLK };
-	double tau[NP], work[NP * 64];
+	double tau[NP];
 
-	if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, NP + k, NP, W, LD, tau, work,
-	                        NP * 64) != 0)
+	if (cc_la_geqrf(NP + k, NP, W, LD, tau) != 0)
 		return -1;
 	for (int j = 0; j < NP; j++)
 		for (int i = j + 1; i < NP; i++)
@@ -194,11 +192,10 @@ static void orient(const cc_corr *pts, size_t n, const unsigned char *mask,
 static cc_status solve(const double R[NP * NP], cc_dlt_result *res,
                        double m[NP], cc_error *err)
 {
-	double A[NP * NP], Vt[NP * NP], work[NP * 64];
+	double A[NP * NP], Vt[NP * NP], work[NP * (NP + 1)];
 
 	memcpy(A, R, sizeof A);
-	if (LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', NP, NP, A, NP,
-	                        res->sv, NULL, 1, Vt, NP, work, NP * 64) != 0)
+	if (cc_la_gesvd(NP, NP, A, NP, res->sv, NULL, 1, Vt, NP, work) != 0)
 		return cc_fail(err, CC_ERR_NUMERIC, NULL, 0,
 		               "the SVD of the DLT system did not converge");
 	for (int j = 0; j < NP; j++)

@@ -769,7 +769,9 @@ int cc_la_syev_n(int n, double *a, int lda, double *w)
 				ldexp(CM(a, lda, i, j), -e);
 	/*
 	 * Rotate while an off-diagonal entry is not negligible against its
-	 * two diagonal entries (the test that gives relative accuracy).
+	 * two diagonal entries (Demmel and Veselic's test, stricter than one
+	 * against |A|): the errors stay ~ eps |A| as dsyev's, and smaller
+	 * for the small eigenvalues of graded definite matrices.
 	 */
 	for (int sweep = 0; sweep < MAX_SWEEPS && info; sweep++) {
 		info = 0;

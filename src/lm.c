@@ -21,22 +21,18 @@
  * All memory is one workspace sized up front; the loop allocates nothing.
  */
 #include <float.h>
-#include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
-
-enum { NB = 64 }; /* LAPACK work per column: generous block size */
+#include "la.h"
 
 typedef struct {
 	const cc_lm_problem *pb;
 	int n, m, dense;
-	double *pnew, *dp, *D, *g, *A, *F, *lwork;
+	double *pnew, *dp, *D, *g, *A, *F;
 	double *A2, *g2; /* normal form: the trial point's A and g */
-	lapack_int *iwork;
-	size_t lw;
 	/* dense only */
 	double *r, *rnew, *J, *tau, *qtr, *aug, *rhs, *tau2;
 } lm_ws;
@@ -68,12 +64,11 @@ const char *cc_lm_reason_str(cc_lm_reason r)
 	return "unknown";
 }
 
-static size_t ws_doubles(int n, int m, int dense, size_t *lw)
+static size_t ws_doubles(int n, int m, int dense)
 {
 	size_t nn = (size_t)n * (size_t)n, d;
 
-	*lw = (size_t)NB * (size_t)n + 3 * (size_t)n + 1;
-	d = 4 * (size_t)n + 2 * nn + *lw + (size_t)n; /* + iwork */
+	d = 4 * (size_t)n + 2 * nn;
 	if (dense)
 		d += 2 * (size_t)m + (size_t)m * (size_t)n + 5 * (size_t)n +
 		     2 * nn;
@@ -84,11 +79,9 @@ static size_t ws_doubles(int n, int m, int dense, size_t *lw)
 
 size_t cc_lm_worksize(const cc_lm_problem *pb)
 {
-	size_t lw;
-
 	if (pb == NULL || pb->n <= 0 || pb->m < pb->n)
 		return 0;
-	return ws_doubles(pb->n, pb->m, pb->residual != NULL, &lw) *
+	return ws_doubles(pb->n, pb->m, pb->residual != NULL) *
 	       sizeof(double);
 }
 
@@ -100,15 +93,12 @@ static void ws_carve(lm_ws *w, const cc_lm_problem *pb, double *base)
 	w->n = pb->n;
 	w->m = pb->m;
 	w->dense = pb->residual != NULL;
-	ws_doubles(w->n, w->m, w->dense, &w->lw);
 	w->pnew = base, base += n;
 	w->dp = base, base += n;
 	w->D = base, base += n;
 	w->g = base, base += n;
 	w->A = base, base += nn;
 	w->F = base, base += nn;
-	w->lwork = base, base += w->lw;
-	w->iwork = (lapack_int *)(void *)base, base += n;
 	if (!w->dense) {
 		w->A2 = base, base += nn;
 		w->g2 = base;
@@ -168,12 +158,9 @@ static int linearise(lm_ws *w, const double *p, double *sse)
 		if (!isfinite(w->J[i]))
 			return 1;
 	memcpy(w->rnew, w->r, sizeof(double) * (size_t)m);
-	if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, m, n, w->J, m, w->tau,
-	                        w->lwork, (lapack_int)w->lw) != 0)
+	if (cc_la_geqrf(m, n, w->J, m, w->tau) != 0)
 		return 1;
-	if (LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', m, 1, n, w->J, m,
-	                        w->tau, w->rnew, m, w->lwork,
-	                        (lapack_int)w->lw) != 0)
+	if (cc_la_ormqr_lt(m, 1, n, w->J, m, w->tau, w->rnew, m) != 0)
 		return 1;
 	memcpy(w->qtr, w->rnew, sizeof(double) * (size_t)n);
 	/* g = R^T qtr and A = R^T R (only used for its diagonal and dp^T A dp) */
@@ -230,9 +217,8 @@ static int schur_reduce(lm_ws *w, double mu)
 				X[i + b * j] = CM(w->A, n, o + i, j); /* W_k^T */
 			X[i + b * ns] = w->g[o + i];
 		}
-		if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', b, Vk, b) != 0 ||
-		    LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', b, ns + 1, Vk, b,
-		                        X, b) != 0)
+		if (cc_la_potrf_u(b, Vk, b) != 0 ||
+		    cc_la_potrs_u(b, ns + 1, Vk, b, X, b) != 0)
 			return 1;
 		/* S -= W_k (V_k^-1 W_k^T); rhs += W_k V_k^-1 g_k */
 		for (int i = 0; i < ns; i++) {
@@ -258,9 +244,8 @@ static int solve_arrow(lm_ws *w, double mu)
 	if (schur_reduce(w, mu) != 0)
 		return 1;
 	if (ns > 0 &&
-	    (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', ns, w->F, n) != 0 ||
-	     LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', ns, 1, w->F, n, w->dp,
-	                         n) != 0))
+	    (cc_la_potrf_u(ns, w->F, n) != 0 ||
+	     cc_la_potrs_u(ns, 1, w->F, n, w->dp, n) != 0))
 		return 1;
 	for (int o = ns; o < n; o += b) {
 		/* V_k dp_k = -g_k - W_k^T dp_s, V_k refactored (cheap: b = 6) */
@@ -273,9 +258,8 @@ static int solve_arrow(lm_ws *w, double mu)
 				s -= CM(w->A, n, o + i, j) * w->dp[j];
 			y[i] = s;
 		}
-		if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', b, Vk, b) != 0 ||
-		    LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', b, 1, Vk, b, y,
-		                        b) != 0)
+		if (cc_la_potrf_u(b, Vk, b) != 0 ||
+		    cc_la_potrs_u(b, 1, Vk, b, y, b) != 0)
 			return 1;
 		memcpy(w->dp + o, y, sizeof(double) * (size_t)b);
 	}
@@ -296,10 +280,9 @@ static int solve_step(lm_ws *w, double mu)
 			CM(w->F, n, j, j) += mu * w->D[j] * w->D[j];
 			w->dp[j] = -w->g[j];
 		}
-		if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', n, w->F, n) != 0)
+		if (cc_la_potrf_u(n, w->F, n) != 0)
 			return 1;
-		return LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', n, 1, w->F, n,
-		                           w->dp, n) != 0;
+		return cc_la_potrs_u(n, 1, w->F, n, w->dp, n) != 0;
 	}
 	/* min || [R; sqrt(mu) D] dp + [qtr; 0] || by a QR of the 2n x n stack */
 	memset(w->aug, 0, sizeof(double) * 2 * (size_t)n * (size_t)n);
@@ -310,15 +293,11 @@ static int solve_step(lm_ws *w, double mu)
 		w->rhs[j] = -w->qtr[j];
 		w->rhs[n + j] = 0;
 	}
-	if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, 2 * n, n, w->aug, 2 * n,
-	                        w->tau2, w->lwork, (lapack_int)w->lw) != 0)
+	if (cc_la_geqrf(2 * n, n, w->aug, 2 * n, w->tau2) != 0 ||
+	    cc_la_ormqr_lt(2 * n, 1, n, w->aug, 2 * n, w->tau2, w->rhs,
+	                   2 * n) != 0)
 		return 1;
-	if (LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', 2 * n, 1, n, w->aug,
-	                        2 * n, w->tau2, w->rhs, 2 * n, w->lwork,
-	                        (lapack_int)w->lw) != 0)
-		return 1;
-	if (LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'U', 'N', 'N', n, 1, w->aug,
-	                        2 * n, w->rhs, 2 * n) != 0)
+	if (cc_la_trtrs_un(n, 1, w->aug, 2 * n, w->rhs, 2 * n) != 0)
 		return 1;
 	memcpy(w->dp, w->rhs, sizeof(double) * (size_t)n);
 	return 0;
@@ -395,8 +374,8 @@ static int covariance_arrow(lm_ws *w, double *cov, double s2)
 	if (ns == 0)
 		return 0;
 	if (schur_reduce(w, 0) != 0 ||
-	    LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', ns, w->F, n) != 0 ||
-	    LAPACKE_dpotri_work(LAPACK_COL_MAJOR, 'U', ns, w->F, n) != 0)
+	    cc_la_potrf_u(ns, w->F, n) != 0 ||
+	    cc_la_potri_u(ns, w->F, n) != 0)
 		return 1;
 	for (int j = 0; j < ns; j++)
 		for (int i = 0; i < ns; i++)
@@ -437,13 +416,10 @@ static int covariance(lm_ws *w, const double *p, double *cov, double s2)
 		if (col > anorm)
 			anorm = col;
 	}
-	if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', n, w->F, n) != 0)
+	if (cc_la_potrf_u(n, w->F, n) != 0 || cc_la_potri_u(n, w->F, n) != 0)
 		return 1;
-	if (LAPACKE_dpocon_work(LAPACK_COL_MAJOR, 'U', n, w->F, n, anorm,
-	                        &rcond, w->lwork, w->iwork) != 0 ||
-	    rcond < 1e3 * DBL_EPSILON)
-		return 1;
-	if (LAPACKE_dpotri_work(LAPACK_COL_MAJOR, 'U', n, w->F, n) != 0)
+	rcond = cc_la_rcond_anorm_u(n, anorm, w->F, n);
+	if (!(rcond >= 1e3 * DBL_EPSILON))
 		return 1;
 	for (int j = 0; j < n; j++)
 		for (int i = 0; i < n; i++) {

@@ -8,14 +8,14 @@
  * triangle has the singular values and right singular vectors of the
  * whole system, and memory does not grow with points or views.
  */
-#include <lapacke.h>
 #include <math.h>
 #include <string.h>
 
 #include "internal.h"
+#include "la.h"
 #include "planar.h"
 
-enum { NMAX = 9, BLK = 64, LD = NMAX + BLK, LWORK = NMAX * 64 };
+enum { NMAX = 9, BLK = 64, LD = NMAX + BLK };
 
 /* A system of nc <= NMAX columns: rows [0, nc) of W hold the triangle,
    the k rows below it wait to be folded in. */
@@ -33,12 +33,11 @@ static void red_init(reducer *r, int nc)
 
 static int red_fold(reducer *r)
 {
-	double tau[NMAX], work[LWORK];
+	double tau[NMAX];
 
 	if (r->k == 0)
 		return 0;
-	if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, r->nc + r->k, r->nc, r->W,
-	                        LD, tau, work, LWORK) != 0)
+	if (cc_la_geqrf(r->nc + r->k, r->nc, r->W, LD, tau) != 0)
 		return -1;
 	/* drop the Householder vectors: only R is kept */
 	for (int j = 0; j < r->nc; j++)
@@ -80,7 +79,7 @@ static int red_equilibrate(reducer *r, double *d)
 /* Singular values (descending) and V^T (nc x nc, column-major). */
 static int red_svd(reducer *r, double *sv, double *Vt)
 {
-	double A[NMAX * NMAX], work[LWORK];
+	double A[NMAX * NMAX], work[NMAX * (NMAX + 1)];
 	int nc = r->nc;
 
 	if (red_fold(r) != 0)
@@ -88,8 +87,7 @@ static int red_svd(reducer *r, double *sv, double *Vt)
 	for (int j = 0; j < nc; j++)
 		for (int i = 0; i < nc; i++)
 			A[i + nc * j] = CM(r->W, LD, i, j);
-	return LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'N', 'A', nc, nc, A, nc,
-	                           sv, NULL, 1, Vt, nc, work, LWORK) != 0 ? -1
+	return cc_la_gesvd(nc, nc, A, nc, sv, NULL, 1, Vt, nc, work) != 0 ? -1
 	                                                                  : 0;
 }
 
@@ -658,8 +656,7 @@ static cc_status nearest_rotation(double Q[3][3], double R[3][3],
 	for (int i = 0; i < 3; i++)
 		for (int j = 0; j < 3; j++)
 			A[i + 3 * j] = Q[i][j];
-	if (LAPACKE_dgesvd_work(LAPACK_COL_MAJOR, 'A', 'A', 3, 3, A, 3, sv, U,
-	                        3, Vt, 3, work, 64) != 0)
+	if (cc_la_gesvd(3, 3, A, 3, sv, U, 3, Vt, 3, work) != 0)
 		return cc_fail(err, CC_ERR_NUMERIC, NULL, 0,
 		               "the SVD of the rotation estimate failed");
 	{
