@@ -55,7 +55,9 @@ HDR     = include/camcal.h src/internal.h src/model.h src/refine.h \
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/%.o)
 CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)
 
-TESTS   = test_la test_io test_dlt test_decompose test_model test_lm test_calib \
+# test_la checks la.c itself (against LAPACKE): only in the default build
+TEST_LA_la = test_la
+TESTS   = $(TEST_LA_$(LA)) test_io test_dlt test_decompose test_model test_lm test_calib \
           test_affine test_planar test_joint \
           test_yaml test_nist
 TEST_BIN = $(TESTS:%=$(B)/tests/%)
