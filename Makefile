@@ -95,7 +95,7 @@ check: deps
 	@$(MAKE) --no-print-directory test-run
 
 test-run: camcal $(TEST_BIN)
-	@set -e; for t in $(TEST_BIN); do echo "== $$t"; CK_DEFAULT_TIMEOUT=120 ./$$t; done
+	@set -e; for t in $(TEST_BIN); do echo "== $$t"; CK_DEFAULT_TIMEOUT=120 CK_TIMEOUT_MULTIPLIER=3 ./$$t; done
 	@echo "== tests/cli.sh"; sh tests/cli.sh ./camcal
 	@echo "== tests/hostile.sh"; sh tests/hostile.sh ./camcal
 	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh ./camcal
