@@ -31,16 +31,6 @@ typedef struct {
 	double c2[2], s2; /* pixels */
 } hartley;
 
-static int all_finite(const cc_corr *pts, size_t n)
-{
-	for (size_t i = 0; i < n; i++)
-		if (!isfinite(pts[i].X) || !isfinite(pts[i].Y) ||
-		    !isfinite(pts[i].Z) || !isfinite(pts[i].x) ||
-		    !isfinite(pts[i].y))
-			return 0;
-	return 1;
-}
-
 /*
  * Centroids and scales (mean distance sqrt 3 and sqrt 2 from the centroid).
  * A zero mean distance would make the scale infinite: refuse it here.
@@ -75,20 +65,6 @@ static cc_status normalisation(const cc_corr *pts, size_t n, hartley *h,
 	return CC_OK;
 }
 
-/* Fold rows [NC, NC+k) of W into the triangle in its first NC rows. */
-static int fold(double *W, int k)
-{
-	enum { LD = NC + BLK };
-	double tau[NC];
-
-	if (cc_la_geqrf(NC + k, NC, W, LD, tau) != 0)
-		return -1;
-	for (int j = 0; j < NC; j++)
-		for (int i = j + 1; i < NC; i++)
-			CM(W, LD, i, j) = 0;
-	return 0;
-}
-
 /* Reduce the normalised system to the NC x NC triangle T (col-major). */
 static int reduce(const cc_corr *pts, size_t n, const hartley *h,
                   double T[NC * NC])
@@ -107,7 +83,7 @@ static int reduce(const cc_corr *pts, size_t n, const hartley *h,
 		CM(W, LD, r, 4) = h->s2 * (pts[i].x - h->c2[0]);
 		CM(W, LD, r, 5) = h->s2 * (pts[i].y - h->c2[1]);
 		if (k == BLK || i + 1 == n) {
-			if (fold(W, k) != 0)
+			if (cc_la_fold(W, LD, NC, k) != 0)
 				return -1;
 			k = 0;
 		}
@@ -360,7 +336,7 @@ cc_status cc_affine_fit(const cc_corr *pts, size_t n, cc_affine *a,
 		return cc_fail(err, CC_ERR_TOOFEW, NULL, 0,
 		               "%zu points: the affine camera needs at least 4",
 		               n);
-	if (!all_finite(pts, n))
+	if (!cc_corr_finite(pts, n))
 		return cc_fail(err, CC_ERR_INVAL, NULL, 0,
 		               "a coordinate is not finite");
 	if ((s = normalisation(pts, n, &h, err)) != CC_OK)

@@ -101,20 +101,6 @@ static void put_rows(double *W, int ld, int r, const double P[4], double x,
 	}
 }
 
-/* Fold rows [NP, NP+k) of W into the triangle in its first NP rows. */
-static int fold(double *W, int k)
-{
-	enum { LD = NP + BLK };
-	double tau[NP];
-
-	if (cc_la_geqrf(NP + k, NP, W, LD, tau) != 0)
-		return -1;
-	for (int j = 0; j < NP; j++)
-		for (int i = j + 1; i < NP; i++)
-			CM(W, LD, i, j) = 0;
-	return 0;
-}
-
 /* Reduce the (normalised) system to the 12 x 12 triangle R (col-major). */
 static int reduce(const cc_corr *pts, size_t n, const unsigned char *mask,
                   const hartley *h, double R[NP * NP])
@@ -134,12 +120,12 @@ static int reduce(const cc_corr *pts, size_t n, const unsigned char *mask,
 		         h->s2 * (pts[i].y - h->c2[1]));
 		k += 2;
 		if (k == BLK) {
-			if (fold(W, k) != 0)
+			if (cc_la_fold(W, LD, NP, k) != 0)
 				return -1;
 			k = 0;
 		}
 	}
-	if (k > 0 && fold(W, k) != 0)
+	if (k > 0 && cc_la_fold(W, LD, NP, k) != 0)
 		return -1;
 	for (int j = 0; j < NP; j++)
 		for (int i = 0; i < NP; i++)
@@ -205,16 +191,6 @@ static cc_status solve(const double R[NP * NP], cc_dlt_result *res,
 	return CC_OK;
 }
 
-static int all_finite(const cc_corr *pts, size_t n)
-{
-	for (size_t i = 0; i < n; i++)
-		if (!isfinite(pts[i].X) || !isfinite(pts[i].Y) ||
-		    !isfinite(pts[i].Z) || !isfinite(pts[i].x) ||
-		    !isfinite(pts[i].y))
-			return 0;
-	return 1;
-}
-
 cc_status cc_dlt(const cc_corr *pts, size_t n, unsigned flags,
                  cc_dlt_result *res, cc_error *err)
 {
@@ -242,7 +218,7 @@ cc_status cc_dlt_masked(const cc_corr *pts, size_t n,
 		return cc_fail(err, CC_ERR_TOOFEW, NULL, 0,
 		               "%zu points: the linear method needs at least 6",
 		               used);
-	if (!all_finite(pts, n))
+	if (!cc_corr_finite(pts, n))
 		return cc_fail(err, CC_ERR_INVAL, NULL, 0,
 		               "a coordinate is not finite");
 	centroids(pts, n, mask, used, &h);

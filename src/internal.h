@@ -56,6 +56,9 @@ void cc_reprojection_M_masked(double M[3][4], const cc_corr *pts, size_t n,
 /* One point's error under M (pixels); -1 when it is not in front. */
 int cc_M_error(double M[3][4], const cc_corr *c, double *e);
 
+/* 1 when every coordinate of the n correspondences is finite. */
+int cc_corr_finite(const cc_corr *pts, size_t n);
+
 /* Small vector helpers. */
 static inline double cc_dot3(const double *a, const double *b)
 {

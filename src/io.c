@@ -400,6 +400,16 @@ cc_status cc_points_load(const char *path, cc_points *pts, cc_error *err)
 	return s;
 }
 
+int cc_corr_finite(const cc_corr *pts, size_t n)
+{
+	for (size_t i = 0; i < n; i++)
+		if (!isfinite(pts[i].X) || !isfinite(pts[i].Y) ||
+		    !isfinite(pts[i].Z) || !isfinite(pts[i].x) ||
+		    !isfinite(pts[i].y))
+			return 0;
+	return 1;
+}
+
 void cc_points_free(cc_points *pts)
 {
 	if (pts == NULL)

@@ -119,4 +119,22 @@ int cc_la_gesvd(int m, int n, double *a, int lda, double *s, double *u,
  */
 int cc_la_syev_n(int n, double *a, int lda, double *w);
 
+/*
+ * Fold rows [nc, nc + k) of W (leading dimension ld, nc <= 16 columns)
+ * into the upper triangle kept in its first nc rows: the QR of the stack,
+ * R kept, the reflectors dropped.  Least-squares systems are reduced this
+ * way a block at a time, so their memory does not grow with their rows.
+ */
+static inline int cc_la_fold(double *W, int ld, int nc, int k)
+{
+	double tau[16];
+
+	if (nc > 16 || cc_la_geqrf(nc + k, nc, W, ld, tau) != 0)
+		return -1;
+	for (int j = 0; j < nc; j++)
+		for (int i = j + 1; i < nc; i++)
+			W[i + (size_t)ld * j] = 0;
+	return 0;
+}
+
 #endif

@@ -33,16 +33,11 @@ static void red_init(reducer *r, int nc)
 
 static int red_fold(reducer *r)
 {
-	double tau[NMAX];
-
 	if (r->k == 0)
 		return 0;
-	if (cc_la_geqrf(r->nc + r->k, r->nc, r->W, LD, tau) != 0)
+	/* the folded rows are refilled before they are read again */
+	if (cc_la_fold(r->W, LD, r->nc, r->k) != 0)
 		return -1;
-	/* drop the Householder vectors: only R is kept */
-	for (int j = 0; j < r->nc; j++)
-		for (int i = j + 1; i < r->nc + r->k; i++)
-			CM(r->W, LD, i, j) = 0;
 	r->k = 0;
 	return 0;
 }
@@ -89,16 +84,6 @@ static int red_svd(reducer *r, double *sv, double *Vt)
 			A[i + nc * j] = CM(r->W, LD, i, j);
 	return cc_la_gesvd(nc, nc, A, nc, sv, NULL, 1, Vt, nc, work) != 0 ? -1
 	                                                                  : 0;
-}
-
-static int all_finite(const cc_corr *pts, size_t n)
-{
-	for (size_t i = 0; i < n; i++)
-		if (!isfinite(pts[i].X) || !isfinite(pts[i].Y) ||
-		    !isfinite(pts[i].Z) || !isfinite(pts[i].x) ||
-		    !isfinite(pts[i].y))
-			return 0;
-	return 1;
 }
 
 static void mul3(double A[3][3], double B[3][3], double C[3][3])
@@ -148,7 +133,7 @@ cc_status cc_plane_frame(const cc_corr *pts, size_t n, double T[4][4],
 	if (n < 3)
 		return cc_fail(err, CC_ERR_TOOFEW, NULL, 0,
 		               "%zu points: a plane needs at least 3", n);
-	if (!all_finite(pts, n))
+	if (!cc_corr_finite(pts, n))
 		return cc_fail(err, CC_ERR_INVAL, NULL, 0,
 		               "a coordinate is not finite");
 	for (size_t i = 0; i < n; i++)
@@ -415,7 +400,7 @@ cc_status cc_homography(const cc_corr *pts, size_t n, double T[4][4],
 	if (n < 4)
 		return cc_fail(err, CC_ERR_TOOFEW, NULL, 0,
 		               "%zu points: a homography needs at least 4", n);
-	if (!all_finite(pts, n))
+	if (!cc_corr_finite(pts, n))
 		return cc_fail(err, CC_ERR_INVAL, NULL, 0,
 		               "a coordinate is not finite");
 	hom_stats(pts, n, T, &q, &p, &off);
