@@ -99,7 +99,9 @@ test-run: camcal $(TEST_BIN)
 	@echo "== tests/cli.sh"; sh tests/cli.sh ./camcal
 	@echo "== tests/hostile.sh"; sh tests/hostile.sh ./camcal
 	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh ./camcal
-	@echo "== tests/install.sh"; sh tests/install.sh
+	@echo "== tests/install.sh"; if [ "$(INSTALL_TEST)" = no ]; then \
+	    echo "skipped: the install test builds its own (unsanitized) library"; \
+	else sh tests/install.sh; fi
 
 demo: deps
 	@$(MAKE) --no-print-directory camcal
@@ -107,7 +109,7 @@ demo: deps
 
 # The sanitizer build lives in its own directory and runs every test.
 sanitize: deps
-	@$(MAKE) --no-print-directory B=build-san \
+	@$(MAKE) --no-print-directory B=build-san INSTALL_TEST=no \
 	    CFLAGS="-O1 -g -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all" \
 	    LDFLAGS="-fsanitize=address,undefined" test-run
 
