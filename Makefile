@@ -64,11 +64,15 @@ TEST_BIN = $(TESTS:%=$(B)/tests/%)
 
 all: camcal libcamcal.a
 
-camcal: $(CLI_OBJ) $(B)/libcamcal.a
+# The binary is linked in $(B) (build-san keeps its own) and copied up.
+$(B)/camcal: $(CLI_OBJ) $(B)/libcamcal.a
 	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $(CLI_OBJ) $(B)/libcamcal.a $(LDLIBS)
 
-libcamcal.a: $(B)/libcamcal.a
-	cp $(B)/libcamcal.a $@
+camcal: build/camcal
+	cp build/camcal $@
+
+libcamcal.a: build/libcamcal.a
+	cp build/libcamcal.a $@
 
 $(B)/libcamcal.a: $(LIB_OBJ)
 	rm -f $@
@@ -94,11 +98,11 @@ deps:
 check: deps
 	@$(MAKE) --no-print-directory test-run
 
-test-run: camcal $(TEST_BIN)
+test-run: $(B)/camcal $(TEST_BIN)
 	@set -e; for t in $(TEST_BIN); do echo "== $$t"; CK_DEFAULT_TIMEOUT=120 CK_TIMEOUT_MULTIPLIER=3 ./$$t; done
-	@echo "== tests/cli.sh"; sh tests/cli.sh ./camcal
-	@echo "== tests/hostile.sh"; sh tests/hostile.sh ./camcal
-	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh ./camcal
+	@echo "== tests/cli.sh"; sh tests/cli.sh ./$(B)/camcal
+	@echo "== tests/hostile.sh"; sh tests/hostile.sh ./$(B)/camcal
+	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh ./$(B)/camcal
 	@echo "== tests/install.sh"; if [ "$(INSTALL_TEST)" = no ]; then \
 	    echo "skipped: the install test builds its own (unsanitized) library"; \
 	else sh tests/install.sh; fi
