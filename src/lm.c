@@ -396,7 +396,9 @@ static int covariance(lm_ws *w, const double *p, double *cov, double s2)
 	int n = w->n;
 	double sse, anorm = 0, rcond = 0;
 
-	if (linearise(w, p, &sse) != 0)
+	/* normal form: A is already that of p (the last accepted point, or
+	   the start); the dense form's QR has replaced J^T J, so remake it */
+	if (w->dense && linearise(w, p, &sse) != 0)
 		return 1;
 	if (arrow(w))
 		return covariance_arrow(w, cov, s2);

@@ -265,19 +265,23 @@ static void collect(const problem *pr, const double *p, const cc_calib_opts *o)
  * The plain SSE and the weighted SSE over the points used, to scale the
  * covariance: sigma^2 = sum w r^2 / (sum of weights * 2 - p).
  */
-static void residual_scale(const problem *pr, size_t *used, double *s2w,
-                           int nfree)
+static void residual_scale(const problem *pr, const double *p, size_t *used,
+                           double *s2w, int nfree)
 {
-	double wsum = 0, wss = 0;
+	double wsum = 0, wss = 0, full[NS];
 
 	*used = 0;
+	shared_full(pr, p, full);
 	for (int v = 0; v < pr->nviews; v++) {
 		const cc_view *vw = &pr->views[v];
+		cc_model_view mv;
+		cc_model_prepare(pr->dm, full, full + CC_NI,
+		                 p + pr->ns + CC_NPOSE * v, &pr->R0[v][0][0], &mv);
 		for (size_t k = 0; k < vw->n; k++) {
 			double r[2], w;
 			if (vw->mask && !vw->mask[k])
 				continue;
-			if (cc_residual(vw->cam, &vw->pts[k], r) != CC_OK)
+			if (cc_model_residual_v(&mv, &vw->pts[k], r, NULL) != 0)
 				continue;
 			loss(pr, r[0] * r[0] + r[1] * r[1], &w);
 			wss += w * (r[0] * r[0] + r[1] * r[1]);
@@ -295,7 +299,7 @@ static void uncertainty(const problem *pr, const double *p, double *cov,
 	int nf = res->nfree;
 
 	shared_full(pr, p, full);
-	residual_scale(pr, &res->used, &s2w, nf);
+	residual_scale(pr, p, &res->used, &s2w, nf);
 	res->sigma_hat = sqrt(s2w);
 	for (int i = 0; i < CC_P_COUNT; i++)
 		res->sigma[i] = -1;
