@@ -71,6 +71,14 @@ static void put_geometry(cc_ye *y, const cc_camera *cam, int pose)
 /* The robust options' record: loss, RANSAC, the rejected points. */
 static void put_robust(cc_ye *y, const cc_calib *c)
 {
+	if (c->inliers != NULL && c->nviews == 0) {
+		cc_ye_str(y, "rejected");
+		cc_ye_seq(y, 1);
+		for (size_t i = 0; i < c->final.n + c->nrejected; i++)
+			if (!c->inliers[i])
+				cc_ye_int(y, (long)i);
+		cc_ye_seq_end(y);
+	}
 	if (c->loss != CC_LOSS_NONE) {
 		cc_ye_str(y, "loss");
 		cc_ye_str(y, c->loss == CC_LOSS_HUBER ? "huber" : "cauchy");
@@ -80,14 +88,6 @@ static void put_robust(cc_ye *y, const cc_calib *c)
 		cc_ye_str(y, "ransac_iterations");
 		cc_ye_int(y, c->ransac_iterations);
 	}
-	if (c->inliers == NULL || c->nviews > 0)
-		return;
-	cc_ye_str(y, "rejected");
-	cc_ye_seq(y, 1);
-	for (size_t i = 0; i < c->final.n + c->nrejected; i++)
-		if (!c->inliers[i])
-			cc_ye_int(y, (long)i);
-	cc_ye_seq_end(y);
 }
 
 /* Joint calibration: each view's pose and errors. */
@@ -235,13 +235,13 @@ static void put_perspective(cc_ye *y, const cc_calib *c)
 	put_fit(y, c);
 	if (c->nonlinear)
 		put_uncertainty(y, c);
-	if (c->nviews > 0)
-		put_views(y, c);
 	if (c->dlt.sv[0] > 0)
 		put_linear(y, c);
 	/* Theorem 1 of the DLT's M, or of the matrix `decompose` was given */
 	if (c->dlt.sv[0] > 0 || c->diag.det_a != 0)
 		put_diagnostics(y, &c->diag);
+	if (c->nviews > 0)
+		put_views(y, c);
 }
 
 cc_status cc_yaml_write_camcal(FILE *f, const cc_calib *c, cc_error *err)
