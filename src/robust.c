@@ -63,18 +63,32 @@ static long needed(double w, long cap)
 	return N < (double)cap ? (long)N : cap;
 }
 
+/* C(n, 6), capped: there is no point drawing more samples than exist. */
+static long subsets6(size_t n, long cap)
+{
+	double c = 1;
+
+	for (int k = 0; k < 6; k++) {
+		c = c * (double)(n - (size_t)k) / (k + 1);
+		if (c >= (double)cap)
+			return cap;
+	}
+	return (long)c;
+}
+
 cc_status cc_ransac(const cc_corr *pts, size_t n, unsigned long seed,
                     double thr, unsigned char *mask, int *iterations,
                     cc_error *err)
 {
 	uint64_t s = seed;
-	long N = CC_RANSAC_MAX, it;
+	long N, it, most;
 	size_t best = 0;
 	double bestM[3][4];
 
 	if (n < 6)
 		return cc_fail(err, CC_ERR_TOOFEW, NULL, 0,
 		               "%zu points: RANSAC needs at least 6", n);
+	N = most = subsets6(n, CC_RANSAC_MAX);
 	for (it = 0; it < N; it++) {
 		cc_corr smp[6];
 		size_t idx[6], c;
@@ -88,7 +102,7 @@ cc_status cc_ransac(const cc_corr *pts, size_t n, unsigned long seed,
 		if (c > best) {
 			best = c;
 			memcpy(bestM, d.M, sizeof bestM);
-			N = needed((double)best / (double)n, CC_RANSAC_MAX);
+			N = needed((double)best / (double)n, most);
 		}
 	}
 	*iterations = (int)it;

@@ -429,6 +429,34 @@ START_TEST(test_reject_clean)
 }
 END_TEST
 
+/*
+ * Regression (found by fuzz_calibrate, a 10 s input): RANSAC on 6 or 7
+ * points drew 20000 samples of a set that has 1 or 7 distinct ones.
+ */
+START_TEST(test_ransac_few_points)
+{
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_error err;
+
+	tu_seed(&r, 79);
+	tu_camera(&r, 0, 1, &cam);
+	p = rig(&r, &cam, 7, 0);
+	o.ransac = 1;
+	o.nonlinear = 0;
+	memset(&err, 0, sizeof err);
+	ck_assert_int_eq(cc_calibrate(p, 6, &o, c, &err), CC_OK);
+	ck_assert_int_eq(c->ransac_iterations, 1);
+	ck_assert_int_eq(cc_calibrate(p, 7, &o, c, &err), CC_OK);
+	ck_assert_int_le(c->ransac_iterations, 7);
+	free(p);
+	free(c);
+}
+END_TEST
+
 static Suite *calib_suite(void)
 {
 	Suite *s = suite_create("calib");
@@ -445,6 +473,7 @@ static Suite *calib_suite(void)
 	tcase_add_test(t, test_options_checked);
 	tcase_add_loop_test(t, test_outliers, 0, 8);
 	tcase_add_test(t, test_reject_clean);
+	tcase_add_test(t, test_ransac_few_points);
 	tcase_set_timeout(t, 60);
 	suite_add_tcase(s, t);
 	return s;
