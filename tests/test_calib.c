@@ -444,13 +444,15 @@ START_TEST(test_ransac_few_points)
 
 	tu_seed(&r, 79);
 	tu_camera(&r, 0, 1, &cam);
-	p = rig(&r, &cam, 7, 0);
+	/* 1 px of noise against a 1e-9 px threshold: no sample ever fits */
+	p = rig(&r, &cam, 7, 1.0);
 	o.ransac = 1;
 	o.nonlinear = 0;
+	o.ransac_threshold = 1e-9;
 	memset(&err, 0, sizeof err);
-	ck_assert_int_eq(cc_calibrate(p, 6, &o, c, &err), CC_OK);
+	ck_assert_int_eq(cc_calibrate(p, 6, &o, c, &err), CC_ERR_DEGENERATE);
 	ck_assert_int_eq(c->ransac_iterations, 1);
-	ck_assert_int_eq(cc_calibrate(p, 7, &o, c, &err), CC_OK);
+	ck_assert_int_eq(cc_calibrate(p, 7, &o, c, &err), CC_ERR_DEGENERATE);
 	ck_assert_int_le(c->ransac_iterations, 7);
 	free(p);
 	free(c);
