@@ -1078,8 +1078,7 @@ elif [ "$rc" -eq 1 ] && [ -s "$T/err" ] && [ ! -s "$T/out" ]; then ok "$N"
 else fail "$N" "$(what)"; fi
 
 # ---------------------------------------------------------------------------
-# Several views (--joint) and affine cameras (--model affine); added by the
-# lead with the features.
+# Several views (--joint) and affine cameras (--model affine).
 
 # board VIEW AX AY TZ: a noise-free 10 x 7 board (30 mm) seen by the camera
 # alpha 820, beta 818, x0 330, y0 245, rotated AX about x then AY about y
