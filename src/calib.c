@@ -52,16 +52,6 @@ static cc_status check_opts(const cc_calib_opts *o, cc_error *err)
 	return CC_OK;
 }
 
-static void copy_refined(const cc_refine_result *rr, cc_calib *out)
-{
-	out->nonlinear = 1;
-	out->lm = rr->lm;
-	memcpy(out->sigma, rr->sigma, sizeof out->sigma);
-	out->sigma_fy = rr->sigma_fy;
-	out->sigma_hat = rr->sigma_hat;
-	out->nfree = rr->nfree;
-}
-
 /* One fit on the points of mask (NULL: all): DLT, K R t, LM. */
 static cc_status fit(const cc_corr *pts, size_t n, const unsigned char *mask,
                      const cc_calib_opts *o, cc_calib *out, cc_error *err)
@@ -83,7 +73,7 @@ static cc_status fit(const cc_corr *pts, size_t n, const unsigned char *mask,
 		cc_view v = { pts, n, mask, &out->cam };
 		cc_refine_result rr;
 		s = cc_refine(&v, 1, o, &rr, err);
-		copy_refined(&rr, out);
+		cc_refine_copy(&rr, out);
 		if (s != CC_OK)
 			return s;
 	}

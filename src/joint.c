@@ -186,12 +186,7 @@ static void results(cc_view *v, int nv, const cc_calib_opts *o,
 	out->views = vr;
 	out->loss = o->loss;
 	out->loss_scale = o->loss_scale > 0 ? o->loss_scale : 1;
-	out->nonlinear = 1;
-	out->lm = rr->lm;
-	memcpy(out->sigma, rr->sigma, sizeof out->sigma);
-	out->sigma_fy = rr->sigma_fy;
-	out->sigma_hat = rr->sigma_hat;
-	out->nfree = rr->nfree;
+	cc_refine_copy(rr, out);
 	out->cam = *v[0].cam;
 	for (int k = 0; k < nv; k++) {
 		vr[k].cam = *v[k].cam;

@@ -362,6 +362,16 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 	return s;
 }
 
+void cc_refine_copy(const cc_refine_result *rr, cc_calib *out)
+{
+	out->nonlinear = 1;
+	out->lm = rr->lm;
+	memcpy(out->sigma, rr->sigma, sizeof out->sigma);
+	out->sigma_fy = rr->sigma_fy;
+	out->sigma_hat = rr->sigma_hat;
+	out->nfree = rr->nfree;
+}
+
 cc_status cc_refine(cc_view *views, int nviews, const cc_calib_opts *o,
                     cc_refine_result *res, cc_error *err)
 {

@@ -34,4 +34,7 @@ typedef struct {
 cc_status cc_refine(cc_view *views, int nviews, const cc_calib_opts *o,
                     cc_refine_result *res, cc_error *err);
 
+/* The refinement's record in a calibration result (method nonlinear). */
+void cc_refine_copy(const cc_refine_result *rr, cc_calib *out);
+
 #endif
