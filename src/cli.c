@@ -209,7 +209,8 @@ int cli_out_commit(cli_out *o)
 	}
 	bad = fflush(o->f) != 0 || ferror(o->f);
 	if (!bad)
-		bad = fsync(fileno(o->f)) != 0 && errno != EINVAL;
+		bad = !o->nosync && fsync(fileno(o->f)) != 0 &&
+		      errno != EINVAL;
 	if (fclose(o->f) != 0)
 		bad = 1;
 	o->f = NULL;

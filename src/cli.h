@@ -42,6 +42,7 @@ typedef struct {
 	char *path; /* target, NULL for stdout */
 	char *tmp;  /* temporary file */
 	int direct; /* a device or FIFO, written in place */
+	int nosync; /* set by the caller: rename without fsync (batch) */
 	char *mem;  /* stdout: the output is held here until the commit */
 	size_t memlen;
 } cli_out;

@@ -227,7 +227,8 @@ static void summary(const char *name, const cc_calib *c)
  */
 typedef cc_status (*writer_fn)(FILE *f, const void *ctx, cc_error *err);
 
-static int write_out(const char *path, writer_fn fn, const void *ctx)
+static int write_out(const char *path, writer_fn fn, const void *ctx,
+                     int nosync)
 {
 	cli_out out;
 	cc_error err;
@@ -236,6 +237,7 @@ static int write_out(const char *path, writer_fn fn, const void *ctx)
 	memset(&err, 0, sizeof err);
 	if (cli_out_open(&out, path) != 0)
 		return -1;
+	out.nosync = nosync;
 	s = fn(out.f, ctx, &err);
 	if (s != CC_OK) {
 		cli_out_abort(&out);
@@ -263,7 +265,12 @@ static int write_camera(const options *o, const cc_calib *c, const char *path)
 {
 	out_ctx x = { o, c, NULL, NULL };
 
-	return write_out(path, put_camera, &x);
+	/*
+	 * A batch renames each file into place without waiting for the disk
+	 * (fsync): a few hundred flushes would cost a third of the run, and
+	 * a failure still leaves every file whole, old or new.
+	 */
+	return write_out(path, put_camera, &x, o->outdir != NULL);
 }
 
 /* One residual line: [view] index, observed x y, predicted x y, error. */
@@ -315,9 +322,9 @@ static int write_extras(const options *o, const cc_calib *c,
 {
 	out_ctx x = { o, c, pts, d };
 
-	if (o->residuals && write_out(o->residuals, put_residuals, &x) != 0)
+	if (o->residuals && write_out(o->residuals, put_residuals, &x, 0) != 0)
 		return -1;
-	if (o->plot && write_out(o->plot, put_plot, &x) != 0)
+	if (o->plot && write_out(o->plot, put_plot, &x, 0) != 0)
 		return -1;
 	return 0;
 }
