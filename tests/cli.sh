@@ -1154,6 +1154,71 @@ if [ "$rc" -eq 0 ] && [ "$(awk 'NF == 2' "$T/out" | wc -l)" -eq 2 ]; then ok "$N
 else fail "$N" "$(what)"; fi
 
 # ---------------------------------------------------------------------------
+# The options not exercised above, one case each.
+
+run calibrate --distortion brown --tangential "$SAMPLE"
+N="--tangential: p1, p2 refined (nonzero) and their sigmas reported"
+if [ "$rc" -eq 0 ] && grep -q '^  p1: ' "$T/out" && grep -q '^  p2: ' "$T/out" &&
+   [ "$(yget "$T/out" distortion.coefficients.2)" != 0 ]; then ok "$N"
+else fail "$N" "$(what)"; fi
+
+run calibrate --linear "$SAMPLE"
+cp "$T/out" "$T/lin.yaml"
+run calibrate --fix-center "$SAMPLE"
+N="--fix-center: x0, y0 exactly the linear estimate's, no sigma for them"
+if [ "$rc" -eq 0 ] && [ "$(yget "$T/out" intrinsics.x0)" = "$(yget "$T/lin.yaml" intrinsics.x0)" ] &&
+   [ "$(yget "$T/out" intrinsics.y0)" = "$(yget "$T/lin.yaml" intrinsics.y0)" ] &&
+   ! grep -q '^  x0: ' "$(sed -n '/^uncertainty:/,/^[a-z]/p' "$T/out" > "$T/unc"; echo "$T/unc")"; then ok "$N"
+else fail "$N" "$(what)"; fi
+
+run calibrate --ftol 1e-3 --gtol 1e-3 --xtol 1e-3 "$SAMPLE"
+N="loose --ftol/--gtol/--xtol stop earlier than the defaults"
+it_loose=$(yget "$T/out" fit.iterations)
+run calibrate "$SAMPLE"
+if [ -n "$it_loose" ] && [ "$it_loose" -lt "$(yget "$T/out" fit.iterations)" ]; then ok "$N"
+else fail "$N" "iterations $it_loose vs $(yget "$T/out" fit.iterations)"; fi
+
+run calibrate --distortion brown --zero-skew --image-size 768x576 --format ros --camera-name left_cam "$SAMPLE"
+N="--camera-name: the ROS camera_name"
+if [ "$rc" -eq 0 ] && grep -q '^camera_name: left_cam$' "$T/out"; then ok "$N"
+else fail "$N" "$(what)"; fi
+
+run calibrate --image-size 768x576 --plot "$T/p.svg" -o "$T/pc.yaml" "$SAMPLE"
+N="--plot: an SVG with the RMS in its title and one circle per point"
+if [ "$rc" -eq 0 ] && grep -q '<svg' "$T/p.svg" && grep -q 'RMS' "$T/p.svg" &&
+   [ "$(grep -o '<circle' "$T/p.svg" | wc -l)" -ge 507 ]; then ok "$N"
+else fail "$N" "$(what)"; fi
+
+# 50 gross outliers (40 px) on the sample
+awk '!/^#/ { n++; if (n % 10 == 0) $4 += 40; print }' "$SAMPLE" > "$T/outl.txt"
+run calibrate --reject 4 -v "$T/outl.txt"
+N="--reject 4: the 50 displaced points rejected, listed in fit.rejected and on stderr"
+if [ "$rc" -eq 0 ] && [ "$(sed -n 's/^  rejected: \[\(.*\)\]$/\1/p' "$T/out" | tr ',' '\n' | grep -c .)" -eq 50 ] &&
+   grep -q 'rejected 50 points' "$T/err" && between "$(yget "$T/out" fit.rms_px)" 0 0.32; then ok "$N"
+else fail "$N" "$(what)"; fi
+
+run calibrate --ransac --seed 7 --ransac-threshold 3 "$T/outl.txt"
+cp "$T/out" "$T/r7.yaml"
+run calibrate --ransac --seed 7 --ransac-threshold 3 "$T/outl.txt"
+N="--ransac --seed: deterministic; the outliers rejected"
+if [ "$rc" -eq 0 ] && cmp -s "$T/out" "$T/r7.yaml" && grep -q '^  ransac_iterations: ' "$T/out" &&
+   between "$(yget "$T/out" fit.rms_px)" 0 0.32; then ok "$N"
+else fail "$N" "$(what)"; fi
+
+run calibrate --loss cauchy --loss-scale 2 "$T/outl.txt"
+N="--loss cauchy --loss-scale 2: the scale recorded, K near the truth"
+if [ "$rc" -eq 0 ] && [ "$(yget "$T/out" fit.loss_scale_px)" = 2 ] &&
+   [ "$(yget "$T/out" fit.loss)" = cauchy ] &&
+   between "$(yget "$T/out" intrinsics.alpha)" 1000 1012; then ok "$N"
+else fail "$N" "$(what) alpha $(yget "$T/out" intrinsics.alpha)"; fi
+
+run calibrate --distortion brown --zero-skew --image-size 768x576 -o "$T/b.yaml" "$SAMPLE"
+run info --sensor 6.4x4.8 "$T/b.yaml"
+N="info --sensor: focal length in mm (fx 1006.5 px on 768 px over 6.4 mm: 8.39 mm)"
+if [ "$rc" -eq 0 ] && grep -Eq 'focal length.*8\.3[89]' "$T/out"; then ok "$N"
+else fail "$N" "$(what) $(grep -i focal "$T/out")"; fi
+
+# ---------------------------------------------------------------------------
 [ "$SKIPN" -gt 0 ] && echo "# $SKIPN skipped"
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]
