@@ -197,12 +197,15 @@ static void jacobian(const double k5[5], double dk5[5][3],
 		for (int a = 0; a < 2; a++)
 			dn[a] = dp_dxd[i][0] * o->dxd_dn[0][a] +
 			        dp_dxd[i][1] * o->dxd_dn[1][a];
-		for (int j = 0; j < CC_NPOSE; j++) {
-			double s = 0;
+		{
+			/* d pixel / d Xc, then through the pose */
+			double v[3];
 			for (int b = 0; b < 3; b++)
-				s += (dn[0] * dn_dX[0][b] + dn[1] * dn_dX[1][b]) *
-				     dX[b][j];
-			J[i][CC_J_POSE + j] = -s;
+				v[b] = dn[0] * dn_dX[0][b] + dn[1] * dn_dX[1][b];
+			for (int j = 0; j < CC_NPOSE; j++)
+				J[i][CC_J_POSE + j] = -(v[0] * dX[0][j] +
+				                        v[1] * dX[1][j] +
+				                        v[2] * dX[2][j]);
 		}
 	}
 }
