@@ -257,6 +257,8 @@ typedef struct {
 	double ftol;  /* relative SSE change, actual and predicted (1e-14) */
 	double gtol;  /* max cosine between r and a column of J (1e-12) */
 	double tau;   /* initial damping, relative to the scaled J^T J (1e-3) */
+	double max_step; /* a step with ||D dp|| > max_step ||D p|| counts as
+	                    failed (10; 0: no bound) */
 } cc_lm_params;
 
 typedef enum {

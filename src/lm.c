@@ -46,6 +46,7 @@ cc_lm_params cc_lm_default_params(void)
 	p.ftol = 1e-14;
 	p.gtol = 1e-12;
 	p.tau = 1e-3;
+	p.max_step = 10;
 	return p;
 }
 
@@ -509,7 +510,12 @@ static cc_lm_reason iterate(lm_ws *w, double *p, const cc_lm_params *par,
 		step = dnorm(w->D, w->dp, n);
 		pn = dnorm(w->D, p, n);
 		pred = predicted(w);
-		if (trial(w, &sse_new) != 0)
+		/* a step far longer than the parameters themselves is taken as a
+		   failed one: more damping, a shorter step (MINPACK bounds its
+		   first step the same way) */
+		if (par->max_step > 0 && step > par->max_step * (pn > 0 ? pn : 1))
+			sse_new = HUGE_VAL;
+		else if (trial(w, &sse_new) != 0)
 			sse_new = HUGE_VAL;
 		act = sse - sse_new;
 		rho = pred > 0 ? act / pred : -1;

@@ -36,14 +36,11 @@ typedef struct {
 
 static const xfail xfails[] = {
 	/*
-	 * From (1, 1) the first steps push b2 up until 1 - exp(-b2 x)
-	 * saturates at 1 for every x (all x >= 1): the model is then the
-	 * constant b1 and the b2 direction is flat.  The solver stops at
-	 * b2 ~ 115, b1 = mean(y) = 172.5, a stationary point in the limit
-	 * b2 -> inf (SSE 9771.5 against the certified 1168.0), reporting
-	 * small_cost_change.
+	 * Empty: every run passes.  BoxBOD from start 1 used to be here: its
+	 * first steps pushed b2 to ~115, where 1 - exp(-b2 x) is 1 for every
+	 * x and b2 has no effect (a plateau, SSE 9771.5).  The step bound
+	 * (cc_lm_params.max_step) keeps it on course.
 	 */
-	{ "BoxBOD", 1, "converges to the plateau b2 -> inf, b1 = mean(y)" },
 	{ NULL, 0, NULL }
 };
 
