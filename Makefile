@@ -82,7 +82,7 @@ $(B)/%.o: src/%.c $(HDR)
 	@mkdir -p $(B)
 	$(CC) $(ALL_CFLAGS) -c -o $@ $<
 
-$(B)/tests/%.o: tests/%.c $(HDR) tests/testutil.h tests/nist.h
+$(B)/tests/%.o: tests/%.c $(HDR) tests/testutil.h tests/nist.h tests/suite_main.h
 	@mkdir -p $(B)/tests
 	$(CC) $(ALL_CFLAGS) $(CHECK_CFLAGS) -Itests -c -o $@ $<
 

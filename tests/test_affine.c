@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "suite_main.h"
 
 /* A random weak-perspective camera; k = 1, s = 0 when ortho. */
 static void random_wp(tu_rng *r, int ortho, cc_affine_wp *w)
@@ -504,13 +505,4 @@ static Suite *affine_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(affine_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+SUITE_MAIN(affine_suite)

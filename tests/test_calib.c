@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "suite_main.h"
 
 static double rel(double a, double b)
 {
@@ -481,13 +482,4 @@ static Suite *calib_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(calib_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+SUITE_MAIN(calib_suite)

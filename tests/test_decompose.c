@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "suite_main.h"
 
 static double rel(double a, double b)
 {
@@ -183,13 +184,4 @@ static Suite *decompose_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(decompose_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+SUITE_MAIN(decompose_suite)

@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "suite_main.h"
 
 /* max |A - B| / max |B| over the 3x4 entries */
 static double mat_err(double A[3][4], double B[3][4])
@@ -261,13 +262,4 @@ static Suite *dlt_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(dlt_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+SUITE_MAIN(dlt_suite)

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "suite_main.h"
 
 /* Parse text; returns the status, fills pts and err. */
 static cc_status parse(const char *text, size_t len, cc_points *pts,
@@ -238,13 +239,4 @@ static Suite *io_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(io_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+SUITE_MAIN(io_suite)

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "suite_main.h"
 
 enum { GX = 10, GY = 7, NB = GX * GY, MAXV = 20 };
 
@@ -298,13 +299,4 @@ static Suite *joint_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(joint_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+SUITE_MAIN(joint_suite)

@@ -17,6 +17,7 @@
 
 #include "internal.h"
 #include "la.h"
+#include "suite_main.h"
 
 #define EPS DBL_EPSILON
 
@@ -918,13 +919,4 @@ static Suite *la_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(la_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+SUITE_MAIN(la_suite)

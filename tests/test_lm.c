@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "suite_main.h"
 
 /* Rosenbrock as least squares: r = (10 (p1 - p0^2), 1 - p0). */
 static int rosen(const double *p, double *r, double *J, void *ctx)
@@ -260,13 +261,4 @@ static Suite *lm_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(lm_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+SUITE_MAIN(lm_suite)

@@ -8,6 +8,7 @@
 
 #include "model.h"
 #include "testutil.h"
+#include "suite_main.h"
 
 /* A random parameter set: intrinsics, distortion and pose. */
 static void random_params(tu_rng *r, cc_dist_model dm, double in[CC_NI],
@@ -268,13 +269,4 @@ static Suite *model_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(model_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+SUITE_MAIN(model_suite)

@@ -16,6 +16,7 @@
 
 #include "camcal.h"
 #include "nist.h"
+#include "suite_main.h"
 
 #define DATA_DIR "tests/data/nist/"
 #define LRE_CAP 11.0   /* NIST certifies about 11 digits */
@@ -402,13 +403,4 @@ static Suite *nist_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(nist_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+SUITE_MAIN(nist_suite)

@@ -14,6 +14,7 @@
 
 #include "planar.h"
 #include "testutil.h"
+#include "suite_main.h"
 
 enum { GX = 10, GY = 7, NG = GX * GY, MAXV = 20 };
 #define PITCH 30.0
@@ -673,13 +674,4 @@ static Suite *planar_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(planar_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed == 0 ? EXIT_SUCCESS : EXIT_FAILURE;
-}
+SUITE_MAIN(planar_suite)

@@ -17,6 +17,7 @@
 
 #include "camcal.h"
 #include "testutil.h"
+#include "suite_main.h"
 
 /* ------------------------------------------------------------------ */
 /* Helpers                                                             */
@@ -1042,13 +1043,4 @@ static Suite *yaml_suite(void)
 	return s;
 }
 
-int main(void)
-{
-	SRunner *sr = srunner_create(yaml_suite());
-	int failed;
-
-	srunner_run_all(sr, CK_NORMAL);
-	failed = srunner_ntests_failed(sr);
-	srunner_free(sr);
-	return failed ? EXIT_FAILURE : EXIT_SUCCESS;
-}
+SUITE_MAIN(yaml_suite)
