@@ -118,9 +118,12 @@ check "[5] a link loop: an error, the links stay" \
 # [6] a signal while working leaves no temporary behind
 awk 'BEGIN { srand(7); for (i = 0; i < 1000000; i++)
 	printf "%.4f %.4f %.4f %.3f %.3f\n", rand(), rand(), rand() + 5, rand() * 640, rand() * 480 }' >big.txt
+# A background job of a non-interactive shell starts with SIGINT ignored,
+# and camcal keeps a signal ignored on entry: env resets it to the default.
 for sig in INT TERM HUP; do
 	rm -f sig.yaml sig.res
-	$CAMCAL calibrate --linear -o sig.yaml --residuals sig.res big.txt >/dev/null 2>&1 &
+	env --default-signal="$sig" $CAMCAL calibrate --linear -o sig.yaml \
+	    --residuals sig.res big.txt >/dev/null 2>&1 &
 	pid=$!
 	sleep 0.3
 	kill -"$sig" "$pid" 2>/dev/null
@@ -130,6 +133,19 @@ for sig in INT TERM HUP; do
 	check "[6] SIG$sig: no temporary left, exit 128+signal" \
 	    "$([ -z "$left" ] && [ $rc -gt 128 ] && [ ! -e sig.yaml ]; echo $?)" "exit $rc, left '$left'"
 done
+
+# ... and one ignored on entry stays ignored (nohup)
+rm -f sig.yaml sig.fifo
+mkfifo sig.fifo
+env --ignore-signal=HUP $CAMCAL calibrate -o sig.yaml sig.fifo >/dev/null 2>&1 &
+pid=$!
+sleep 0.3 # blocked opening the FIFO, its handlers set
+kill -HUP "$pid" 2>/dev/null
+timeout 10 sh -c 'cat "$1" >sig.fifo' sh "$SAMPLE"
+wait "$pid"
+rc=$?
+check "[6] SIGHUP ignored on entry (nohup): the calibration completes" \
+    "$([ $rc -eq 0 ] && cmp -s sig.yaml ref.yaml; echo $?)" "exit $rc"
 
 # [7] nothing is written when the camera cannot be
 cp ref.yaml old.res

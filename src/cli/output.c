@@ -61,12 +61,21 @@ static void on_signal(int sig)
 	raise(sig); /* die of it: the shell reports 128 + sig */
 }
 
+/* A signal ignored on entry stays ignored: `nohup camcal ...` must survive
+ * a hangup, and a shell's background job its SIGINT, as with any tool. */
 void cli_out_signals(void)
 {
 	static const int sigs[] = { SIGINT, SIGTERM, SIGHUP, SIGPIPE };
+	static int done;
 
+	if (done)
+		return;
+	done = 1;
 	for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
-		struct sigaction sa;
+		struct sigaction sa, old;
+		if (sigaction(sigs[i], NULL, &old) == 0 &&
+		    old.sa_handler == SIG_IGN)
+			continue;
 		memset(&sa, 0, sizeof sa);
 		sa.sa_handler = on_signal;
 		sigemptyset(&sa.sa_mask);
@@ -276,6 +285,7 @@ int cli_out_open(cli_out *o, const char *path)
 
 	memset(o, 0, sizeof *o);
 	o->fd = -1;
+	cli_out_signals();
 	if (path == NULL || strcmp(path, "-") == 0)
 		return open_held(o, STDOUT_FILENO);
 	if ((o->name = strdup(path)) == NULL) {

@@ -11,7 +11,9 @@
  * written through that descriptor at the commit, so that a redirection's
  * file is appended to, never replaced.  A device or FIFO is written
  * directly.  The temporaries are removed on SIGINT, SIGTERM, SIGHUP and
- * SIGPIPE (cli_out_signals), and the process then dies of the signal.
+ * SIGPIPE (cli_out_signals, also called by the first cli_out_open), and
+ * the process then dies of the signal; a signal ignored on entry (nohup, a
+ * background job) stays ignored.
  */
 #ifndef CLI_OUTPUT_H
 #define CLI_OUTPUT_H
