@@ -97,17 +97,16 @@ int outset_write(outset *s, const options *o, const cc_calib *c,
 
 int outset_commit(outset *s)
 {
-	/* the files first, standard output last */
-	int bad = (s->has_res && cli_out_commit(&s->res) != 0);
+	cli_out *v[3];
+	int n = 0;
 
-	s->has_res = 0;
-	if (!bad && s->has_plot)
-		bad = cli_out_commit(&s->plot) != 0;
-	s->has_plot = 0;
-	if (!bad)
-		return cli_out_commit(&s->cam);
-	outset_abort(s);
-	return -1;
+	if (s->has_res)
+		v[n++] = &s->res;
+	if (s->has_plot)
+		v[n++] = &s->plot;
+	v[n++] = &s->cam;
+	s->has_res = s->has_plot = 0;
+	return cli_out_commit_all(v, n);
 }
 
 void outset_abort(outset *s)

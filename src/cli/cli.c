@@ -14,15 +14,31 @@
 
 const char *cli_prog = "camcal";
 
+/*
+ * A message is one line: the file names it quotes are escaped as in the
+ * batch table (a newline in a name must not start a line of its own, nor
+ * a terminal sequence reach the terminal).
+ */
 void cli_msg(const char *fmt, ...)
 {
+	char small[512], *big = NULL;
+	const char *text = small;
 	va_list ap;
+	int n;
 
-	fprintf(stderr, "%s: ", cli_prog);
 	va_start(ap, fmt);
-	vfprintf(stderr, fmt, ap);
+	n = vsnprintf(small, sizeof small, fmt, ap);
 	va_end(ap);
+	if (n >= (int)sizeof small && (big = malloc((size_t)n + 1)) != NULL) {
+		va_start(ap, fmt);
+		vsnprintf(big, (size_t)n + 1, fmt, ap);
+		va_end(ap);
+		text = big;
+	}
+	fprintf(stderr, "%s: ", cli_prog);
+	cli_put_escaped(stderr, n < 0 ? fmt : text);
 	fputc('\n', stderr);
+	free(big);
 }
 
 void cli_warnings(const cc_error *e)
@@ -31,8 +47,13 @@ void cli_warnings(const cc_error *e)
 
 	while (*s) {
 		const char *nl = strchr(s, '\n');
-		int len = nl ? (int)(nl - s) : (int)strlen(s);
-		fprintf(stderr, "%s: warning: %.*s\n", cli_prog, len, s);
+		size_t len = nl ? (size_t)(nl - s) : strlen(s);
+		char *line = strndup(s, len);
+		fprintf(stderr, "%s: warning: ", cli_prog);
+		if (line != NULL)
+			cli_put_escaped(stderr, line);
+		fputc('\n', stderr);
+		free(line);
 		s += len + (nl != NULL);
 	}
 }

@@ -395,32 +395,39 @@ static int policy(const options *o, int nviews)
 /* The output paths: not empty, not an input, not each other. */
 static int paths(const options *o, int nin, char **in)
 {
-	const char *outs[3] = { o->output, o->residuals, o->plot };
 	static const char *const names[3] = { "-o", "--residuals", "--plot" };
+	const char *outs[3] = { o->output, o->residuals, o->plot };
+	const char *const stdin_only[1] = { "-" };
 	int rc;
 
-	for (int i = 0; i < 3; i++) {
-		if ((rc = cli_out_check(names[i], outs[i])) != 0)
-			return rc;
-		for (int j = 0; outs[i] && strcmp(outs[i], "-") && j < nin; j++)
-			if (cli_same_file(outs[i], in[j])) {
-				cli_msg("%s %s is the input %s: it would be "
-				        "replaced", names[i], outs[i], in[j]);
-				return EXIT_USAGE;
-			}
-		for (int j = 0; outs[i] && j < i; j++)
-			if (outs[j] && cli_same_file(outs[i], outs[j])) {
-				cli_msg("%s and %s name the same file, %s",
-				        names[j], names[i], outs[i]);
-				return EXIT_USAGE;
-			}
-	}
+	if (outs[0] == NULL && o->outdir == NULL)
+		outs[0] = "-"; /* the camera goes to standard output */
+	if ((rc = cli_out_paths(outs, names, 3,
+	                        nin > 0 ? (const char *const *)in : stdin_only,
+	                        nin > 0 ? nin : 1)) != 0)
+		return rc;
 	return cli_out_check("-O", o->outdir);
 }
 
 static int cmp_str(const void *a, const void *b)
 {
 	return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* The batch's outputs against its inputs and each other. */
+static int batch_targets(char **names, int nfiles, char **files)
+{
+	const char **opt = malloc((size_t)nfiles * sizeof *opt);
+	int rc;
+
+	if (opt == NULL)
+		return cli_msg("out of memory"), EXIT_FAIL;
+	for (int i = 0; i < nfiles; i++)
+		opt[i] = "-O";
+	rc = cli_out_paths((const char *const *)names, opt, nfiles,
+	                   (const char *const *)files, nfiles);
+	free(opt);
+	return rc;
 }
 
 /* -O: a directory; one output per input, none of them an input. */
@@ -437,11 +444,6 @@ static int batch_paths(const options *o, int nfiles, char **files)
 			rc = usage_error("-O takes files, not standard input");
 		else if ((names[i] = batch_path(o->outdir, files[i])) == NULL)
 			rc = EXIT_FAIL;
-		for (int j = 0; rc == 0 && j < nfiles; j++)
-			if (cli_same_file(names[i], files[j])) {
-				cli_msg("-O would replace the input %s", files[j]);
-				rc = EXIT_USAGE;
-			}
 	}
 	if (rc == 0) {
 		qsort(names, (size_t)nfiles, sizeof *names, cmp_str);
@@ -452,6 +454,8 @@ static int batch_paths(const options *o, int nfiles, char **files)
 				rc = EXIT_USAGE;
 			}
 	}
+	if (rc == 0) /* each target, resolved: links in DIR included */
+		rc = batch_targets(names, nfiles, files);
 	for (int i = 0; i < nfiles; i++)
 		free(names[i]);
 	free(names);

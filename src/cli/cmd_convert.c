@@ -79,8 +79,6 @@ int cmd_convert(int argc, char **argv)
 			return cmd_usage_error(CMD_CONVERT_USAGE);
 		}
 	}
-	if ((c = cli_out_check("-o", output)) != 0)
-		return c;
 	if (!have_fmt) {
 		cli_msg("convert: --format is required");
 		return cmd_usage_error(CMD_CONVERT_USAGE);
@@ -88,6 +86,14 @@ int cmd_convert(int argc, char **argv)
 	if (argc - optind != 1) {
 		cli_msg("convert: one CAMERA file, please");
 		return cmd_usage_error(CMD_CONVERT_USAGE);
+	}
+	{
+		const char *const names[1] = { "-o" }, *outs[1] = { output };
+		const char *const ins[1] = { argv[optind] };
+		if (outs[0] == NULL)
+			outs[0] = "-";
+		if ((c = cli_out_paths(outs, names, 1, ins, 1)) != 0)
+			return c;
 	}
 	return convert(argv[optind], fmt, output);
 }

@@ -61,13 +61,17 @@ int cmd_decompose(int argc, char **argv)
 
 	if (rc >= 0)
 		return rc;
-	if ((rc = cli_out_check("-o", output)) != 0)
-		return rc;
 	if (argc - optind > 1) {
 		cmd_usage(CMD_DECOMPOSE_USAGE, stderr);
 		return EXIT_USAGE;
 	}
 	in = argc - optind == 1 ? argv[optind] : "-";
+	{
+		const char *const names[1] = { "-o" };
+		const char *outs[1] = { output ? output : "-" };
+		if ((rc = cli_out_paths(outs, names, 1, &in, 1)) != 0)
+			return rc;
+	}
 	c = calloc(1, sizeof *c);
 	if (c == NULL) {
 		cli_msg("out of memory");

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "cli.h"
+#include "output.h"
 #include "cmd.h"
 
 static const cmd_def commands[] = {
@@ -39,6 +40,7 @@ static int help(int argc, char **argv)
 {
 	const cmd_def *c;
 
+	cli_std_guard();
 	if (argc < 2) {
 		usage_all(stdout);
 		return cmd_flush();
@@ -56,6 +58,7 @@ int main(int argc, char **argv)
 {
 	const cmd_def *c;
 
+	cli_std_guard();
 	if (argc < 2) {
 		usage_all(stderr);
 		return EXIT_USAGE;

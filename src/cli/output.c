@@ -5,6 +5,7 @@
 #define _XOPEN_SOURCE 700
 
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -35,6 +36,13 @@ static void block(int how, sigset_t *old)
 	sigaddset(&s, SIGTERM);
 	sigaddset(&s, SIGHUP);
 	sigaddset(&s, SIGPIPE);
+	sigaddset(&s, SIGQUIT);
+	sigaddset(&s, SIGALRM);
+	sigaddset(&s, SIGUSR1);
+	sigaddset(&s, SIGUSR2);
+	sigaddset(&s, SIGXCPU);
+	sigaddset(&s, SIGVTALRM);
+	sigaddset(&s, SIGPROF);
 	sigprocmask(how, &s, old);
 }
 
@@ -61,16 +69,25 @@ static void on_signal(int sig)
 	raise(sig); /* die of it: the shell reports 128 + sig */
 }
 
-/* A signal ignored on entry stays ignored: `nohup camcal ...` must survive
- * a hangup, and a shell's background job its SIGINT, as with any tool. */
+/*
+ * The signals that end a process by default, but SIGXFSZ: ignored, so
+ * that a file-size limit (ulimit -f) fails the write with EFBIG and the
+ * output is abandoned as on a full disk.  A signal ignored on entry
+ * stays ignored: `nohup camcal ...` must survive a hangup, and a shell's
+ * background job its SIGINT, as with any tool.
+ */
 void cli_out_signals(void)
 {
-	static const int sigs[] = { SIGINT, SIGTERM, SIGHUP, SIGPIPE };
+	static const int sigs[] = {
+		SIGINT, SIGTERM, SIGHUP, SIGPIPE, SIGQUIT, SIGALRM, SIGUSR1,
+		SIGUSR2, SIGXCPU, SIGVTALRM, SIGPROF
+	};
 	static int done;
 
 	if (done)
 		return;
 	done = 1;
+	signal(SIGXFSZ, SIG_IGN);
 	for (size_t i = 0; i < sizeof sigs / sizeof sigs[0]; i++) {
 		struct sigaction sa, old;
 		if (sigaction(sigs[i], NULL, &old) == 0 &&
@@ -88,10 +105,41 @@ void cli_out_signals(void)
 
 int cli_out_check(const char *opt, const char *path)
 {
-	if (path == NULL || path[0] != '\0')
+	size_t part = 0;
+
+	if (path == NULL)
 		return 0;
-	cli_msg("%s: an empty file name (an unset variable?)", opt);
-	return EXIT_USAGE;
+	if (path[0] == '\0') {
+		cli_msg("%s: an empty file name (an unset variable?)", opt);
+		return EXIT_USAGE;
+	}
+	/* too long a name fails only at the rename, after the work */
+	for (const char *p = path; *p; p++)
+		if (*p == '/')
+			part = 0;
+		else if (++part > NAME_MAX)
+			break;
+	if (part > NAME_MAX || strlen(path) >= PATH_MAX) {
+		cli_msg("%s %s: %s", opt, path, strerror(ENAMETOOLONG));
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
+/* Reopen a closed standard descriptor on /dev/null, in the mode that
+   makes any use of it fail (as gnulib's stdopen): a closed stderr must
+   not become the first temporary, and the messages go into the camera. */
+void cli_std_guard(void)
+{
+	for (int fd = 0; fd <= 2; fd++)
+		if (fcntl(fd, F_GETFD) == -1 && errno == EBADF) {
+			int nfd = open("/dev/null", fd == 0 ? O_WRONLY
+			                                    : O_RDONLY);
+			if (nfd >= 0 && nfd != fd) {
+				dup2(nfd, fd);
+				close(nfd);
+			}
+		}
 }
 
 /* The descriptor a path names: /dev/stdout, /dev/fd/N, ...; else -1. */
@@ -195,22 +243,125 @@ static char *canonical(const char *path)
 	return out;
 }
 
-int cli_same_file(const char *a, const char *b)
-{
-	struct stat sa, sb;
-	char *ta, *tb, *ca = NULL, *cb = NULL;
-	int same = 0;
+/* What a name writes to or reads from: enough to tell two apart. */
+typedef struct {
+	int fd;          /* an output held for this descriptor, else -1 */
+	int known;       /* st is the file */
+	struct stat st;
+	char *name;      /* the canonical name of a file not there yet */
+} ident;
 
-	if (stat(a, &sa) == 0 && stat(b, &sb) == 0)
-		return S_ISREG(sa.st_mode) && S_ISREG(sb.st_mode) &&
-		       sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
-	ta = target_of(a), tb = target_of(b);
-	if (ta != NULL && tb != NULL) {
-		ca = canonical(ta), cb = canonical(tb);
-		same = ca != NULL && cb != NULL && strcmp(ca, cb) == 0;
+/*
+ * An output's destination (out set) or an input's source; "-" is
+ * standard output or input.  0, or -1 for an output descriptor that is
+ * not open.  A name that cannot be resolved stays unknown: opening it
+ * reports why.
+ */
+static int ident_of(const char *path, int out, ident *d)
+{
+	char *t;
+
+	memset(d, 0, sizeof *d);
+	d->fd = -1;
+	if (strcmp(path, "-") == 0)
+		d->fd = out ? STDOUT_FILENO : STDIN_FILENO;
+	else if (out && (d->fd = named_fd(path)) < 0)
+		d->fd = same_as_std(path);
+	if (d->fd >= 0) {
+		d->known = fstat(d->fd, &d->st) == 0;
+		if (!out)
+			d->fd = -1; /* inputs compare by their files */
+		return out && !d->known ? -1 : 0;
 	}
-	free(ta), free(tb), free(ca), free(cb);
-	return same;
+	if (!out) {
+		d->known = stat(path, &d->st) == 0; /* /dev/stdin too */
+		return 0;
+	}
+	if ((t = target_of(path)) == NULL)
+		return 0;
+	if (stat(t, &d->st) == 0)
+		d->known = 1;
+	else
+		d->name = canonical(t);
+	free(t);
+	return 0;
+}
+
+/* One file: one descriptor, one regular file or FIFO, or one name. */
+static int ident_same(const ident *a, const ident *b)
+{
+	if (a->fd >= 0 && a->fd == b->fd)
+		return 1;
+	if (a->known && b->known)
+		return a->st.st_dev == b->st.st_dev &&
+		       a->st.st_ino == b->st.st_ino &&
+		       (S_ISREG(a->st.st_mode) || S_ISFIFO(a->st.st_mode));
+	return a->name != NULL && b->name != NULL &&
+	       strcmp(a->name, b->name) == 0;
+}
+
+/* The check of cli_out_paths, on resolved names. */
+static int conflicts(const ident *o, const char *const *outs,
+                     const char *const *names, int nout, const ident *in,
+                     const char *const *ins, int nin)
+{
+	for (int i = 0; i < nin; i++)
+		for (int j = 0; j < i; j++)
+			if ((strcmp(ins[i], "-") == 0 && strcmp(ins[j], "-") == 0) ||
+			    (ident_same(&in[i], &in[j]) &&
+			     !S_ISREG(in[i].st.st_mode))) {
+				cli_msg("%s and %s are one stream, which can be "
+				        "read once", cli_display_name(ins[j]),
+				        cli_display_name(ins[i]));
+				return EXIT_USAGE;
+			}
+	for (int i = 0; i < nout; i++) {
+		if (outs[i] == NULL)
+			continue;
+		for (int j = 0; j < nin; j++)
+			if (ident_same(&o[i], &in[j])) {
+				cli_msg("%s %s is the input %s: it would be "
+				        "replaced", names[i], outs[i],
+				        cli_display_name(ins[j]));
+				return EXIT_USAGE;
+			}
+		for (int j = 0; j < i; j++)
+			if (outs[j] != NULL && ident_same(&o[i], &o[j])) {
+				cli_msg("%s and %s name the same file, %s",
+				        names[j], names[i], outs[i]);
+				return EXIT_USAGE;
+			}
+	}
+	return 0;
+}
+
+int cli_out_paths(const char *const *outs, const char *const *names,
+                  int nout, const char *const *ins, int nin)
+{
+	ident *o = calloc((size_t)nout + (size_t)nin + 1, sizeof *o);
+	ident *in = o + nout;
+	int rc = 0;
+
+	if (o == NULL)
+		return cli_msg("out of memory"), EXIT_FAIL;
+	for (int i = 0; i < nout && rc == 0; i++) {
+		if (outs[i] == NULL)
+			continue;
+		if ((rc = cli_out_check(names[i], outs[i])) == 0 &&
+		    ident_of(outs[i], 1, &o[i]) != 0) {
+			cli_msg("%s %s: %s", names[i], outs[i],
+			        "not an open descriptor");
+			rc = EXIT_USAGE;
+		}
+	}
+	for (int i = 0; i < nin && rc == 0; i++)
+		(void)ident_of(ins[i], 0, &in[i]);
+	if (rc == 0)
+		rc = conflicts(o, outs, names, nout, in, ins, nin);
+	for (int i = 0; i < nout + nin; i++)
+		free(o[i].name);
+	free(o);
+	return rc;
 }
 
 /* ------------------------------------------------------------------ */
@@ -255,8 +406,9 @@ static int open_temp(cli_out *o)
 	mask = umask(0); /* mkstemp makes 0600: give 0666 less the umask */
 	umask(mask);
 	fchmod(fd, o->keep ? o->old.st_mode & 07777 : 0666 & ~mask);
-	if (o->keep && geteuid() == 0)
-		(void)!fchown(fd, o->old.st_uid, o->old.st_gid);
+	if (o->keep && geteuid() == 0 &&
+	    fchown(fd, o->old.st_uid, o->old.st_gid) == 0)
+		fchmod(fd, o->old.st_mode & 07777); /* chown clears set-id */
 	o->f = fdopen(fd, "w");
 	if (o->f == NULL) {
 		cli_msg("%s: %s", o->path, strerror(errno));
@@ -313,6 +465,13 @@ int cli_out_open(cli_out *o, const char *path)
 		return 0;
 	}
 	if (stat(o->path, &st) == 0) {
+		/* rename would replace a file we may not write, as cp and
+		   a shell's > would not */
+		if (access(o->path, W_OK) != 0 && errno == EACCES) {
+			cli_msg("%s: %s", path, strerror(EACCES));
+			cli_out_abort(o);
+			return -1;
+		}
 		o->keep = 1;
 		o->old = st;
 	}
@@ -357,7 +516,8 @@ static int commit_held(cli_out *o)
 	return bad ? -1 : 0;
 }
 
-static int commit_file(cli_out *o)
+/* A file's contents on disk, under its temporary name: 0, or -1. */
+static int finish_file(cli_out *o)
 {
 	int bad = fflush(o->f) != 0 || ferror(o->f);
 
@@ -367,8 +527,16 @@ static int commit_file(cli_out *o)
 	if (fclose(o->f) != 0)
 		bad = 1;
 	o->f = NULL;
-	if (!bad && rename(o->tmp, o->path) != 0)
-		bad = 1;
+	if (bad)
+		cli_msg("%s: write error: %s", o->path, strerror(errno));
+	return bad ? -1 : 0;
+}
+
+/* A finished file renamed into place: 0, or -1 (the target as it was). */
+static int rename_file(cli_out *o)
+{
+	int bad = rename(o->tmp, o->path) != 0;
+
 	if (bad) {
 		cli_msg("%s: write error: %s", o->path, strerror(errno));
 		unlink(o->tmp);
@@ -377,25 +545,55 @@ static int commit_file(cli_out *o)
 	free(o->path);
 	free(o->tmp);
 	free(o->name);
-	o->path = o->tmp = o->name = NULL;
+	memset(o, 0, sizeof *o);
+	o->fd = -1;
 	return bad ? -1 : 0;
 }
 
-int cli_out_commit(cli_out *o)
+/* A device, FIFO or held output: what cannot be taken back. */
+static int commit_stream(cli_out *o)
 {
 	int bad;
 
 	if (o->fd >= 0)
 		return commit_held(o);
-	if (o->path != NULL)
-		return commit_file(o);
 	bad = o->f == NULL || fclose(o->f) != 0;
 	if (bad)
 		cli_msg("%s: write error: %s", o->name ? o->name : "output",
 		        strerror(errno));
 	free(o->name);
 	memset(o, 0, sizeof *o);
+	o->fd = -1;
 	return bad ? -1 : 0;
+}
+
+/*
+ * The files are finished first and renamed last, so that a failure of
+ * any output (a full disk, standard output closed or on /dev/full)
+ * leaves every replaced file as it was.
+ */
+int cli_out_commit_all(cli_out *const *v, int n)
+{
+	int bad = 0;
+
+	for (int i = 0; i < n && !bad; i++)
+		if (v[i]->path != NULL)
+			bad = finish_file(v[i]) != 0;
+	for (int i = 0; i < n && !bad; i++)
+		if (v[i]->path == NULL)
+			bad = commit_stream(v[i]) != 0;
+	for (int i = 0; i < n; i++) {
+		if (bad)
+			cli_out_abort(v[i]);
+		else if (v[i]->path != NULL)
+			bad = rename_file(v[i]) != 0;
+	}
+	return bad ? -1 : 0;
+}
+
+int cli_out_commit(cli_out *o)
+{
+	return cli_out_commit_all(&o, 1);
 }
 
 void cli_out_abort(cli_out *o)

@@ -45,16 +45,34 @@ void cli_out_signals(void);
 int cli_out_check(const char *opt, const char *path);
 
 /*
- * 1 when the two paths name the same file (the same device and inode,
- * through links; for files that do not exist yet, the same directory
- * and name), 0 otherwise.
+ * The outputs outs[0..nout) (NULL: none; "-": standard output) given by
+ * the options names[], against each other and the inputs ins[0..nin)
+ * ("-": standard input), before anything is read: 0, or a message and
+ * EXIT_USAGE for an empty or too long name, an output descriptor that is
+ * not open, an output that is an input (the same regular file or FIFO,
+ * through links, /dev/stdin and /dev/fd/N; standard input included),
+ * two outputs that are one file or descriptor (however spelled, "-" and
+ * the file standard output is redirected to included), or a stream read
+ * twice ("-" twice, a FIFO under two names).
  */
-int cli_same_file(const char *a, const char *b);
+int cli_out_paths(const char *const *outs, const char *const *names,
+                  int nout, const char *const *ins, int nin);
+
+/* Reopen closed standard descriptors on /dev/null, unusable; at start. */
+void cli_std_guard(void);
 
 /* Open an output; 0, or -1 after a message naming the path. */
 int cli_out_open(cli_out *o, const char *path);
 /* Make it visible: 0 on success; reports its own errors. */
 int cli_out_commit(cli_out *o);
+/*
+ * Make v[0..n) visible together: the files' contents are written out
+ * first, then devices and standard output, and the files renamed into
+ * place last, so that a failure leaves every target file as it was
+ * (outputs already on a device or stream cannot be taken back).
+ * 0, or -1 after a message; every output is closed either way.
+ */
+int cli_out_commit_all(cli_out *const *v, int n);
 /* Discard it: the target is as it was. */
 void cli_out_abort(cli_out *o);
 

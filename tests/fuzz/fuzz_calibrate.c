@@ -2,7 +2,8 @@
  * fuzz_calibrate.c - libFuzzer target: parse then calibrate (small inputs).
  * The first byte picks the options, so every path gets exercised:
  * linear, fp, brown with tangential, fixed parameters, reject, ransac,
- * robust loss, affine.
+ * robust loss, affine; bits 4-5 switch to the rational model (with thin
+ * prism and tilt) or fisheye.
  */
 #include <math.h>
 #include <stdint.h>
@@ -30,6 +31,16 @@ static cc_calib_opts options(uint8_t b)
 	}
 	if (b & 8)
 		o.dlt_flags = CC_DLT_NO_NORMALIZE;
+	if (o.nonlinear && !o.affine && (b % 8) != 2)
+		switch ((b >> 4) & 3) { /* the lens models of design §3.6-3.8 */
+		case 1: cc_calib_opts_dist(&o, CC_DIST_RATIONAL); break;
+		case 2:
+			cc_calib_opts_dist(&o, CC_DIST_RATIONAL);
+			o.dist_flags = CC_DIST_THIN_PRISM | CC_DIST_TILT;
+			break;
+		case 3: cc_calib_opts_dist(&o, CC_DIST_FISHEYE); break;
+		}
+	o.lm.max_iter = 50; /* small inputs; cc_calib_opts_dist raises it */
 	return o;
 }
 

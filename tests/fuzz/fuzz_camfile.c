@@ -40,6 +40,10 @@ static void roundtrip(const cc_calib *c, cc_format fmt)
 			__builtin_trap(); /* we must read what we write */
 		if (memcmp(&d->cam.in, &c->cam.in, sizeof c->cam.in) != 0)
 			__builtin_trap();
+		/* and the lens, every coefficient to the bit */
+		if (d->cam.dist.model != c->cam.dist.model ||
+		    memcmp(d->cam.dist.k, c->cam.dist.k, sizeof c->cam.dist.k))
+			__builtin_trap();
 	}
 	if (m != NULL)
 		fclose(m);
