@@ -202,6 +202,33 @@ START_TEST(fisheye_past_90)
 END_TEST
 
 /*
+ * A rational lens whose fold is the pole of its denominator: the pole's
+ * root, found to the last bit, may lie an ulp past it, where r rad(r) has
+ * the wrong sign; the inverse still starts inside (a point 0.36 of the
+ * way to the fold, which the bracket used to refuse).
+ */
+START_TEST(rational_pole_start)
+{
+	cc_distortion d = lens(CC_DIST_RATIONAL, 0);
+	static const double k[8] = {
+		-0.074647988176440944, -0.060097784462632503,
+		-0.0040068891073352653, -0.0079032851638450377,
+		0.030501381572862418, -0.10680164357472842,
+		-0.068586933375324649, -0.0072302307058744048 };
+	double xd[2] = { -0.54615377595984727, -0.29318683076187851 };
+	double xn[2], back[2], fold;
+
+	memcpy(d.k, k, sizeof k);
+	d.nrad = 3, d.tangential = 1;
+	ck_assert_int_eq(cc_dist_fold(&d, &fold), CC_OK);
+	ck_assert_double_lt(fold, 2); /* the pole, not a maximum */
+	ck_assert_int_eq(cc_undistort(&d, xd, xn), CC_OK);
+	ck_assert_int_eq(cc_distort(&d, xn, back), CC_OK);
+	ck_assert_double_le(hypot(back[0] - xd[0], back[1] - xd[1]), 1e-12);
+}
+END_TEST
+
+/*
  * Where a model folds, its inverse reports it.  fisheye with k1 = -0.2:
  * d theta_d / d theta = 1 - 0.6 theta^2 vanishes at 1/sqrt(0.6).
  */
@@ -269,6 +296,7 @@ static Suite *distort_suite(void)
 	tcase_add_test(t, forward_definitions);
 	tcase_add_test(t, tilt_definition);
 	tcase_add_loop_test(t, undistort_inverts, 0, 20);
+	tcase_add_test(t, rational_pole_start);
 	tcase_add_test(t, fisheye_past_90);
 	tcase_add_test(t, folds_reported);
 	tcase_add_test(t, poly_roots);

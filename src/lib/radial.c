@@ -181,7 +181,12 @@ static int radial_start(const cci_dist *d, const double u[2], double x[2])
 	if (hi == HUGE_VAL)
 		for (hi = fmax(rho, 1); radial_g(d, hi, &dg) < rho && hi < 1e150;)
 			hi *= 2;
-	if (!(radial_g(d, hi, &dg) > rho))
+	/* a fold at a rational pole is its root to the last bit, which may
+	   lie a bit past the pole (g of the wrong sign there): step inside */
+	g = radial_g(d, hi, &dg);
+	for (int j = 0; j < 4 && !(g > rho); j++)
+		g = radial_g(d, hi = nextafter(hi, 0), &dg);
+	if (!(g > rho))
 		return -1;
 	r = fmin(rho, hi / 2);
 	for (int it = 0; it < 200 && hi - lo > 4 * DBL_EPSILON * hi; it++) {
