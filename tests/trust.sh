@@ -120,7 +120,10 @@ awk 'BEGIN { srand(7); for (i = 0; i < 1000000; i++)
 	printf "%.4f %.4f %.4f %.3f %.3f\n", rand(), rand(), rand() + 5, rand() * 640, rand() * 480 }' >big.txt
 for sig in INT TERM HUP; do
 	rm -f sig.yaml sig.res
-	$CAMCAL calibrate --linear -o sig.yaml --residuals sig.res big.txt >/dev/null 2>&1 &
+	# the input stays open a second after the points, so that the signal
+	# comes while camcal works however fast it reads (it takes 0.4 s
+	# for the file alone: a race with the 0.3 s sleep on a fast machine)
+	{ cat big.txt; sleep 1; } | $CAMCAL calibrate --linear -o sig.yaml --residuals sig.res - >/dev/null 2>&1 &
 	pid=$!
 	sleep 0.3
 	kill -"$sig" "$pid" 2>/dev/null
