@@ -122,6 +122,7 @@ FMT_SRC = src/format/format.c src/format/emit.c src/format/reader.c \
 CLI_SRC = src/cli/main.c src/cli/cli.c src/cli/output.c \
           src/cli/cmd_calibrate.c src/cli/calibrate_out.c \
           src/cli/calibrate_run.c src/cli/views.c src/cli/cmd_project.c \
+          src/cli/cmd_unproject.c \
           src/cli/cmd_board.c \
           src/cli/cmd_decompose.c src/cli/cmd_convert.c src/cli/cmd_info.c
 
@@ -238,6 +239,7 @@ test-run: $(B)/camcal $(B)/libcamcal.a $(TEST_BIN) $(TEST_CAMCAL) \
 	@echo "== tests/hostile.sh"; $(HOSTILE_ENV) sh tests/hostile.sh $(TEST_CAMCAL)
 	@echo "== tests/trust.sh"; sh tests/trust.sh $(TEST_CAMCAL)
 	@echo "== tests/board.sh"; sh tests/board.sh $(TEST_CAMCAL)
+	@echo "== tests/rays.sh"; sh tests/rays.sh $(TEST_CAMCAL)
 	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh $(TEST_CAMCAL) $(TEST_PROBE)
 	@echo "== tests/install.sh"; if [ "$(INSTALL_TEST)" = no ]; then \
 	    echo "skipped: the install test builds its own (unsanitized) library"; \

@@ -297,6 +297,18 @@ cc_status cc_decompose(double M[3][4], const cc_corr *pts, size_t n,
 cc_status cc_project(const cc_camera *cam, const double P[3], double p[2]);
 
 /*
+ * The inverse of cc_project without the pose: the unit ray (X, Y, Z) of
+ * the camera frame that projects to pixel p, by K^-1 (skew included) and
+ * cc_undistort_ray (design §3.9: converged to 1e-12 in normalised units).
+ * A fisheye pixel past 90 degrees gives Z < 0.  CC_ERR_NUMERIC for a
+ * pixel that is not finite, past the fold of the model or where the
+ * inverse does not converge; CC_ERR_INVAL for a model that does not
+ * exist.  The world ray is the centre cc_camera_center and R^T ray.
+ */
+cc_status cc_unproject(const cc_camera *cam, const double p[2],
+                       double ray[3]);
+
+/*
  * The residual observed - predicted pixel of one correspondence under cam.
  * For fp cameras lambda comes from the observed pixel (design §3), as in the
  * refinement.  CC_ERR_NUMERIC when the point is not in front of cam.

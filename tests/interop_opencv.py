@@ -319,6 +319,51 @@ def lens_undistortion():
               mine.max() <= 1e-9 and np.abs(ours - xn).max() <= 1e-12)
 
 
+def unproject_undistort():
+    """camcal unproject --undistort against cv2.undistortPoints(..., P=K)
+    iterated to convergence (1000 iterations, eps 1e-15), where OpenCV's
+    iteration converges (its own round trip within 1e-9 px)."""
+    rng = np.random.RandomState(22)
+    crit = (cv2.TERM_CRITERIA_COUNT | cv2.TERM_CRITERIA_EPS, 1000, 1e-15)
+    for name, model, n, _ in MODELS + [("fisheye", "fisheye", 4, None)]:
+        fe = model == "fisheye"
+        K, rvec, R, t, D, xn = lens_case(rng, n, fe)
+        write_camcal("unp.yaml", K, np.eye(3), np.zeros(3), model, D)
+        z = rng.uniform(1, 10, len(xn))
+        P = np.stack([xn[:, 0] * z, xn[:, 1] * z, z], 1)
+        text = "\n".join("%.17g %.17g %.17g" % tuple(r) for r in P) + "\n"
+        r = camcal("project", path("unp.yaml"), "-", stdin=text)
+        if r.returncode != 0:
+            check("unproject: %s project" % name, False, r.stderr)
+            continue
+        px = np.array([[float(v) for v in l.split()] for l in r.stdout.splitlines()])
+        r = camcal("unproject", "--undistort", path("unp.yaml"), "-", stdin=r.stdout)
+        if r.returncode != 0:
+            check("unproject --undistort: %s" % name, False, r.stderr)
+            continue
+        ours = np.array([[float(v) for v in l.split()] for l in r.stdout.splitlines()])
+        src = px.reshape(-1, 1, 2)
+        if fe:
+            it = cv2.fisheye.undistortPoints(src, K, D, R=np.eye(3), P=K,
+                                             criteria=crit).reshape(-1, 2)
+            back, _ = cv2.fisheye.projectPoints(
+                np.hstack([np.linalg.solve(K, np.vstack([it.T, np.ones(len(it))])).T])
+                .reshape(-1, 1, 3), np.zeros(3), np.zeros(3), K, D)
+        else:
+            it = cv2.undistortPointsIter(src, K, D, None, K, crit).reshape(-1, 2)
+            back, _ = cv2.projectPoints(
+                np.linalg.solve(K, np.vstack([it.T, np.ones(len(it))])).T,
+                np.zeros(3), np.zeros(3), K, D)
+        conv = np.hypot(*(back.reshape(-1, 2) - px).T) <= 1e-9
+        agree = np.abs(ours[conv] - it[conv]).max() if conv.any() else 0
+        ideal = (K @ np.vstack([xn.T, np.ones(len(xn))]))[:2].T
+        truth = np.abs(ours - ideal).max()
+        check("unproject --undistort: %s == cv2.undistortPoints(P=K) iterated, where it "
+              "converges (%d of %d, worst %.2g px; the ideal pixel to %.2g px)"
+              % (name, conv.sum(), len(px), agree, truth),
+              conv.sum() > len(px) / 2 and agree <= 1e-9 and truth <= 1e-9)
+
+
 def board_views(rng, K, D, fisheye, nv=20, sigma=0.3):
     """nv views of a 10 x 7 board (30 mm) anywhere in the image, float32
     pixels (what cv2.calibrateCamera takes), all points in front."""
@@ -439,6 +484,7 @@ def main():
     ros_file(cam)
     fov(cam)
     opencv_writes()
+    unproject_undistort()
     if PROBE:
         lens_projection()
         lens_undistortion()

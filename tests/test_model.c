@@ -356,6 +356,108 @@ START_TEST(test_rotation_roundtrip)
 }
 END_TEST
 
+/*
+ * cc_unproject inverts cc_project: a world point's pixel comes back as
+ * the point's unit ray in the camera frame to 1e-12, for every model,
+ * over a grid of pixels that covers the 640 x 480 image and a quarter of
+ * it again on each side.  The lens is of the size real lenses have
+ * (random_dist) on an 800 px camera, so that nothing folds inside the
+ * grid; loop index: the model (8 of them), skew and mirror (4 each).
+ * fisheye: a 190-degree lens, its rays past 90 degrees too (Z < 0).
+ */
+START_TEST(test_unproject_inverts)
+{
+	static const lens L[] = {
+		{ CC_DIST_NONE, 0 }, { CC_DIST_FP, 0 }, { CC_DIST_BROWN, 0 },
+		{ CC_DIST_BROWN, CC_DIST_TILT }, { CC_DIST_RATIONAL, 0 },
+		{ CC_DIST_RATIONAL, CC_DIST_THIN_PRISM },
+		{ CC_DIST_RATIONAL, CC_DIST_THIN_PRISM | CC_DIST_TILT },
+		{ CC_DIST_FISHEYE, 0 }
+	};
+	lens l = L[_i % 8];
+	double worst = 0, d[CC_ND], behind = 0;
+	tu_rng r;
+	cc_camera cam;
+	int fe = l.dm == CC_DIST_FISHEYE;
+
+	tu_seed(&r, 2100 + (unsigned)_i);
+	if (fe) {
+		tu_fisheye_camera(&r, &cam);
+	} else {
+		tu_camera(&r, (unsigned)(_i / 8) % 4, 1, &cam);
+		cam.in.alpha = 800 * (cam.in.alpha < 0 ? -1 : 1);
+		cam.in.beta = 810 * (cam.in.beta < 0 ? -1 : 1);
+		random_dist(&r, l, d);
+		cam.dist.model = l.dm;
+		cam.dist.flags = l.flags;
+		cam.dist.nrad = 3;
+		cam.dist.tangential = 1;
+		for (int j = 0; j < CC_ND; j++)
+			cam.dist.k[j] = d[j];
+	}
+	for (int k = 0; k < 2000; k++) {
+		double X[3], P[3], p[2], ray[3], n, O[3];
+		if (fe) { /* up to 95 degrees off the axis */
+			double th = tu_uniform(&r, 0, 95 * 3.14159265358979 / 180);
+			double ph = tu_uniform(&r, 0, 2 * 3.14159265358979);
+			X[0] = sin(th) * cos(ph), X[1] = sin(th) * sin(ph);
+			X[2] = cos(th);
+		} else { /* the ideal ray of a pixel of the grid */
+			double q[2] = { tu_uniform(&r, -160, 800),
+			                tu_uniform(&r, -120, 600) };
+			cc_camera_ray(&cam.in, q, X);
+			X[2] = 1;
+		}
+		n = sqrt(X[0] * X[0] + X[1] * X[1] + X[2] * X[2]);
+		for (int j = 0; j < 3; j++)
+			X[j] /= n;
+		/* P = R^T (s X - t) at a distance s of 0.5 to 5 */
+		n = tu_uniform(&r, 0.5, 5);
+		cc_camera_center(&cam, O);
+		for (int j = 0; j < 3; j++)
+			P[j] = O[j] + n * (cam.R[0][j] * X[0] + cam.R[1][j] * X[1] +
+			                   cam.R[2][j] * X[2]);
+		ck_assert_int_eq(cc_project(&cam, P, p), CC_OK);
+		ck_assert_msg(cc_unproject(&cam, p, ray) == CC_OK,
+		              "lens %d: pixel (%g, %g)", _i % 8, p[0], p[1]);
+		for (int j = 0; j < 3; j++)
+			worst = fmax(worst, fabs(ray[j] - X[j]));
+		behind += ray[2] < 0;
+	}
+	ck_assert_msg(worst <= 1e-12, "lens %d flags %u: worst %.3g", _i % 8,
+	              l.flags, worst);
+	if (fe) /* 5 of 95 degrees, uniform in the angle: about 5 % */
+		ck_assert_double_gt(behind, 20);
+}
+END_TEST
+
+/* Pixels without a ray: not finite, past a fold. */
+START_TEST(test_unproject_fails)
+{
+	cc_camera cam;
+	tu_rng r;
+	double p[2] = { NAN, 240 }, ray[3], fold, xd;
+
+	tu_seed(&r, 77);
+	tu_camera(&r, 0, 1, &cam);
+	ck_assert_int_eq(cc_unproject(&cam, p, ray), CC_ERR_NUMERIC);
+	p[0] = INFINITY;
+	ck_assert_int_eq(cc_unproject(&cam, p, ray), CC_ERR_NUMERIC);
+	/* brown with k1 = -0.5 folds at r = sqrt(2/3): the largest distorted
+	   radius is r (1 - r^2 / 2) there; a pixel 1 % beyond it has no ray */
+	cam.dist.model = CC_DIST_BROWN;
+	cam.dist.nrad = 1;
+	cam.dist.k[0] = -0.5;
+	ck_assert_int_eq(cc_dist_fold(&cam.dist, &fold), CC_OK);
+	xd = fold * (1 - 0.5 * fold * fold);
+	cam.in.theta_deg = 90;
+	p[0] = cam.in.x0 + cam.in.alpha * xd * 1.01, p[1] = cam.in.y0;
+	ck_assert_int_eq(cc_unproject(&cam, p, ray), CC_ERR_NUMERIC);
+	p[0] = cam.in.x0 + cam.in.alpha * xd * 0.99;
+	ck_assert_int_eq(cc_unproject(&cam, p, ray), CC_OK);
+}
+END_TEST
+
 static Suite *model_suite(void)
 {
 	Suite *s = suite_create("model");
@@ -372,6 +474,8 @@ static Suite *model_suite(void)
 	tcase_add_loop_test(p, test_project_consistent, 0, 8);
 	tcase_add_test(p, test_fp_no_inverse);
 	tcase_add_test(p, test_rotation_roundtrip);
+	tcase_add_loop_test(p, test_unproject_inverts, 0, 32);
+	tcase_add_test(p, test_unproject_fails);
 	suite_add_tcase(s, j);
 	suite_add_tcase(s, p);
 	return s;

@@ -336,6 +336,45 @@ check "[24] the camera centre itself: an error, or finite numbers, never inf or 
 run project cam.yaml pts.txt
 check "[24] project of a 5-column calibration input" "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = "$(grep -c . pts.txt)" ]; echo $?)" "$(what)"
 
+# [24] unproject: the same filter the other way, its hostile lines
+printf '320 240\n330 250\n' >px2.txt
+printf '320 240\n330\n' >px1col.txt
+printf '320 240\n1 2 3\n' >px3col.txt
+printf '320 240\nnan 250\n' >pxnan.txt
+: >pxempty.txt
+run unproject cam.yaml px1col.txt
+check "[24] unproject of a 1-column line: an error naming px1col.txt:2, the line before written" \
+    "$([ $rc -eq 1 ] && grep -q 'px1col.txt:2: 1 columns' err && [ "$(wc -l <out)" = 1 ]; echo $?)" "$(what)"
+run unproject cam.yaml px3col.txt
+check "[24] unproject of a 3-column line (a world point): an error naming px3col.txt:2" \
+    "$([ $rc -eq 1 ] && grep -q 'px3col.txt:2: 3 columns: expected 2' err; echo $?)" "$(what)"
+run unproject cam.yaml pxnan.txt
+check "[24] unproject of a NaN: an error naming pxnan.txt:2" \
+    "$([ $rc -eq 1 ] && grep -q 'pxnan.txt:2:.*NaN' err; echo $?)" "$(what)"
+run unproject --nan cam.yaml pxnan.txt
+check "[24] unproject --nan of a NaN: still an error (bad input, not a pixel without a ray)" \
+    "$([ $rc -eq 1 ] && grep -q 'pxnan.txt:2:' err; echo $?)" "$(what)"
+run unproject cam.yaml pxempty.txt
+check "[24] unproject of an empty file: nothing out, exit 0" "$([ $rc -eq 0 ] && [ ! -s out ] && [ ! -s err ]; echo $?)" "$(what)"
+run unproject nosuch.yaml px2.txt
+check "[24] unproject with a missing camera: an error naming it, nothing out" \
+    "$([ $rc -eq 1 ] && grep -q 'nosuch.yaml' err && [ ! -s out ]; echo $?)" "$(what)"
+run unproject cam.yaml nosuch.txt
+check "[24] unproject of a missing pixel file: an error naming it" "$([ $rc -eq 1 ] && grep -q 'nosuch.txt' err; echo $?)" "$(what)"
+# a fold: brown with k1 = -0.5 (r (1 - r^2 / 2) peaks at 0.544 at
+# r = sqrt(2/3)), a pixel at distorted radius 0.6 has no ray
+sed 's/^  coefficients: .*/  coefficients: [-0.5, 0, 0, 0, 0]/; s/^  model: fp/  model: brown/' cam.yaml >fold.yaml
+awk '/^K:/ { getline; gsub(/[][,]/, " "); split($0, a, " "); f = a[2]; x0 = a[4]
+	getline; gsub(/[][,]/, " "); split($0, b, " "); y0 = b[4]
+	printf "%.17g %.17g\n%.17g %.17g\n%.17g %.17g\n", x0, y0, x0 + 0.6 * f, y0, x0 + 0.1 * f, y0 }' fold.yaml >pxfold.txt
+run unproject fold.yaml pxfold.txt
+check "[24] unproject past the fold: an error naming pxfold.txt:2, the line before written" \
+    "$([ $rc -eq 1 ] && grep -q 'pxfold.txt:2:.*no ray' err && [ "$(wc -l <out)" = 1 ]; echo $?)" "$(what)"
+run unproject --nan fold.yaml pxfold.txt
+check "[24] unproject --nan past the fold: nan nan nan, the rest unprojected, a warning, exit 0" \
+    "$([ $rc -eq 0 ] && [ "$(sed -n 2p out)" = "nan nan nan" ] && [ "$(wc -l <out)" = 3 ] &&
+       grep -q 'warning: 1 pixels have no ray' err; echo $?)" "$(what)"
+
 # ---------------------------------------------------------------------------
 # Camera files: the round trip, and files that must not be believed.
 

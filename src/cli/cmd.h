@@ -64,6 +64,17 @@ typedef struct {
 	"  --camera-frame          the points are in the camera's frame (so they\n" \
 	"                          are for a file without a pose: OpenCV, ROS)\n" \
 	"  --view N                through view N's pose (or the view so named)\n"
+#define CMD_UNPROJECT_USAGE \
+	"       camcal unproject [--nan] [--normalized | --undistort |\n" \
+	"                        --world [--view N]] CAMERA [FILE]\n"
+#define CMD_UNPROJECT_OPTIONS \
+	"options (the default: the unit ray x y z in the camera frame):\n" \
+	"  --nan                   nan for a pixel without a ray\n" \
+	"  --normalized            the ideal normalised point x/z y/z\n" \
+	"  --undistort             the undistorted pixel under the same K\n" \
+	"  --world                 the ray in the world: centre, then direction\n" \
+	"  --view N                --world through view N's pose (or the view\n" \
+	"                          so named)\n"
 #define CMD_BOARD_USAGE \
 	"       camcal board COLSxROWS --square S\n"
 #define CMD_PROJECT_USAGE \
@@ -77,6 +88,7 @@ typedef struct {
 
 int cmd_calibrate(int argc, char **argv);
 int cmd_project(int argc, char **argv);
+int cmd_unproject(int argc, char **argv);
 int cmd_board(int argc, char **argv);
 int cmd_decompose(int argc, char **argv);
 int cmd_convert(int argc, char **argv);

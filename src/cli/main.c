@@ -11,6 +11,8 @@ static const cmd_def commands[] = {
 	{ "calibrate", cmd_calibrate, CMD_CALIBRATE_USAGE,
 	  CMD_CALIBRATE_OPTIONS },
 	{ "project", cmd_project, CMD_PROJECT_USAGE, CMD_PROJECT_OPTIONS },
+	{ "unproject", cmd_unproject, CMD_UNPROJECT_USAGE,
+	  CMD_UNPROJECT_OPTIONS },
 	{ "decompose", cmd_decompose, CMD_DECOMPOSE_USAGE, NULL },
 	{ "convert", cmd_convert, CMD_CONVERT_USAGE, NULL },
 	{ "info", cmd_info, CMD_INFO_USAGE, NULL },

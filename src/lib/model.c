@@ -289,6 +289,17 @@ cc_status cc_project(const cc_camera *cam, const double P[3], double p[2])
 	return CC_OK;
 }
 
+cc_status cc_unproject(const cc_camera *cam, const double p[2],
+                       double ray[3])
+{
+	double xd[2];
+
+	if (!isfinite(p[0]) || !isfinite(p[1]))
+		return CC_ERR_NUMERIC;
+	cc_camera_ray(&cam->in, p, xd);
+	return cc_undistort_ray(&cam->dist, xd, ray);
+}
+
 void cci_model_prepare_camera(const cc_camera *cam, cci_model_view *v)
 {
 	double intr[CC_NI] = { cam->in.alpha, cam->in.beta,

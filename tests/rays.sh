@@ -1,0 +1,254 @@
+#!/bin/sh
+# tests/rays.sh - from pixels back to rays: `camcal unproject` against
+# `camcal project` for every lens model, its four outputs, a fisheye past
+# 90 degrees, and the README's pipeline from a corner detector's file to
+# rays.
+#
+#   sh tests/rays.sh ./camcal
+#
+# Every case prints "ok - NAME" or "FAIL - NAME: DETAIL" (the round trips
+# name their worst error); the last line is "N passed, N failed".
+
+CAMCAL=${1:-./camcal}
+case $CAMCAL in
+	/*) ;;
+	*) CAMCAL=$(pwd)/$CAMCAL ;;
+esac
+CAMCAL_WRAP=${CAMCAL_WRAP-}
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+
+T=$(mktemp -d "${TMPDIR:-/tmp}/camcal-rays.XXXXXX") || exit 1
+trap 'rm -rf "$T"' EXIT
+trap 'exit 1' HUP INT TERM
+cd "$T" || exit 1
+
+PASS=0
+FAILN=0
+ok() { PASS=$((PASS + 1)); echo "ok - $1"; }
+fail() { FAILN=$((FAILN + 1)); echo "FAIL - $1: $2"; }
+check() { if [ "$2" -eq 0 ]; then ok "$1"; else fail "$1" "$3"; fi; }
+run() {
+	$CAMCAL_WRAP "$CAMCAL" "$@" >out 2>err </dev/null
+	rc=$?
+}
+what() { echo "exit $rc, stderr '$(head -n 1 err | cut -c 1-160)'"; }
+# worst A B: the largest |a - b| over the columns of two files, line by line
+worst() {
+	paste -d ' ' "$1" "$2" | awk '{ n = NF / 2; for (i = 1; i <= n; i++) {
+		d = $i - $(i + n); if (d < 0) d = -d; if (d > w) w = d } }
+		END { printf "%.3g\n", w + 0 }'
+}
+le() { awk -v a="$1" -v b="$2" 'BEGIN { exit !(a != "" && a + 0 <= b + 0) }'; }
+
+# camera NAME MODEL THETA_DEG FX "COEFFICIENTS": a camcal file, K of
+# (1.14) written as camcal computes it, R = Rz(0.3) Ry(-0.4) Rx(0.2),
+# t = (0.1, -0.2, 3); the centre and R go to NAME.pose for the checks.
+camera() {
+	awk -v name="$1" -v model="$2" -v th="$3" -v f="$4" -v k="$5" 'BEGIN {
+		pi = atan2(0, -1); s = sin(th * pi / 180); c = cos(th * pi / 180)
+		if (th == 90) c = 0
+		a = f; b = f * 0.9875; x0 = 330; y0 = 245
+		printf "camcal: 1\nmodel: perspective\nK:\n" >(name ".yaml")
+		printf "- [%.17g, %.17g, %.17g]\n", a, c == 0 ? 0 : -a * c / s, x0 >>(name ".yaml")
+		printf "- [0, %.17g, %.17g]\n- [0, 0, 1]\n", b / s, y0 >>(name ".yaml")
+		printf "intrinsics: {alpha: %.17g, beta: %.17g, theta_deg: %.17g, x0: %.17g, y0: %.17g}\n", a, b, th, x0, y0 >>(name ".yaml")
+		ax = 0.2; ay = -0.4; az = 0.3
+		X[1,1] = 1; X[2,2] = cos(ax); X[2,3] = -sin(ax); X[3,2] = sin(ax); X[3,3] = cos(ax)
+		Y[2,2] = 1; Y[1,1] = cos(ay); Y[1,3] = sin(ay); Y[3,1] = -sin(ay); Y[3,3] = cos(ay)
+		Z[3,3] = 1; Z[1,1] = cos(az); Z[1,2] = -sin(az); Z[2,1] = sin(az); Z[2,2] = cos(az)
+		for (i = 1; i <= 3; i++) for (j = 1; j <= 3; j++) {
+			M[i,j] = 0; for (m = 1; m <= 3; m++) M[i,j] += Y[i,m] * X[m,j] }
+		for (i = 1; i <= 3; i++) for (j = 1; j <= 3; j++) {
+			R[i,j] = 0; for (m = 1; m <= 3; m++) R[i,j] += Z[i,m] * M[m,j] }
+		t[1] = 0.1; t[2] = -0.2; t[3] = 3
+		printf "R:\n" >>(name ".yaml")
+		for (i = 1; i <= 3; i++)
+			printf "- [%.17g, %.17g, %.17g]\n", R[i,1], R[i,2], R[i,3] >>(name ".yaml")
+		printf "t: [%.17g, %.17g, %.17g]\n", t[1], t[2], t[3] >>(name ".yaml")
+		printf "distortion: {model: %s, coefficients: [%s]}\n", model, k >>(name ".yaml")
+		for (j = 1; j <= 3; j++) O[j] = -(R[1,j] * t[1] + R[2,j] * t[2] + R[3,j] * t[3])
+		printf "%.17g %.17g %.17g", O[1], O[2], O[3] >(name ".pose")
+		for (i = 1; i <= 3; i++) for (j = 1; j <= 3; j++) printf " %.17g", R[i,j] >>(name ".pose")
+		printf "\n" >>(name ".pose")
+	}'
+}
+
+# rays NAME FISHEYE: the rays of the test (unit, camera frame) in
+# NAME.ray, their world points 0.5-5 units out in NAME.P, and (not
+# fisheye) the ideal pixels they come from in NAME.q.  Not fisheye: a
+# 25 x 19 grid of pixels over the 640 x 480 image and a quarter of it
+# again on each side, through K^-1; fisheye: 0 to 95 degrees off the axis.
+rays() {
+	awk -v name="$1" -v fe="$2" -v pose="$(cat "$1.pose")" '
+	function out(x, y, z, u, v,   n, s) {
+		n = sqrt(x * x + y * y + z * z); x /= n; y /= n; z /= n
+		s = 0.5 + 4.5 * ((k++ * 0.618034) % 1)
+		printf "%.17g %.17g %.17g\n", x, y, z >(name ".ray")
+		printf "%.17g %.17g %.17g\n", o[1] + s * (r[1] * x + r[4] * y + r[7] * z),
+		    o[2] + s * (r[2] * x + r[5] * y + r[8] * z),
+		    o[3] + s * (r[3] * x + r[6] * y + r[9] * z) >(name ".P")
+		if (!fe) printf "%.17g %.17g\n", u, v >(name ".q")
+	}
+	BEGIN {
+		split(pose, p, " "); for (i = 1; i <= 3; i++) o[i] = p[i]
+		for (i = 1; i <= 9; i++) r[i] = p[i + 3]
+		getline; getline; getline; getline; split($0, k0, /[][, ]+/)
+		getline; split($0, k1, /[][, ]+/)
+		a = k0[2]; sk = k0[3]; x0 = k0[4]; b = k1[3]; y0 = k1[4]
+		pi = atan2(0, -1)
+		if (fe) for (i = 0; i <= 40; i++) for (j = 0; j < 24; j++) {
+			th = i * 95 / 40 * pi / 180; ph = j * 2 * pi / 24 + i * 0.1
+			out(sin(th) * cos(ph), sin(th) * sin(ph), cos(th))
+		} else for (i = 0; i < 25; i++) for (j = 0; j < 19; j++) {
+			u = -160 + 960 * i / 24; v = -120 + 720 * j / 18
+			yn = (v - y0) / b; xn = (u - x0 - sk * yn) / a
+			out(xn, yn, 1, u, v)
+		}
+	}' <"$1.yaml"
+}
+
+# name model theta f coefficients: one line a lens (fisheye last)
+cat >lenses <<'EOF'
+none none 90 800 -
+fp fp 90 800 0.05, -0.01, 0.002
+brown brown 90 800 -0.25, 0.08, 0.001, -0.0005, 0.01
+brown-skew brown 89.5 800 -0.25, 0.08, 0.001, -0.0005, 0.01
+brown-tilt brown 90 800 -0.2, 0.05, 0.001, -0.001, 0.005, 0, 0, 0, 0, 0, 0, 0, 0.01, -0.015
+rational rational 90 800 -0.2, 0.05, 0.001, -0.001, 0.005, 0.1, 0.02, 0.001
+rational-prism rational 90 800 -0.2, 0.05, 0.001, -0.001, 0.005, 0.1, 0.02, 0.001, 0.002, -0.001, 0.0015, 0.0005
+rational-prism-tilt rational 90 800 -0.2, 0.05, 0.001, -0.001, 0.005, 0.1, 0.02, 0.001, 0.002, -0.001, 0.0015, 0.0005, 0.01, -0.015
+fisheye fisheye 90 300 -0.02, 0.003, -0.0003, 0.00002
+EOF
+
+while read -r name model th f k; do
+	fe=0
+	[ "$model" = fisheye ] && fe=1
+	[ "$k" = - ] && k=
+	camera "$name" "$model" "$th" "$f" "$k"
+	rays "$name" $fe
+	n=$(wc -l <"$name.ray")
+	run project "$name.yaml" "$name.P"
+	if [ $rc -ne 0 ]; then fail "$name: project" "$(what)"; continue; fi
+	mv out "$name.px"
+	run unproject "$name.yaml" "$name.px"
+	w=$(worst out "$name.ray")
+	check "$name: unproject(project(P)) is P's unit ray over the image and beyond ($n pixels, worst $w)" \
+	    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = "$n" ] && le "$w" 1e-12; echo $?)" "$(what)"
+	if [ $fe -eq 1 ]; then
+		check "$name: rays past 90 degrees come back with z < 0" \
+		    "$(awk '$3 < 0 { b++ } END { exit !(b >= 24) }' out; echo $?)" "$(awk '$3 < 0' out | wc -l) behind"
+	fi
+	awk -v p="$(cat "$name.pose")" '{ split(p, r, " ")
+		printf "%s %s %s %.17g %.17g %.17g\n", r[1], r[2], r[3],
+		    r[4] * $1 + r[7] * $2 + r[10] * $3, r[5] * $1 + r[8] * $2 + r[11] * $3,
+		    r[6] * $1 + r[9] * $2 + r[12] * $3 }' "$name.ray" >"$name.world"
+	run unproject --world "$name.yaml" "$name.px"
+	w=$(worst out "$name.world")
+	check "$name: --world is the centre and R^T ray (worst $w)" \
+	    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = "$n" ] && le "$w" 1e-12; echo $?)" "$(what)"
+	[ $fe -eq 1 ] && continue
+	awk '{ printf "%.17g %.17g\n", $1 / $3, $2 / $3 }' "$name.ray" >"$name.n"
+	run unproject --normalized "$name.yaml" "$name.px"
+	w=$(worst out "$name.n")
+	check "$name: --normalized is x/z y/z (worst $w)" \
+	    "$([ $rc -eq 0 ] && le "$w" 1e-12; echo $?)" "$(what)"
+	run unproject --undistort "$name.yaml" "$name.px"
+	w=$(worst out "$name.q")
+	check "$name: --undistort is the ideal pixel under the same K (worst $w px)" \
+	    "$([ $rc -eq 0 ] && le "$w" 1e-9; echo $?)" "$(what)"
+done <lenses
+
+# A fisheye pixel past 90 degrees has a ray but no normalised point.
+awk '$3 < 0 { print NR; exit }' fisheye.ray >line
+L=$(cat line)
+run unproject --normalized fisheye.yaml fisheye.px
+check "fisheye: --normalized of a ray past 90 degrees: an error naming fisheye.px:$L" \
+    "$([ $rc -eq 1 ] && grep -q "fisheye.px:$L:" err && [ "$(wc -l <out)" = $((L - 1)) ]; echo $?)" "$(what)"
+run unproject --nan --undistort fisheye.yaml fisheye.px
+check "fisheye: --nan --undistort writes nan nan for it, warns, exit 0" \
+    "$([ $rc -eq 0 ] && [ "$(sed -n "${L}p" out)" = "nan nan" ] && grep -q 'warning: .* no ray' err &&
+       [ "$(wc -l <out)" = "$(wc -l <fisheye.px)" ]; echo $?)" "$(what)"
+
+# Streaming: a line out as each comes in, the same as a file.
+sed -n 1,5p brown.px >head5.px
+sed -n 1,5p brown.px | $CAMCAL_WRAP "$CAMCAL" unproject brown.yaml >stdin.out 2>err
+run unproject brown.yaml head5.px
+check "standard input: the same rays as from the file" \
+    "$([ $rc -eq 0 ] && [ -s out ] && cmp -s out stdin.out; echo $?)" "$(what)"
+yes '320 240' | head -n 300000 | $CAMCAL_WRAP "$CAMCAL" unproject brown.yaml - | head -n 3 >out 2>err
+check "an endless stream is written as it is read" "$([ "$(wc -l <out)" = 3 ]; echo $?)" "$(wc -l <out) lines"
+printf '# a comment\n\n320 240\n  # another\n330 245\n' >cm.txt
+run unproject brown.yaml cm.txt
+check "comments and blank lines are skipped, as project skips them" \
+    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = 2 ]; echo $?)" "$(what)"
+
+# --view and --world of a joint file; usage errors.  view AX AY [N S]:
+# a board of 9 x 6 corners 25 apart (or N x N, S apart) turned about x
+# and y, 600 in front of fx 800, fy 790, cx 330, cy 245.
+view() {
+	awk -v ax="$1" -v ay="$2" -v n="${3-}" -v sq="${4-25}" 'BEGIN {
+		cx = cos(ax); sx = sin(ax); cy = cos(ay); sy = sin(ay)
+		nc = n ? n : 9; nr = n ? n : 6
+		for (r = 0; r < nr; r++) for (c = 0; c < nc; c++) {
+			X = sq * (c - (nc - 1) / 2); Y = sq * (r - (nr - 1) / 2)
+			y1 = cx * Y; z1 = sx * Y
+			x = cy * X + sy * z1 + 10; y = y1 - 5; z = -sy * X + cy * z1 + 600
+			printf "%.17g %.17g\n", 800 * x / z + 330, 790 * y / z + 245
+		} }'
+}
+view 0.3 0.1 >v1.txt
+view -0.2 0.35 >v2.txt
+view 0.1 -0.4 >v3.txt
+run calibrate --board 9x6 --square 25 --distortion brown --radial 0 --zero-skew -o joint.yaml v1.txt v2.txt v3.txt
+"$CAMCAL" board 9x6 --square 25 >obj.txt
+run unproject --world --view 2 joint.yaml v2.txt
+# each corner's ray passes through its board point: |(P - O) x d| small
+paste -d ' ' out obj.txt | awk '{ px = $7 - $1; py = $8 - $2; pz = $9 - $3
+	cx = py * $6 - pz * $5; cy = pz * $4 - px * $6; cz = px * $5 - py * $4
+	d = sqrt(cx * cx + cy * cy + cz * cz); if (d > w) w = d }
+	END { printf "%.3g\n", w }' >dist
+check "--world --view 2: every corner's ray passes through its board point (worst $(cat dist))" \
+    "$([ $rc -eq 0 ] && le "$(cat dist)" 1e-6; echo $?)" "$(what)"
+run unproject --world --view v3.txt joint.yaml v3.txt
+check "--view NAME: the view so named" "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = 54 ]; echo $?)" "$(what)"
+run unproject --view 2 joint.yaml v2.txt
+check "--view without --world: usage error" "$([ $rc -eq 2 ] && grep -q -- '--world' err; echo $?)" "$(what)"
+run unproject --normalized --undistort brown.yaml brown.px
+check "two outputs: usage error" "$([ $rc -eq 2 ] && [ ! -s out ]; echo $?)" "$(what)"
+run unproject --world --view 7 joint.yaml v2.txt
+check "--view 7 of 3 views: usage error" "$([ $rc -eq 2 ] && grep -q 'no view' err; echo $?)" "$(what)"
+run convert --format opencv joint.yaml
+printf '%s\n' "$(cat out)" >cv.yaml
+run unproject --world cv.yaml v1.txt
+check "--world of a file without a pose: refused, saying why" "$([ $rc -eq 1 ] && grep -q 'pose' err && [ ! -s out ]; echo $?)" "$(what)"
+run unproject cv.yaml v1.txt
+check "an OpenCV file: camera-frame rays" "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = 54 ]; echo $?)" "$(what)"
+
+# The README's pipeline, word for word, on a detector's corners.vnl of
+# three views of a 10 x 10 board (generated here as mrgingham writes it).
+{
+	echo '# filename x y level'
+	for i in 1 2 3; do view $(echo "0.3 0.1 -0.2 0.35 0.1 -0.4" | cut -d ' ' -f $((2 * i - 1))-$((2 * i))) 10 30 |
+		awk -v n="img$i.png" '{ print n, $1, $2, 0 }'; done
+} >corners.vnl
+printf '330 245\n0 0\n639 479\n' >pixels.txt
+(
+	set -e
+	camcal() { $CAMCAL_WRAP "$CAMCAL" "$@"; }
+	# --- from README.md
+	camcal calibrate --board 10x10 --square 30 --distortion brown -o cam.yaml corners.vnl
+	camcal unproject cam.yaml pixels.txt > rays.txt
+	camcal unproject --world --view img2.png cam.yaml pixels.txt > world.txt
+	# ---
+) >/dev/null 2>err
+rc=$?
+check "README pipeline: corners.vnl -> calibrate --board -> unproject" \
+    "$([ $rc -eq 0 ] && [ "$(wc -l <rays.txt)" = 3 ] && [ "$(awk 'NF == 6' world.txt | wc -l)" = 3 ] &&
+       awk 'NR == 1 { exit !($1 * $1 + $2 * $2 < 1e-8 && $3 > 0.99999999) }' rays.txt; echo $?)" "$(what)"
+grep -q 'camcal calibrate --board 10x10 --square 30 --distortion brown -o cam.yaml corners.vnl' "$ROOT/README.md" &&
+	grep -q 'camcal unproject cam.yaml pixels.txt > rays.txt' "$ROOT/README.md" &&
+	grep -q 'camcal unproject --world --view img2.png cam.yaml pixels.txt > world.txt' "$ROOT/README.md"
+check "README pipeline: the commands run here are the README's" "$?" "README.md and tests/rays.sh differ"
+
+echo "$PASS passed, $FAILN failed"
+[ "$FAILN" -eq 0 ]
