@@ -118,7 +118,8 @@ LIB_SRC = src/lib/status.c src/lib/points.c src/lib/text.c src/lib/corr.c \
 FMT_SRC = src/format/format.c src/format/emit.c src/format/reader.c \
           src/format/camcal_yaml.c src/format/camcal_views.c \
           src/format/opencv_yaml.c \
-          src/format/ros_yaml.c src/format/camfile.c src/format/svg.c
+          src/format/ros_yaml.c src/format/kalibr_yaml.c \
+          src/format/camfile.c src/format/svg.c
 CLI_SRC = src/cli/main.c src/cli/cli.c src/cli/output.c \
           src/cli/cmd_calibrate.c src/cli/calibrate_out.c \
           src/cli/calibrate_run.c src/cli/views.c src/cli/cmd_project.c \

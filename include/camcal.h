@@ -762,9 +762,12 @@ cc_status cc_calibrate_joint(const cc_view_data *views, int nviews,
 /* ------------------------------------------------------------------ */
 /* Camera files (camfile.c, yaml_camcal.c, yaml_opencv.c, yaml_ros.c)  */
 
-typedef enum { CC_FMT_CAMCAL = 0, CC_FMT_OPENCV, CC_FMT_ROS } cc_format;
+typedef enum {
+	CC_FMT_CAMCAL = 0, CC_FMT_OPENCV, CC_FMT_ROS, CC_FMT_KALIBR
+} cc_format;
 
-/* "camcal", "opencv" or "ros" to a format; CC_ERR_INVAL otherwise. */
+/* "camcal", "opencv", "ros" or "kalibr" to a format; CC_ERR_INVAL
+   otherwise. */
 cc_status cc_format_parse(const char *s, cc_format *fmt);
 const char *cc_format_name(cc_format fmt);
 
@@ -813,18 +816,29 @@ cc_status cc_yaml_write_opencv(FILE *f, const cc_calib *c, cc_error *err);
  */
 cc_status cc_yaml_write_ros(FILE *f, const cc_calib *c,
                             const char *camera_name, cc_error *err);
+/*
+ * Kalibr camchain YAML: cam0 with camera_model pinhole, intrinsics [fu,
+ * fv, pu, pv], distortion_model radtan (k1 k2 p1 p2: brown with k3 = 0),
+ * equidistant (fisheye) or none, distortion_coeffs, resolution [w, h].
+ * CC_ERR_INVAL when the image size is unknown; CC_ERR_UNSUPPORTED for
+ * skew, k3, the fp, rational, thin-prism and tilt terms, an affine
+ * camera.
+ */
+cc_status cc_yaml_write_kalibr(FILE *f, const cc_calib *c, cc_error *err);
 
 /*
- * Read a camera file of any of the three formats, told apart by its keys:
+ * Read a camera file of any of the four formats, told apart by its keys:
  * `camcal` (camcal), camera_matrix tagged !!opencv-matrix (OpenCV),
- * camera_matrix, distortion_model or projection_matrix untagged (ROS).
+ * camera_matrix, distortion_model or projection_matrix untagged (ROS), a
+ * mapping cam0 (or cam1 ..: a Kalibr camchain, whose cam0 is read).
  * name is used in messages.  *fmt (fmt may be NULL) receives the format.
  *
  * Filled: cam.in (theta_deg = 90 exactly when K01 = 0), cam.dist (from
  * OpenCV: fisheye with fisheye_model 1, else by the coefficient count: 4
  * and 5 brown, 8 rational, 12 and 14 rational with thin prism (and tilt),
  * or brown when k4..k6 are 0; from ROS: plumb_bob brown,
- * rational_polynomial rational, equidistant fisheye; nrad and tangential
+ * rational_polynomial rational, equidistant fisheye; from Kalibr: radtan
+ * brown (k3 = 0), equidistant fisheye, none; nrad and tangential
  * those of the nonzero terms), cam.width and height (0 when unknown),
  * cam.mirrored, final.rms
  * and final.n when the file has them, camera_name; from a camcal file also

@@ -205,5 +205,75 @@ run project --camera-frame joint.yaml cf.txt
 check "project of an OpenCV file (no pose): camera-frame points, as --camera-frame" \
     "$(cmp -s out cv_out.txt; echo $?)" "'$(head -n 1 cv_out.txt)' vs '$(head -n 1 out)'"
 
+# ---------------------------------------------------------------------------
+# Kalibr's camchain.yaml: the layout default, the refusals up front, the
+# round trip, the commands that read it, hand-edited files.
+
+run calibrate --board 9x6 --square 25 --format kalibr -o kb.yaml v1.txt v2.txt v3.txt v4.txt
+check "--format kalibr without --image-size: refused up front, nothing written" \
+    "$([ $rc -eq 2 ] && grep -q 'needs the image size' err && [ ! -e kb.yaml ]; echo $?)" "$(what)"
+run calibrate --board 9x6 --square 25 --format kalibr --image-size 640x480 -o kb.yaml v1.txt v2.txt v3.txt v4.txt
+check "--format kalibr without model options: brown k1 k2 p1 p2, k3 at 0, zero skew, said on stderr" \
+    "$([ $rc -eq 0 ] && grep -q 'brown model (k1 k2 p1 p2, k3 fixed at 0) and zero skew' err; echo $?)" "$(what)"
+kb() { awk -v k="$1" '$1 == k ":" { sub(/^[^:]*: */, ""); print; exit }' kb.yaml; }
+check "--format kalibr: cam0 pinhole radtan, 4 coefficients, resolution [640, 480]" \
+    "$(head -n 1 kb.yaml | grep -qx 'cam0:' && [ "$(kb camera_model)" = pinhole ] && [ "$(kb distortion_model)" = radtan ] &&
+       [ "$(kb distortion_coeffs | tr ',' '\n' | wc -l)" = 4 ] && [ "$(kb resolution)" = '[640, 480]' ]; echo $?)" "$(tr '\n' '|' <kb.yaml)"
+fu=$(kb intrinsics | tr -d '[],' | awk '{ print $1 }')
+fv=$(kb intrinsics | tr -d '[],' | awk '{ print $2 }')
+check "--format kalibr: the noise-free views' fu, fv to 1e-6 px" \
+    "$(near "$fu" 800 1e-6 && near "$fv" 790 1e-6; echo $?)" "fu $fu fv $fv"
+run calibrate --board 9x6 --square 25 --format kalibr --image-size 640x480 --distortion brown --radial 3 --zero-skew -o k3.yaml v1.txt v2.txt v3.txt v4.txt
+check "--format kalibr --radial 3: k3 refused before calibrating, the way out named" \
+    "$([ $rc -eq 2 ] && grep -q 'has k3' err && grep -q -- '--radial 2 --tangential --zero-skew' err && [ ! -e k3.yaml ]; echo $?)" "$(what)"
+run calibrate --board 9x6 --square 25 --format kalibr --image-size 640x480 --distortion rational --zero-skew v1.txt v2.txt v3.txt v4.txt
+check "--format kalibr --distortion rational: refused up front" \
+    "$([ $rc -eq 2 ] && grep -q 'rational model' err && [ ! -s out ]; echo $?)" "$(what)"
+run calibrate --board 9x6 --square 25 --format kalibr --image-size 640x480 --distortion brown --tangential -o ks.yaml v1.txt v2.txt v3.txt v4.txt
+check "--format kalibr --distortion brown without --zero-skew: zero skew, said on stderr" \
+    "$([ $rc -eq 0 ] && grep -q 'format kalibr: calibrating with zero skew' err; echo $?)" "$(what)"
+run calibrate --board 9x6 --square 25 --image-size 640x480 --distortion brown --tangential --zero-skew -o kc.yaml v1.txt v2.txt v3.txt v4.txt
+run convert --format kalibr kc.yaml
+check "convert of the same camcal camera to kalibr: calibrate's kalibr file" "$([ $rc -eq 0 ] && cmp -s out kb.yaml; echo $?)" "$(what)"
+run convert --format camcal kb.yaml
+mv out kb_cc.yaml
+run convert --format kalibr kb_cc.yaml
+check "kalibr -> camcal -> kalibr gives the same bytes" "$([ $rc -eq 0 ] && cmp -s out kb.yaml; echo $?)" "$(what)"
+run info kb.yaml
+check "info reads it: format kalibr, its size, its model" \
+    "$([ $rc -eq 0 ] && grep -qx 'format: kalibr' out && grep -qx 'image size: 640x480' out && grep -qx 'distortion model: brown' out; echo $?)" "$(what)"
+printf '10 20 600\n-50 30 400\n' >cf3.txt
+run project kb.yaml cf3.txt
+mv out kb_p.txt
+run project --camera-frame kc.yaml cf3.txt
+check "project through it: camera-frame points, as the camcal camera's" "$([ $rc -eq 0 ] && cmp -s out kb_p.txt; echo $?)" "$(what)"
+run unproject kb.yaml kb_p.txt
+mv out kb_u.txt
+run unproject kc.yaml kb_p.txt
+check "unproject through it: the camcal camera's rays" "$([ $rc -eq 0 ] && [ -s out ] && cmp -s out kb_u.txt; echo $?)" "$(what)"
+run unproject --world kb.yaml kb_p.txt
+check "unproject --world of a Kalibr file: refused, it has no pose" "$([ $rc -eq 1 ] && grep -q 'pose' err; echo $?)" "$(what)"
+# hand-edited files: sed-command, what the message must say
+while IFS='|' read -r edit needle; do
+	sed "$edit" kb.yaml >ke.yaml
+	run info ke.yaml
+	check "a hand-edited camchain ($edit): refused, '$needle'" \
+	    "$([ $rc -eq 1 ] && grep -q "ke.yaml:[0-9]*: .*$needle" err && [ ! -s out ]; echo $?)" "$(what)"
+done <<'EOF2'
+/intrinsics/d|missing key 'cam0.intrinsics'
+/resolution/d|missing key 'cam0.resolution'
+s/intrinsics: \[\([^,]*\),/intrinsics: [/|'cam0.intrinsics' must be a list of 4
+s/distortion_coeffs: \[/distortion_coeffs: [0.5, /|has 5 numbers: radtan has 4
+s/radtan/fov/|distortion_model 'fov'
+s/radtan/equidistant/;s/distortion_coeffs: \[\([^,]*\),/distortion_coeffs: [/|equidistant has 4
+s/pinhole/omni/|camera_model 'omni'
+s/^cam0:/cam1:/|without 'cam0' (it has 'cam1')
+s/resolution: \[640/resolution: [640.5/|whole numbers
+EOF2
+run calibrate --image-size 768x576 --distortion brown --tangential -o kskew.yaml "$ROOT/data/sample.txt"
+run convert --format kalibr kskew.yaml
+check "convert of a camera with skew to kalibr: refused, nothing written" \
+    "$([ $rc -eq 1 ] && grep -q 'skew' err && [ ! -s out ]; echo $?)" "$(what)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -1,6 +1,6 @@
 /*
  * test_yaml.c - the camera files (src/camfile.c, yaml_camcal.c,
- * yaml_opencv.c, yaml_ros.c): what the writers write, read back with
+ * yaml_opencv.c, yaml_ros.c, kalibr_yaml.c): what the writers write, read back with
  * libyaml to the last bit; the round trips between the formats; the
  * refusals; and malformed files, each of which must give a clean error
  * naming the line, never a crash.
@@ -805,6 +805,13 @@ END_TEST
 #define RSD "distortion_coefficients:\n  rows: 1\n  cols: 5\n" \
 	"  data: [-0.1, 0.01, 0, 0, 0]\n"                         /* 8-11 */
 
+#define KB0 "cam0:\n"                                             /* 1 */
+#define KBM "  camera_model: pinhole\n"                           /* 2 */
+#define KBI "  intrinsics: [800, 810, 320, 240]\n"                 /* 3 */
+#define KBDM "  distortion_model: radtan\n"                        /* 4 */
+#define KBD "  distortion_coeffs: [-0.1, 0.01, 0.001, -0.002]\n"    /* 5 */
+#define KBR "  resolution: [640, 480]\n"                           /* 6 */
+
 typedef struct {
 	const char *name;
 	const char *text;
@@ -965,6 +972,33 @@ static const bad_case bad[] = {
 	{ "ros data map", RS1 "camera_matrix:\n  rows: 3\n  cols: 3\n"
 	  "  data: {a: 1}\n" RSM RSD, CC_ERR_FORMAT, 6,
 	  "'camera_matrix.data' must be a list" },
+	{ "kalibr valid", KB0 KBM KBI KBDM KBD KBR, CC_OK, 0, NULL },
+	{ "kalibr with Kalibr's other keys", KB0 "  cam_overlaps: []\n" KBM KBI
+	  KBDM KBD KBR "  rostopic: /cam0/image_raw\n", CC_OK, 0, NULL },
+	{ "kalibr no intrinsics", KB0 KBM KBDM KBD KBR, CC_ERR_FORMAT, 0,
+	  "'cam0.intrinsics'" },
+	{ "kalibr 3 intrinsics", KB0 KBM "  intrinsics: [800, 810, 320]\n" KBDM
+	  KBD KBR, CC_ERR_FORMAT, 3, "'cam0.intrinsics' must be a list of 4" },
+	{ "kalibr 5 radtan", KB0 KBM KBI KBDM
+	  "  distortion_coeffs: [-0.1, 0.01, 0, 0, 0.001]\n" KBR, CC_ERR_FORMAT, 5,
+	  "has 5 numbers: radtan has 4 (k1 k2 r1 r2)" },
+	{ "kalibr 3 equidistant", KB0 KBM KBI "  distortion_model: equidistant\n"
+	  "  distortion_coeffs: [0.1, 0.01, 0.001]\n" KBR, CC_ERR_FORMAT, 5,
+	  "equidistant has 4 (k1 k2 k3 k4)" },
+	{ "kalibr fov", KB0 KBM KBI "  distortion_model: fov\n"
+	  "  distortion_coeffs: [0.9]\n" KBR, CC_ERR_UNSUPPORTED, 4, "'fov'" },
+	{ "kalibr omni", KB0 "  camera_model: omni\n" KBI KBDM KBD KBR,
+	  CC_ERR_UNSUPPORTED, 2, "'omni'" },
+	{ "kalibr no distortion_model", KB0 KBM KBI KBD KBR, CC_ERR_FORMAT, 0,
+	  "distortion_model" },
+	{ "kalibr resolution 1.5", KB0 KBM KBI KBDM KBD
+	  "  resolution: [640.5, 480]\n", CC_ERR_FORMAT, 6, "whole numbers" },
+	{ "kalibr resolution 3", KB0 KBM KBI KBDM KBD
+	  "  resolution: [640, 480, 1]\n", CC_ERR_FORMAT, 6, "list of 2" },
+	{ "kalibr cam1 only", "cam1:\n" KBM KBI KBDM KBD KBR, CC_ERR_FORMAT, 1,
+	  "without 'cam0' (it has 'cam1')" },
+	{ "kalibr fu 0", KB0 KBM "  intrinsics: [0, 810, 320, 240]\n" KBDM KBD
+	  KBR, CC_ERR_FORMAT, 3, "fx > 0" },
 };
 
 START_TEST(malformed)
@@ -1089,6 +1123,122 @@ START_TEST(lens_round_trips)
 	round_trip(&a, CC_FMT_ROS, &b);
 	lens_held(L, &a, &b);
 	same_bytes(&a, CC_FMT_ROS);
+}
+END_TEST
+
+/* ------------------------------------------------------------------ */
+/* Kalibr's camchain                                                    */
+
+/* cam0's keys as the writer puts them, read back by libyaml. */
+START_TEST(kalibr_written_exactly)
+{
+	cc_calib c;
+	cc_error err;
+	ydoc d;
+	double K[9], in[4], D[4], res[2];
+	FILE *f;
+	yaml_node_t *m;
+
+	make_calib(CAL_BROWN, 3, &c);
+	f = write_tmp(&c, CC_FMT_KALIBR, NULL, CC_OK, &err);
+	ydoc_load(&d, f);
+	m = ynode(&d, NULL, "cam0");
+	ck_assert_ptr_nonnull(m);
+	ck_assert_str_eq((char *)ynode(&d, m, "camera_model")->data.scalar.value,
+	                 "pinhole");
+	ck_assert_str_eq((char *)ynode(&d, m, "distortion_model")
+	                         ->data.scalar.value, "radtan");
+	yvec(&d, ynode(&d, m, "intrinsics"), in, 4);
+	K_of(&c, K);
+	same(in, (double[]){ K[0], K[4], K[2], K[5] }, 4, "intrinsics");
+	yvec(&d, ynode(&d, m, "distortion_coeffs"), D, 4);
+	same(D, c.cam.dist.k, 4, "distortion_coeffs"); /* k1 k2 p1 p2 */
+	yvec(&d, ynode(&d, m, "resolution"), res, 2);
+	same(res, (double[]){ 640, 480 }, 2, "resolution");
+	yaml_document_delete(&d.doc);
+	fclose(f);
+}
+END_TEST
+
+/* radtan, equidistant, none and a mirrored frame: back to the last bit,
+   and the same bytes when written again. */
+START_TEST(kalibr_round_trips)
+{
+	static const lens_case fe = { CC_DIST_FISHEYE, 0, 4, 1, NULL };
+	cc_calib c, a, b;
+
+	make_calib(CAL_BROWN, 7, &c);
+	round_trip(&c, CC_FMT_CAMCAL, &a);
+	round_trip(&a, CC_FMT_KALIBR, &b);
+	check_held(&a, &b, 0);
+	same_bytes(&a, CC_FMT_KALIBR);
+	round_trip(&b, CC_FMT_CAMCAL, &c);
+	check_held(&a, &c, 0);
+	make_calib(CAL_MIRROR, 8, &c);
+	round_trip(&c, CC_FMT_KALIBR, &b);
+	check_held(&c, &b, 0);
+	lens_calib(&fe, 9, &c);
+	round_trip(&c, CC_FMT_KALIBR, &b);
+	lens_held(&fe, &c, &b);
+	same_bytes(&c, CC_FMT_KALIBR);
+	c.cam.dist.model = CC_DIST_NONE;
+	memset(c.cam.dist.k, 0, sizeof c.cam.dist.k);
+	c.cam.dist.nrad = c.cam.dist.tangential = 0;
+	round_trip(&c, CC_FMT_KALIBR, &b);
+	ck_assert_int_eq(b.cam.dist.model, CC_DIST_NONE);
+	same_bytes(&c, CC_FMT_KALIBR);
+}
+END_TEST
+
+/* What a camchain cannot hold is refused, nothing written. */
+START_TEST(kalibr_refusals)
+{
+	cc_calib c;
+
+	make_calib(CAL_BROWN, 33, &c);
+	c.cam.dist.k[4] = 0.01;
+	refused(&c, CC_FMT_KALIBR, CC_ERR_UNSUPPORTED, "has k3");
+	c.cam.dist.k[4] = 0;
+	c.cam.in.theta_deg = 89.5;
+	refused(&c, CC_FMT_KALIBR, CC_ERR_UNSUPPORTED, "skew (theta = 89.5");
+	c.cam.in.theta_deg = 90;
+	c.cam.dist.flags = CC_DIST_TILT;
+	refused(&c, CC_FMT_KALIBR, CC_ERR_UNSUPPORTED, "thin-prism or tilt");
+	c.cam.dist.flags = 0;
+	c.cam.dist.model = CC_DIST_RATIONAL;
+	refused(&c, CC_FMT_KALIBR, CC_ERR_UNSUPPORTED, "rational model");
+	c.cam.dist.model = CC_DIST_BROWN;
+	c.cam.width = c.cam.height = 0;
+	refused(&c, CC_FMT_KALIBR, CC_ERR_INVAL, "needs the image size");
+	make_calib(CAL_FP_SKEW, 34, &c);
+	c.cam.in.theta_deg = 90;
+	refused(&c, CC_FMT_KALIBR, CC_ERR_UNSUPPORTED, "fp distortion");
+}
+END_TEST
+
+/* Before calibrating: the options' camera, as cc_camera_write would. */
+START_TEST(kalibr_options)
+{
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_error err;
+
+	o.dist = CC_DIST_BROWN, o.nrad = 2, o.tangential = 1;
+	o.fix |= CC_FIX_SKEW;
+	ck_assert_int_eq(cc_format_check_opts(CC_FMT_KALIBR, &o, 640, 480, &err),
+	                 CC_OK);
+	ck_assert_int_eq(cc_format_check_opts(CC_FMT_KALIBR, &o, 0, 0, &err),
+	                 CC_ERR_INVAL);
+	o.nrad = 3;
+	ck_assert_int_eq(cc_format_check_opts(CC_FMT_KALIBR, &o, 640, 480, &err),
+	                 CC_ERR_UNSUPPORTED);
+	ck_assert_ptr_nonnull(strstr(err.msg, "k3"));
+	o.dist_fix = 1u << 4; /* --fix k3 */
+	ck_assert_int_eq(cc_format_check_opts(CC_FMT_KALIBR, &o, 640, 480, &err),
+	                 CC_OK);
+	o.fix = 0;
+	ck_assert_int_eq(cc_format_check_opts(CC_FMT_KALIBR, &o, 640, 480, &err),
+	                 CC_ERR_UNSUPPORTED);
+	ck_assert_ptr_nonnull(strstr(err.msg, "skew"));
 }
 END_TEST
 
@@ -1298,6 +1448,10 @@ static Suite *yaml_suite(void)
 	tcase_add_loop_test(w, lens_opencv_layout, 0,
 	                    (int)(sizeof lenses / sizeof lenses[0]));
 	tcase_add_test(rt, opencv_fisheye_skew);
+	tcase_add_test(w, kalibr_written_exactly);
+	tcase_add_test(rt, kalibr_round_trips);
+	tcase_add_test(no, kalibr_refusals);
+	tcase_add_test(no, kalibr_options);
 	tcase_add_test(rd, load_missing_file);
 	tcase_add_test(rd, long_camera_name_warns);
 	tcase_add_test(rd, negative_zero);

@@ -23,7 +23,7 @@ typedef struct {
 	"                        [--fix LIST]\n" \
 	"                        [--zero-skew] [--unit-aspect] [--fix-center]\n" \
 	"                        [--max-iter N] [--xtol X] [--ftol X] [--gtol X]\n" \
-	"                        [--format camcal|opencv|ros] [--image-size WxH]\n" \
+	"                        [--format camcal|opencv|ros|kalibr] [--image-size WxH]\n" \
 	"                        [--camera-name NAME] [--residuals FILE] [--plot FILE]\n" \
 	"                        [--reject K] [--loss huber|cauchy] [--loss-scale PX]\n" \
 	"                        [--ransac] [--seed N] [--ransac-threshold PX]\n" \
@@ -46,8 +46,8 @@ typedef struct {
 	"                          beta, keep the principal point\n" \
 	"  --max-iter N, --xtol X, --ftol X, --gtol X   the solver's limits\n" \
 	"                          (200, 1e-10, 1e-14, 1e-12)\n" \
-	"  --format camcal|opencv|ros   the camera file's layout (camcal)\n" \
-	"  --image-size WxH        recorded; ROS needs it\n" \
+	"  --format camcal|opencv|ros|kalibr   the camera file's layout (camcal)\n" \
+	"  --image-size WxH        recorded; ROS and Kalibr need it\n" \
 	"  --camera-name NAME      ROS camera_name\n" \
 	"  --residuals FILE        a line per point: index, observed, predicted, error\n" \
 	"  --plot FILE             an SVG of the residuals\n" \
@@ -82,7 +82,7 @@ typedef struct {
 #define CMD_DECOMPOSE_USAGE \
 	"       camcal decompose [-o FILE] [FILE]\n"
 #define CMD_CONVERT_USAGE \
-	"       camcal convert --format camcal|opencv|ros [-o FILE] CAMERA\n"
+	"       camcal convert --format camcal|opencv|ros|kalibr [-o FILE] CAMERA\n"
 #define CMD_INFO_USAGE \
 	"       camcal info [--sensor WxH] [--image-size WxH] CAMERA\n"
 

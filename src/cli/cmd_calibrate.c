@@ -192,7 +192,7 @@ static int option(options *o, int c, const char *arg)
 	case 'O': o->outdir = arg; return 0;
 	case O_FORMAT:
 		if (cc_format_parse(arg, &o->format) != CC_OK)
-			return bad_arg("--format", arg, "camcal, opencv or ros");
+			return bad_arg("--format", arg, "camcal, opencv, ros or kalibr");
 		return 0;
 	case O_SIZE:
 		if (cli_size(arg, &w, &h, 1) != 0)
@@ -293,9 +293,15 @@ static void layout_defaults(options *o)
 		o->dist = CC_DIST_BROWN;
 	if (skew)
 		o->co.fix |= CC_FIX_SKEW;
-	cli_msg("--format %s: calibrating with %s%s%s (what the layout holds)",
-	        cc_format_name(o->format), dist ? "the brown model" : "",
-	        dist && skew ? " and " : "", skew ? "zero skew" : "");
+	/* Kalibr's radtan: k1 k2 r1 r2 (brown's default --radial 2 leaves
+	   k3 at 0), the tangential pair freed */
+	if (dist && o->format == CC_FMT_KALIBR)
+		o->tangential = 1;
+	cli_msg("--format %s: calibrating with %s%s%s%s (what the layout "
+	        "holds)", cc_format_name(o->format), dist ? "the brown model"
+	        : "", dist && o->format == CC_FMT_KALIBR ? " (k1 k2 p1 p2, k3 "
+	        "fixed at 0)" : "", dist && skew ? " and " : "",
+	        skew ? "zero skew" : "");
 }
 
 /*
@@ -374,8 +380,8 @@ static int policy(const options *o, int nviews)
 
 	memset(&err, 0, sizeof err);
 	if (!o->co.nonlinear && !o->co.affine && o->format != CC_FMT_CAMCAL)
-		return usage_error("a linear camera has skew, which the OpenCV "
-		                   "and ROS layouts cannot hold: calibrate "
+		return usage_error("a linear camera has skew, which the OpenCV, "
+		                   "ROS and Kalibr layouts cannot hold: calibrate "
 		                   "without --linear, with --distortion brown "
 		                   "--zero-skew");
 	if (cc_calib_check(&o->co, nviews, &err) != CC_OK ||

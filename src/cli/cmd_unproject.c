@@ -145,7 +145,7 @@ static int choose_pose(unproject_ctx *uc, const char *name)
 		memcpy(uc->cam.t, c->views[k - 1].cam.t, sizeof uc->cam.t);
 	} else if (!c->has_pose) {
 		cli_msg("%s: --world needs a camera with a pose (this file has "
-		        "none: OpenCV's and ROS's layouts hold none)",
+		        "none: OpenCV's, ROS's and Kalibr's layouts hold none)",
 		        name);
 		return EXIT_FAIL;
 	}

@@ -17,6 +17,7 @@ cc_status cc_camera_write(FILE *f, const cc_calib *c, cc_format fmt,
 	case CC_FMT_CAMCAL: return cc_yaml_write_camcal(f, c, err);
 	case CC_FMT_OPENCV: return cc_yaml_write_opencv(f, c, err);
 	case CC_FMT_ROS: return cc_yaml_write_ros(f, c, camera_name, err);
+	case CC_FMT_KALIBR: return cc_yaml_write_kalibr(f, c, err);
 	}
 	return cci_fail(err, CC_ERR_INVAL, NULL, 0, "unknown camera file layout");
 }
@@ -33,13 +34,16 @@ static cc_status detect(cci_yr *r, yaml_node_t *root, cc_format *fmt,
 	         cci_yr_get(r, root, "distortion_model") != NULL ||
 	         cci_yr_get(r, root, "projection_matrix") != NULL)
 		*fmt = CC_FMT_ROS;
+	else if (cci_kalibr_cam_key(r, root) != NULL)
+		*fmt = CC_FMT_KALIBR;
 	else
 		return cci_fail(err, CC_ERR_FORMAT, r->name, cci_rd_line(root),
 		                "not a camera file: looked for 'camcal' (camcal), "
 		                "a camera matrix tagged !!opencv-matrix as "
 		                "'camera_matrix', 'cameraMatrix', 'K' or "
-		                "'intrinsic_matrix' (OpenCV), and 'camera_matrix', "
-		                "'distortion_model' or 'projection_matrix' (ROS)");
+		                "'intrinsic_matrix' (OpenCV), 'camera_matrix', "
+		                "'distortion_model' or 'projection_matrix' (ROS), "
+		                "and a mapping 'cam0' (Kalibr)");
 	return CC_OK;
 }
 
@@ -86,6 +90,7 @@ cc_status cc_camera_read(FILE *f, const char *name, cc_calib *c,
 		goto out;
 	s = got == CC_FMT_CAMCAL ? cci_read_camcal(&r, root, tmp, err)
 	  : got == CC_FMT_OPENCV ? cci_read_opencv(&r, root, tmp, err)
+	  : got == CC_FMT_KALIBR ? cci_read_kalibr(&r, root, tmp, err)
 	  : cci_read_ros(&r, root, tmp, err);
 	if (s == CC_OK) {
 		*c = *tmp; /* with what it owns */

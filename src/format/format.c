@@ -9,6 +9,7 @@
 
 #include "internal.h"
 #include "format.h"
+#include "distort.h"
 
 cc_status cc_format_parse(const char *s, cc_format *fmt)
 {
@@ -20,6 +21,8 @@ cc_status cc_format_parse(const char *s, cc_format *fmt)
 		*fmt = CC_FMT_OPENCV;
 	else if (strcmp(s, "ros") == 0)
 		*fmt = CC_FMT_ROS;
+	else if (strcmp(s, "kalibr") == 0)
+		*fmt = CC_FMT_KALIBR;
 	else
 		return CC_ERR_INVAL;
 	return CC_OK;
@@ -31,6 +34,7 @@ const char *cc_format_name(cc_format fmt)
 	case CC_FMT_CAMCAL: return "camcal";
 	case CC_FMT_OPENCV: return "opencv";
 	case CC_FMT_ROS: return "ros";
+	case CC_FMT_KALIBR: return "kalibr";
 	}
 	return "unknown";
 }
@@ -49,6 +53,50 @@ static const char *layout_name(cc_format fmt)
  * dflags the lens model and its extra terms.  Refused rather than
  * written with terms dropped.
  */
+/*
+ * What a Kalibr camchain cannot hold (kalibr_yaml.c): an affine camera,
+ * skew, the fp model with terms, k3 (radtan is k1 k2 r1 r2), the rational
+ * model, thin-prism and tilt terms.  k3 says k3 is free or not 0; the
+ * other arguments are holds()'s.  The message says how to get a camera
+ * the layout holds.
+ */
+static cc_status kalibr_holds(int affine, double theta_deg, int fp,
+                              cc_dist_model dm, unsigned dflags, int k3,
+                              cc_error *err)
+{
+	const char *what = NULL;
+	char buf[96];
+
+	if (affine)
+		what = "an affine camera (Kalibr holds pinhole cameras)";
+	else if (dm == CC_DIST_RATIONAL)
+		what = "the rational model";
+	else if (dflags != 0 && dm == CC_DIST_BROWN)
+		what = "thin-prism or tilt terms";
+	else if (fp)
+		what = "fp distortion (the chapter's radial model)";
+	else if (dm == CC_DIST_BROWN && k3)
+		what = "k3 (radtan is k1 k2 r1 r2)";
+	else if (!(theta_deg == 90)) {
+		if (theta_deg == theta_deg)
+			snprintf(buf, sizeof buf, "skew (theta = %.17g deg)",
+			         theta_deg);
+		else
+			snprintf(buf, sizeof buf, "skew (theta is not fixed at 90 "
+			         "deg)");
+		what = buf;
+	}
+	if (what == NULL)
+		return CC_OK;
+	return cci_fail(err, CC_ERR_UNSUPPORTED, NULL, 0,
+	               "the camera has %s, which the Kalibr camchain format "
+	               "cannot hold (pinhole with radtan k1 k2 r1 r2, "
+	               "equidistant k1..k4 or none, no skew); calibrate with "
+	               "--distortion brown --radial 2 --tangential --zero-skew "
+	               "or --distortion fisheye --zero-skew for a camera it "
+	               "can", what);
+}
+
 static cc_status holds(cc_format fmt, int affine, double theta_deg, int fp,
                        cc_dist_model dm, unsigned dflags, cc_error *err)
 {
@@ -101,6 +149,12 @@ cc_status cci_format_check(const cc_calib *c, cc_format fmt,
 {
 	const cc_distortion *d = &c->cam.dist;
 
+	if (fmt == CC_FMT_KALIBR)
+		return kalibr_holds(c->affine, c->cam.in.theta_deg,
+		                    d->model == CC_DIST_FP && d->nrad > 0,
+		                    d->model, d->flags,
+		                    d->model == CC_DIST_BROWN && d->k[CCI_K3] != 0,
+		                    err);
 	return holds(fmt, c->affine, c->cam.in.theta_deg,
 	             d->model == CC_DIST_FP && d->nrad > 0, d->model, d->flags,
 	             err);
@@ -112,9 +166,24 @@ cc_status cc_format_check_opts(cc_format fmt, const cc_calib_opts *o,
 	int zero_skew = o->nonlinear && (o->fix & CC_FIX_SKEW);
 	cc_status s;
 
-	if (fmt != CC_FMT_CAMCAL && fmt != CC_FMT_OPENCV && fmt != CC_FMT_ROS)
+	if (fmt != CC_FMT_CAMCAL && fmt != CC_FMT_OPENCV && fmt != CC_FMT_ROS &&
+	    fmt != CC_FMT_KALIBR)
 		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
 		                "unknown camera file layout");
+	if (fmt == CC_FMT_KALIBR) {
+		s = kalibr_holds(o->affine, zero_skew ? 90 : NAN,
+		                 o->nonlinear && o->dist == CC_DIST_FP && o->nrad > 0,
+		                 o->nonlinear ? o->dist : CC_DIST_NONE,
+		                 o->nonlinear ? o->dist_flags : 0,
+		                 o->nonlinear && o->dist == CC_DIST_BROWN &&
+		                 o->nrad >= 3 && !(o->dist_fix & 1u << CCI_K3),
+		                 err);
+		if (s == CC_OK && (width <= 0 || height <= 0))
+			return cci_why(err, cci_fail(err, CC_ERR_INVAL, NULL, 0,
+			               "the Kalibr camchain format needs the image "
+			               "size (resolution)"), CC_WHY_IMAGE_SIZE);
+		return s;
+	}
 	s = holds(fmt, o->affine, zero_skew ? 90 : NAN,
 	          o->nonlinear && o->dist == CC_DIST_FP && o->nrad > 0,
 	          o->nonlinear ? o->dist : CC_DIST_NONE,

@@ -113,6 +113,10 @@ cc_status cci_check_derived(cci_yr *r, yaml_node_t *root, const cc_calib *c,
 /* The key of an OpenCV camera matrix (tagged !!opencv-matrix), or NULL. */
 const char *cci_opencv_K_key(cci_yr *r, yaml_node_t *root);
 
+/* The first key camN (N digits) of root whose value is a mapping: a
+   Kalibr camchain (kalibr_yaml.c); NULL when there is none. */
+const char *cci_kalibr_cam_key(cci_yr *r, yaml_node_t *root);
+
 /* The readers of each layout, on the loaded root mapping. */
 cc_status cci_read_camcal(cci_yr *r, yaml_node_t *root, cc_calib *c,
                           cc_error *err);
@@ -120,5 +124,7 @@ cc_status cci_read_opencv(cci_yr *r, yaml_node_t *root, cc_calib *c,
                           cc_error *err);
 cc_status cci_read_ros(cci_yr *r, yaml_node_t *root, cc_calib *c,
                        cc_error *err);
+cc_status cci_read_kalibr(cci_yr *r, yaml_node_t *root, cc_calib *c,
+                          cc_error *err);
 
 #endif
