@@ -161,6 +161,17 @@ typedef cc_status (*cc_board_view_fn)(const char *image, const cc_corr *pts,
                                       size_t n, void *ctx, cc_error *err);
 cc_status cc_board_read_vnl(FILE *f, const char *name, const cc_board *b,
                             cc_board_view_fn fn, void *ctx, cc_error *err);
+/*
+ * A board's warp (model.c, design §4.12; mrcal's calobject_warp): each
+ * board point (X, Y, 0) of a board whose corners span [0, extent[0]] x
+ * [0, extent[1]] ((cols - 1) square by (rows - 1) square) moves to
+ * Z += k[0] (1 - xn^2) + k[1] (1 - yn^2), xn = 2 X / extent[0] - 1,
+ * yn = 2 Y / extent[1] - 1: a bow of k[0] along the rows and k[1] along
+ * the columns at the centre, 0 at the edges, in world units.  Applied to
+ * n points in place (what a joint calibration with warp predicts).
+ */
+void cc_board_warp(const double extent[2], const double k[2], cc_corr *pts,
+                   size_t n);
 
 /* ------------------------------------------------------------------ */
 /* Linear calibration: DLT (dlt.c)                                     */
@@ -624,6 +635,13 @@ typedef struct {
 	 * inliers) then point here.
 	 */
 	unsigned char *inliers;
+	/*
+	 * Joint calibration of a board (cc_board_warp): both > 0 to refine
+	 * the board's warp k, shared by every view, with the camera; 0 (the
+	 * default) for a flat board.  Every view's points must be the
+	 * board's (X, Y, 0).
+	 */
+	double warp_extent[2];
 } cc_calib_opts;
 
 /* Parameters that can carry a 1-sigma; the index into cc_calib.sigma. */
@@ -646,7 +664,8 @@ enum {
  *     robust:     nrejected, inliers (reject / RANSAC), ransac_iterations,
  *                 loss, loss_scale;
  *     joint:      nviews, views, view_names (cc_calibrate_joint); cam
- *                 then carries view 1's pose;
+ *                 then carries view 1's pose; warp, warp_k, warp_sigma,
+ *                 warp_extent with opts.warp_extent;
  *   affine (affine == 1): aff, final; cam holds no camera.
  * inliers, views and view_names point into the caller's memory (the
  * options' inliers buffer, cc_calibrate_joint's vres, names the caller
@@ -679,6 +698,10 @@ typedef struct {
 	int nviews;            /* joint calibration: the views' results */
 	const struct cc_view_result *views; /* caller's vres */
 	const char *const *view_names; /* caller's; may be NULL */
+	int warp;              /* the board's warp was refined: */
+	double warp_k[2];      /* its k (cc_board_warp), world units */
+	double warp_sigma[2];  /* their 1 sigma; < 0: unknown */
+	double warp_extent[2]; /* the board's extent it applies to */
 	void *owned;           /* what cc_camera_read allocated for the views,
 	                          their names and the kept-point masks:
 	                          released by cc_calib_free */

@@ -275,5 +275,63 @@ run convert --format kalibr kskew.yaml
 check "convert of a camera with skew to kalibr: refused, nothing written" \
     "$([ $rc -eq 1 ] && grep -q 'skew' err && [ ! -s out ]; echo $?)" "$(what)"
 
+# ---------------------------------------------------------------------------
+# --board-warp: a board bowed by 0.6 along its rows and -0.3 along its
+# columns (units of the 30-unit squares: 0.02 S and -0.01 S), 8 views with
+# 0.2 px of noise (awk's generator, fixed seeds).
+bowview() { # AX AY KX KY SEED
+	awk -v ax="$1" -v ay="$2" -v kx="$3" -v ky="$4" -v seed="$5" 'BEGIN {
+		srand(seed); pi = atan2(0, -1)
+		cx = cos(ax); sx = sin(ax); cy = cos(ay); sy = sin(ay)
+		for (r = 0; r < 7; r++) for (c = 0; c < 10; c++) {
+			xn = 2 * c / 9 - 1; yn = 2 * r / 6 - 1
+			X = 30 * c - 135; Y = 30 * r - 90
+			Z = kx * (1 - xn * xn) + ky * (1 - yn * yn)
+			y1 = cx * Y - sx * Z; z1 = sx * Y + cx * Z
+			x = cy * X + sy * z1 + 10; y = y1 - 5; z = -sy * X + cy * z1 + 600
+			u1 = rand(); u2 = rand(); g = sqrt(-2 * log(1 - u1))
+			printf "%.17g %.17g\n", 800 * x / z + 330 + 0.2 * g * cos(2 * pi * u2),
+			    790 * y / z + 245 + 0.2 * g * sin(2 * pi * u2)
+		} }'
+}
+i=0
+for a in "0.3 0.1" "-0.2 0.35" "0.1 -0.4" "-0.35 -0.15" "0.4 0.3" "-0.45 0.2" "0.25 -0.45" "-0.1 -0.5"; do
+	i=$((i + 1))
+	bowview $a 0.6 -0.3 $i >bow$i.txt
+	bowview $a 0 0 $i >flat$i.txt
+done
+wopts="--board 10x7 --square 30 --distortion brown --zero-skew"
+run calibrate -v $wopts bow1.txt bow2.txt bow3.txt bow4.txt bow5.txt bow6.txt bow7.txt bow8.txt
+cp out bow_nw.yaml
+rms_nw=$(awk '$1 == "rms_px:" { print $2; exit }' bow_nw.yaml)
+run calibrate -v $wopts --board-warp --residuals bow_res.txt bow1.txt bow2.txt bow3.txt bow4.txt bow5.txt bow6.txt bow7.txt bow8.txt
+cp out bow_w.yaml
+rms_w=$(awk '$1 == "rms_px:" { print $2; exit }' bow_w.yaml)
+wk() { awk -v k="$2" '/^board_warp:/ { w = 1; next } w && /^[^ ]/ { w = 0 } w && $1 == k ":" { print $2; exit }' "$1"; }
+kx=$(wk bow_w.yaml kx); ky=$(wk bow_w.yaml ky); skx=$(wk bow_w.yaml sigma_kx); sky=$(wk bow_w.yaml sigma_ky)
+check "--board-warp: kx, ky within 3 sigma of the bow (0.6, -0.3): $kx +- $skx, $ky +- $sky" \
+    "$([ $rc -eq 0 ] && awk -v a="$kx" -v b="$ky" -v sa="$skx" -v sb="$sky" 'BEGIN {
+        exit !(sa > 0 && sb > 0 && (a - 0.6) ^ 2 <= 9 * sa * sa && (b + 0.3) ^ 2 <= 9 * sb * sb) }'; echo $?)" "$(what)"
+check "--board-warp: the RMS falls, $rms_nw px flat to $rms_w px bowed" \
+    "$(awk -v a="$rms_w" -v b="$rms_nw" 'BEGIN { exit !(a > 0 && a < b) }'; echo $?)" "$rms_w vs $rms_nw"
+check "--board-warp -v: the warp and its sigma on stderr" \
+    "$(grep -q "board warp kx $(printf '%.6g' "$kx") +- " err; echo $?)" "$(grep warp err)"
+check "--board-warp --residuals: the residuals of the bowed board (their RMS is the file's)" \
+    "$(awk -v want="$rms_w" '!/^#/ { s += $7 * $7; n++ } END { d = sqrt(s / n) - want; exit !(n == 560 && d * d < 1e-20) }' bow_res.txt; echo $?)" \
+    "$(awk '!/^#/ { s += $7 * $7; n++ } END { print sqrt(s / n) }' bow_res.txt) vs $rms_w"
+run convert --format camcal bow_w.yaml
+check "a camcal file with board_warp: convert gives the same bytes" "$([ $rc -eq 0 ] && cmp -s out bow_w.yaml; echo $?)" "$(what)"
+fx_of() { kval "$1" 0 0; }
+sfx() { awk '/^uncertainty:/ { u = 1; next } u && /^[^ ]/ { u = 0 } u && $1 == "fx:" { print $2; exit }' "$1"; }
+check "--board-warp: fx within 3 sigma of 800 ($(fx_of bow_w.yaml) +- $(sfx bow_w.yaml); flat fit $(fx_of bow_nw.yaml))" \
+    "$(awk -v f="$(fx_of bow_w.yaml)" -v s="$(sfx bow_w.yaml)" 'BEGIN { exit !((f - 800) ^ 2 <= 9 * s * s) }'; echo $?)" ""
+run calibrate $wopts --board-warp flat1.txt flat2.txt flat3.txt flat4.txt flat5.txt flat6.txt flat7.txt flat8.txt
+cp out flat_w.yaml
+check "--board-warp on a flat board: the warp within 3 sigma of 0 ($(wk flat_w.yaml kx) +- $(wk flat_w.yaml sigma_kx), $(wk flat_w.yaml ky) +- $(wk flat_w.yaml sigma_ky))" \
+    "$([ $rc -eq 0 ] && awk -v a="$(wk flat_w.yaml kx)" -v b="$(wk flat_w.yaml ky)" -v sa="$(wk flat_w.yaml sigma_kx)" -v sb="$(wk flat_w.yaml sigma_ky)" 'BEGIN {
+        exit !(a * a <= 9 * sa * sa && b * b <= 9 * sb * sb) }'; echo $?)" "$(what)"
+run calibrate --board-warp "$ROOT/data/sample.txt"
+check "--board-warp without --board: usage error" "$([ $rc -eq 2 ] && grep -q 'needs --board' err; echo $?)" "$(what)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -972,6 +972,17 @@ static const bad_case bad[] = {
 	{ "ros data map", RS1 "camera_matrix:\n  rows: 3\n  cols: 3\n"
 	  "  data: {a: 1}\n" RSM RSD, CC_ERR_FORMAT, 6,
 	  "'camera_matrix.data' must be a list" },
+	{ "warp valid", CCBASE "board_warp: {kx: 0.5, ky: -0.25, extent: [270, "
+	  "180], sigma_kx: 0.01}\n", CC_OK, 0, NULL },
+	{ "warp no ky", CCBASE "board_warp: {kx: 0.5, extent: [270, 180]}\n",
+	  CC_ERR_FORMAT, 10, "'board_warp.ky'" },
+	{ "warp extent 0", CCBASE "board_warp: {kx: 0.5, ky: 0, extent: [0, "
+	  "180]}\n", CC_ERR_FORMAT, 10, "'board_warp.extent' must be positive" },
+	{ "warp negative sigma", CCBASE "board_warp: {kx: 0.5, ky: 0, extent: "
+	  "[270, 180], sigma_ky: -1}\n", CC_ERR_FORMAT, 10,
+	  "'board_warp.sigma_ky' must not be negative" },
+	{ "warp a list", CCBASE "board_warp: [0.5, 0]\n", CC_ERR_FORMAT, 10,
+	  "'board_warp' must be a mapping" },
 	{ "kalibr valid", KB0 KBM KBI KBDM KBD KBR, CC_OK, 0, NULL },
 	{ "kalibr with Kalibr's other keys", KB0 "  cam_overlaps: []\n" KBM KBI
 	  KBDM KBD KBR "  rostopic: /cam0/image_raw\n", CC_OK, 0, NULL },

@@ -200,6 +200,10 @@ void calibrate_summary(const char *name, const cc_calib *c,
 		        cc_lm_reason_str(c->lm.reason));
 	fprintf(stderr, "  RMS %.4f px, max %.4f px\n", c->final.rms,
 	        c->final.max);
+	if (c->warp)
+		fprintf(stderr, "  board warp kx %.6g +- %.2g, ky %.6g +- %.2g "
+		        "(at the centre, world units)\n", c->warp_k[0],
+		        c->warp_sigma[0], c->warp_k[1], c->warp_sigma[1]);
 	if (c->inliers != NULL && c->nrejected > 0 && c->nviews == 0) {
 		fprintf(stderr, "  rejected %zu points:", c->nrejected);
 		for (size_t i = 0; i < c->ninput; i++)

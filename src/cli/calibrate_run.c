@@ -278,6 +278,10 @@ static int joint_calibrate(const options *o, int nfiles, char **files,
 		m->vr[k].cam.width = o->width, m->vr[k].cam.height = o->height;
 	if (o->board.cols)
 		check_sides(m);
+	/* the residuals and the plot are of the board as refined */
+	for (int k = 0; m->c->warp && k < m->v.n; k++)
+		cc_board_warp(m->c->warp_extent, m->c->warp_k, m->v.pts[k].p,
+		              m->v.pts[k].n);
 	if (o->verbose)
 		calibrate_summary("joint", m->c, m->v.names);
 	return 0;

@@ -27,7 +27,7 @@ typedef struct {
 	"                        [--camera-name NAME] [--residuals FILE] [--plot FILE]\n" \
 	"                        [--reject K] [--loss huber|cauchy] [--loss-scale PX]\n" \
 	"                        [--ransac] [--seed N] [--ransac-threshold PX]\n" \
-	"                        [--board COLSxROWS --square S]\n" \
+	"                        [--board COLSxROWS --square S [--board-warp]]\n" \
 	"                        [-o FILE | -O DIR] [FILE ...]\n"
 #define CMD_CALIBRATE_OPTIONS \
 	"options (camcal(1) says more):\n" \
@@ -56,6 +56,7 @@ typedef struct {
 	"  --ransac, --seed N, --ransac-threshold PX   RANSAC first (1, 2 px)\n" \
 	"  --board COLSxROWS --square S   the FILEs list a board's corners, as\n" \
 	"                          detectors write them (x y, or corners.vnl)\n" \
+	"  --board-warp            refine the board's bow (kx, ky) with the camera\n" \
 	"  -o FILE                 the camera file (standard output)\n" \
 	"  -O DIR                  a batch: DIR/NAME.yaml per FILE, a table on stdout\n"
 #define CMD_PROJECT_OPTIONS \

@@ -23,7 +23,8 @@ enum {
 	O_LINEAR = O_FIRST, O_NONORM, O_DIST, O_RADIAL, O_TANG, O_ZSKEW,
 	O_UASP, O_FIXC, O_MAXIT, O_XTOL, O_FTOL, O_GTOL, O_FORMAT, O_SIZE,
 	O_NAME, O_RESID, O_PLOT, O_MODEL, O_JOINT, O_REJECT, O_LOSS, O_LSCALE,
-	O_RANSAC, O_SEED, O_RTHR, O_BOARD, O_SQUARE, O_PRISM, O_TILT, O_FIXD
+	O_RANSAC, O_SEED, O_RTHR, O_BOARD, O_SQUARE, O_PRISM, O_TILT, O_FIXD,
+	O_WARP
 };
 
 #define GIVEN(o, opt) (((o)->given >> ((opt) - O_FIRST)) & 1ul)
@@ -63,6 +64,7 @@ static const struct option longopts[] = {
 	{ "ransac-threshold", required_argument, NULL, O_RTHR },
 	{ "board", required_argument, NULL, O_BOARD },
 	{ "square", required_argument, NULL, O_SQUARE },
+	{ "board-warp", no_argument, NULL, O_WARP },
 	{ NULL, 0, NULL, 0 }
 };
 
@@ -192,7 +194,8 @@ static int option(options *o, int c, const char *arg)
 	case 'O': o->outdir = arg; return 0;
 	case O_FORMAT:
 		if (cc_format_parse(arg, &o->format) != CC_OK)
-			return bad_arg("--format", arg, "camcal, opencv, ros or kalibr");
+			return bad_arg("--format", arg,
+			               "camcal, opencv, ros or kalibr");
 		return 0;
 	case O_SIZE:
 		if (cli_size(arg, &w, &h, 1) != 0)
@@ -211,6 +214,7 @@ static int option(options *o, int c, const char *arg)
 		return 0;
 	case O_SQUARE:
 		return positive("--square", arg, 1e-12, 1e12, &o->board.square);
+	case O_WARP: return 0; /* the extent once the board is known */
 	case O_RESID: o->residuals = arg; return 0;
 	case O_PLOT: o->plot = arg; return 0;
 	}
@@ -270,6 +274,10 @@ static int inapplicable(const options *o)
 		opt = O_NAME, why = "only the ROS layout has a camera name";
 	else if (GIVEN(o, O_SQUARE) && !GIVEN(o, O_BOARD))
 		opt = O_SQUARE, why = "it needs --board";
+	else if (GIVEN(o, O_WARP) && !GIVEN(o, O_BOARD))
+		opt = O_WARP, why = "it needs --board (the warp is the board's)";
+	else if (GIVEN(o, O_WARP) && !o->co.nonlinear)
+		opt = O_WARP, why = "--linear has no refinement";
 	if (opt == 0)
 		return 0;
 	snprintf(msg, sizeof msg, "--%s does not apply: %s", option_name(opt),
@@ -488,6 +496,10 @@ static int dispatch(options *o, int argc, char **argv)
 		                   "batch, --joint for views of one camera)");
 	if ((rc = inapplicable(o)) != 0)
 		return rc;
+	if (GIVEN(o, O_WARP)) { /* design §4.12: the corners' extent */
+		o->co.warp_extent[0] = (o->board.cols - 1) * o->board.square;
+		o->co.warp_extent[1] = (o->board.rows - 1) * o->board.square;
+	}
 	layout_defaults(o);
 	if ((rc = resolve_distortion(o)) ||
 	    (rc = policy(o, o->joint ? argc : 0)) ||

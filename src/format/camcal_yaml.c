@@ -175,6 +175,19 @@ static void put_uncertainty(cci_ye *y, const cc_calib *c)
 	cci_ye_map_end(y);
 }
 
+/* A board's warp (design §4.12): k, the extent it applies to, 1 sigma. */
+static void put_warp(cci_ye *y, const cc_calib *c)
+{
+	cci_ye_str(y, "board_warp");
+	cci_ye_map(y, 0);
+	cci_ye_str(y, "kx"), cci_ye_num(y, c->warp_k[0]);
+	cci_ye_str(y, "ky"), cci_ye_num(y, c->warp_k[1]);
+	cci_ye_str(y, "extent"), cci_ye_vec(y, c->warp_extent, 2);
+	put_sigma(y, "sigma_kx", c->warp_sigma[0], 1);
+	put_sigma(y, "sigma_ky", c->warp_sigma[1], 1);
+	cci_ye_map_end(y);
+}
+
 static void put_linear(cci_ye *y, const cc_calib *c)
 {
 	cci_ye_str(y, "dlt");
@@ -235,6 +248,8 @@ static void put_perspective(cci_ye *y, const cc_calib *c)
 	put_fit(y, c);
 	if (c->nonlinear)
 		put_uncertainty(y, c);
+	if (c->warp)
+		put_warp(y, c);
 	if (c->dlt.sv[0] > 0)
 		put_linear(y, c);
 	/* Theorem 1 of the DLT's M, or of the matrix `decompose` was given */
@@ -540,6 +555,41 @@ static cc_status get_uncertainty(cci_yr *r, yaml_node_t *root, cc_calib *c,
 	return CC_OK;
 }
 
+/* board_warp, when the file has one. */
+static cc_status get_warp(cci_yr *r, yaml_node_t *root, cc_calib *c,
+                          cc_error *err)
+{
+	static const char *const sk[2] = { "sigma_kx", "sigma_ky" };
+	yaml_node_t *m;
+	cc_status s;
+
+	if ((s = cci_rd_get(r, root, NULL, "board_warp", YAML_MAPPING_NODE, 0,
+	                    &m, err)) || m == NULL)
+		return s;
+	if ((s = cci_rd_num(r, m, "board_warp", "kx", &c->warp_k[0], err)) ||
+	    (s = cci_rd_num(r, m, "board_warp", "ky", &c->warp_k[1], err)) ||
+	    (s = cci_rd_vec(r, m, "board_warp", "extent", c->warp_extent, 2,
+	                    err)))
+		return s;
+	if (!(c->warp_extent[0] > 0 && c->warp_extent[1] > 0))
+		return cci_fail(err, CC_ERR_FORMAT, r->name,
+		               cci_rd_at(r, m, "extent"),
+		               "'board_warp.extent' must be positive");
+	for (int i = 0; i < 2; i++) {
+		if (cci_yr_get(r, m, sk[i]) == NULL)
+			continue;
+		if ((s = cci_rd_num(r, m, "board_warp", sk[i], &c->warp_sigma[i],
+		                    err)))
+			return s;
+		if (!(c->warp_sigma[i] >= 0))
+			return cci_fail(err, CC_ERR_FORMAT, r->name,
+			               cci_rd_at(r, m, sk[i]),
+			               "'board_warp.%s' must not be negative", sk[i]);
+	}
+	c->warp = 1;
+	return CC_OK;
+}
+
 static cc_status get_linear(cci_yr *r, yaml_node_t *root, cc_calib *c,
                             cc_error *err)
 {
@@ -656,6 +706,7 @@ cc_status cci_read_camcal(cci_yr *r, yaml_node_t *root, cc_calib *c,
 	    (s = get_pose(r, root, c, err)) ||
 	    (s = get_distortion(r, root, c, err)) ||
 	    (s = get_fit(r, root, c, err)) ||
+	    (s = get_warp(r, root, c, err)) ||
 	    (s = get_linear(r, root, c, err)) ||
 	    (s = get_diagnostics(r, root, c, err)) ||
 	    (s = get_extras(r, root, c, err)) ||

@@ -57,6 +57,7 @@ static void defaults(cc_calib *c)
 	for (int i = 0; i < CC_P_COUNT; i++)
 		c->sigma[i] = -1;
 	c->sigma_fy = -1;
+	c->warp_sigma[0] = c->warp_sigma[1] = -1;
 }
 
 cc_status cc_camera_read(FILE *f, const char *name, cc_calib *c,

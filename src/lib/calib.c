@@ -121,6 +121,16 @@ cc_status cc_calib_check(const cc_calib_opts *o, int nviews, cc_error *err)
 		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
 		                "joint calibration is a refinement: not linear "
 		                "only, and not with RANSAC");
+	if (o->warp_extent[0] != 0 || o->warp_extent[1] != 0) {
+		if (nviews <= 0 || o->affine)
+			return cci_fail(err, CC_ERR_INVAL, NULL, 0,
+			                "a board's warp is refined with the views of "
+			                "a joint calibration");
+		if (!(o->warp_extent[0] > 0 && o->warp_extent[1] > 0) ||
+		    !isfinite(o->warp_extent[0]) || !isfinite(o->warp_extent[1]))
+			return cci_fail(err, CC_ERR_INVAL, NULL, 0,
+			                "the board's extent must be positive");
+	}
 	return CC_OK;
 }
 
@@ -372,6 +382,7 @@ void cci_calib_init(cc_calib *out, size_t n)
 	for (int i = 0; i < CC_P_COUNT; i++)
 		out->sigma[i] = -1;
 	out->sigma_fy = -1;
+	out->warp_sigma[0] = out->warp_sigma[1] = -1;
 }
 
 /* Reject or RANSAC: the mask lives in o->inliers, or here for the call. */

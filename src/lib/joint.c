@@ -154,16 +154,21 @@ static cc_status joint_refine(void *ctx, unsigned char *mask,
 	return cci_refine(x->v, x->nv, x->o, x->rr, err);
 }
 
-/* Every point of every view, in order, against the current fit. */
+/* Every point of every view, in order, against the current fit (the
+   board warped by it, when refined). */
 static void joint_errors(void *ctx, double *e)
 {
 	joint_fit *x = ctx;
+	int warp = x->o->warp_extent[0] > 0;
 	size_t i = 0;
 
 	for (int k = 0; k < x->nv; k++)
 		for (size_t j = 0; j < x->v[k].n; j++, i++) {
+			cc_corr c = x->v[k].pts[j];
 			double r[2];
-			e[i] = cc_residual(x->v[k].cam, &x->v[k].pts[j], r) == CC_OK
+			if (warp)
+				cc_board_warp(x->o->warp_extent, x->rr->warp, &c, 1);
+			e[i] = cc_residual(x->v[k].cam, &c, r) == CC_OK
 			               ? hypot(r[0], r[1]) : HUGE_VAL;
 		}
 }
@@ -198,13 +203,40 @@ static void initial_fit(init_view *iv, const cc_view_data *d, int nv,
 	                   ? sqrt(out->sse / (double)(out->n - out->failed)) : 0;
 }
 
-static void results(cci_view *v, int nv, const cc_calib_opts *o,
-                    const cci_refine_result *rr,
-                    cc_calib *out, cc_view_result *vr)
+/* A view's figures under its camera: of the warped board, when refined
+   (wp: room for the view's points). */
+static void view_fit(const cci_view *v, const cc_calib_opts *o,
+                     const cci_refine_result *rr, cc_corr *wp,
+                     cc_reproj *fit)
+{
+	const cc_corr *pts = v->pts;
+
+	if (wp != NULL) {
+		memcpy(wp, v->pts, v->n * sizeof *wp);
+		cc_board_warp(o->warp_extent, rr->warp, wp, v->n);
+		pts = wp;
+	}
+	cci_reprojection_masked(v->cam, pts, v->n, v->mask, fit);
+}
+
+static cc_status results(cci_view *v, int nv, const cc_calib_opts *o,
+                         const cci_refine_result *rr,
+                         cc_calib *out, cc_view_result *vr, cc_error *err)
 {
 	double sse = 0, mx = 0;
-	size_t n = 0, bad = 0;
+	size_t n = 0, bad = 0, most = 0;
+	cc_corr *wp = NULL;
 
+	for (int k = 0; k < nv; k++)
+		most = v[k].n > most ? v[k].n : most;
+	if (o->warp_extent[0] > 0) {
+		if ((wp = malloc((most ? most : 1) * sizeof *wp)) == NULL)
+			return cci_fail(err, CC_ERR_NOMEM, NULL, 0, "out of memory");
+		out->warp = 1;
+		memcpy(out->warp_k, rr->warp, sizeof out->warp_k);
+		memcpy(out->warp_sigma, rr->warp_sigma, sizeof out->warp_sigma);
+		memcpy(out->warp_extent, o->warp_extent, sizeof out->warp_extent);
+	}
 	out->nviews = nv;
 	out->views = vr;
 	out->loss = o->loss;
@@ -215,8 +247,7 @@ static void results(cci_view *v, int nv, const cc_calib_opts *o,
 		vr[k].cam = *v[k].cam;
 		vr[k].n = v[k].n;
 		vr[k].inliers = o->inliers && v[k].mask ? v[k].mask : NULL;
-		cci_reprojection_masked(v[k].cam, v[k].pts, v[k].n, v[k].mask,
-		                       &vr[k].fit);
+		view_fit(&v[k], o, rr, wp, &vr[k].fit);
 		sse += vr[k].fit.sse;
 		mx = fmax(mx, vr[k].fit.max);
 		n += vr[k].fit.n;
@@ -230,6 +261,8 @@ static void results(cci_view *v, int nv, const cc_calib_opts *o,
 	out->final.sse = sse;
 	out->final.max = mx;
 	out->final.rms = n > bad ? sqrt(sse / (double)(n - bad)) : 0;
+	free(wp);
+	return CC_OK;
 }
 
 /* The refinement's views, with a mask each when rejecting. */
@@ -353,7 +386,7 @@ cc_status cc_calibrate_joint(const cc_view_data *views, int nviews,
 	if (s == CC_OK)
 		s = refine_views(v, nviews, mask, total, &oo, &rr, err);
 	if (s == CC_OK)
-		results(v, nviews, o, &rr, out, vres);
+		s = results(v, nviews, o, &rr, out, vres, err);
 	for (int k = 0; s == CC_OK && k < nviews; k++) {
 		vres[k].planar = iv[k].planar;
 		cci_warn_repeats(views[k].pts, views[k].n, k + 1, err);

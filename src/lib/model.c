@@ -261,6 +261,52 @@ int cci_model_residual_v(const cci_model_view *v, const cc_corr *c, double r[2],
 	return 0;
 }
 
+void cci_warp_basis(const double extent[2], const cc_corr *c, double b[2])
+{
+	double xn = 2 * c->X / extent[0] - 1, yn = 2 * c->Y / extent[1] - 1;
+
+	b[0] = 1 - xn * xn;
+	b[1] = 1 - yn * yn;
+}
+
+/*
+ * The warp moves the point along the board's Z, which the pose carries
+ * to the camera as s R e_z (P' = s (P - c)); the camera point's
+ * derivatives are the translation's columns of J (dXc/dt' = I).
+ */
+int cci_model_residual_warp(const cci_model_view *v, const double extent[2],
+                            const double k[2], const cc_corr *c,
+                            double r[2], double J[2][CC_NVIEW],
+                            double Jw[2][2])
+{
+	cc_corr w = *c;
+	double b[2];
+
+	cci_warp_basis(extent, c, b);
+	w.Z += k[0] * b[0] + k[1] * b[1];
+	if (cci_model_residual_v(v, &w, r, J) != 0)
+		return -1;
+	if (J != NULL && Jw != NULL)
+		for (int i = 0; i < 2; i++) {
+			double dz = v->s * (J[i][CC_J_POSE + 3] * v->R[0][2] +
+			                    J[i][CC_J_POSE + 4] * v->R[1][2] +
+			                    J[i][CC_J_POSE + 5] * v->R[2][2]);
+			Jw[i][0] = dz * b[0];
+			Jw[i][1] = dz * b[1];
+		}
+	return 0;
+}
+
+void cc_board_warp(const double extent[2], const double k[2], cc_corr *pts,
+                   size_t n)
+{
+	for (size_t i = 0; i < n; i++) {
+		double b[2];
+		cci_warp_basis(extent, &pts[i], b);
+		pts[i].Z += k[0] * b[0] + k[1] * b[1];
+	}
+}
+
 int cci_model_residual(cc_dist_model dm, unsigned dflags,
                        const double intr[CC_NI], const double dist[CC_ND],
                        const double pose[CC_NPOSE], const double *R0,

@@ -72,6 +72,20 @@ void cci_model_set_pose(cci_model_view *v, const double pose[CC_NPOSE],
                         const double *R0);
 int cci_model_residual_v(const cci_model_view *v, const cc_corr *c,
                          double r[2], double J[2][CC_NVIEW]);
+/*
+ * A board's warp (design §4.12): board point (X, Y, 0) of a board whose
+ * corners span [0, extent[0]] x [0, extent[1]] moves to Z = k[0] b[0] +
+ * k[1] b[1] with b = (1 - xn^2, 1 - yn^2), xn = 2 X / extent[0] - 1,
+ * yn = 2 Y / extent[1] - 1 (mrcal's calobject_warp).  cci_warp_basis
+ * gives b; cci_model_residual_warp is cci_model_residual_v of the warped
+ * point, with (when J and Jw are not NULL) the 2 x 2 Jacobian Jw =
+ * dr/d(k0, k1) besides J.
+ */
+void cci_warp_basis(const double extent[2], const cc_corr *c, double b[2]);
+int cci_model_residual_warp(const cci_model_view *v, const double extent[2],
+                            const double k[2], const cc_corr *c,
+                            double r[2], double J[2][CC_NVIEW],
+                            double Jw[2][2]);
 /* The view of a camera: its intrinsics, distortion and pose R, t. */
 void cci_model_prepare_camera(const cc_camera *cam, cci_model_view *v);
 

@@ -3,8 +3,9 @@
  * (design §4).
  *
  * The parameter vector is the free shared parameters (intrinsics and
- * distortion, per the options) followed by six per view (rotation
- * increment w about the view's starting rotation, and t).  No Jacobian is
+ * distortion, per the options; then a board's warp kx, ky when refined,
+ * design §4.12) followed by six per view (rotation increment w about the
+ * view's starting rotation, and t).  No Jacobian is
  * stored: the solver's normal-equation callback runs over the points and
  * accumulates J^T J and J^T r from each point's 2 x 16 Jacobian, so memory
  * does not grow with the number of points.  A robust loss enters as
@@ -26,7 +27,9 @@ enum { NS = CC_NI + CC_ND };
 /* A view's sums have a power-of-two leading dimension: the per-point
    loop indexes them with a shift (5% of a brown calibration at 25). */
 enum { LDA = 32 };
-typedef char cci_lda_fits[(int)LDA >= (int)CC_NVIEW ? 1 : -1];
+/* A view's columns: the model's, then the warp's two. */
+enum { NCOL = CC_NVIEW + 2 };
+typedef char cci_lda_fits[(int)LDA >= (int)NCOL ? 1 : -1];
 typedef char cci_ns_is_p_count[(int)NS == (int)CC_P_COUNT ? 1 : -1];
 
 typedef struct {
@@ -43,6 +46,9 @@ typedef struct {
 	unsigned dflags;   /* thin prism, tilt */
 	cc_loss loss;
 	double c2;         /* loss scale squared */
+	int warp;          /* a board's warp: p[iw], p[iw + 1] */
+	int iw;
+	double extent[2];  /* the board's (cci_warp_basis) */
 } problem;
 
 /* rho(s) and its derivative for s = |r|^2 (Triggs et al., 2000). */
@@ -80,13 +86,14 @@ static void shared_full(const problem *pr, const double *p, double full[NS])
  * the free vector and their coefficient (shared entries through the map,
  * the view's six pose entries directly).
  */
-static int view_columns(const problem *pr, int base, int col[CC_NVIEW],
-                        int idx[CC_NVIEW], double cf[CC_NVIEW])
+static int view_columns(const problem *pr, int base, int col[NCOL],
+                        int idx[NCOL], double cf[NCOL])
 {
 	int m = 0;
 
-	for (int i = 0; i < CC_NVIEW; i++) {
-		int fi = i < NS ? pr->map[i] : base + (i - NS);
+	for (int i = 0; i < NCOL; i++) {
+		int fi = i < NS ? pr->map[i] : i < CC_NVIEW ? base + (i - NS)
+		       : pr->warp ? pr->iw + (i - CC_NVIEW) : -1;
 		if (fi < 0)
 			continue;
 		col[m] = i;
@@ -95,6 +102,16 @@ static int view_columns(const problem *pr, int base, int col[CC_NVIEW],
 		m++;
 	}
 	return m;
+}
+
+/* One point's residual and (J, Jw not NULL) Jacobian, warped or not. */
+static int residual(const problem *pr, const double *p,
+                    const cci_model_view *mv, const cc_corr *c, double r[2],
+                    double J[2][CC_NVIEW], double Jw[2][2])
+{
+	if (!pr->warp)
+		return cci_model_residual_v(mv, c, r, J);
+	return cci_model_residual_warp(mv, pr->extent, p + pr->iw, c, r, J, Jw);
 }
 
 /*
@@ -142,8 +159,8 @@ static int view_normal(const problem *pr, int v, const double *p,
 {
 	const cci_view *vw = &pr->views[v];
 	int base = pr->ns + CC_NPOSE * v, nf = pr->ns + CC_NPOSE * pr->nviews;
-	int col[CC_NVIEW], idx[CC_NVIEW], m;
-	double cf[CC_NVIEW], A[LDA * CC_NVIEW], g[CC_NVIEW];
+	int col[NCOL], idx[NCOL], m;
+	double cf[NCOL], A[LDA * NCOL], g[NCOL];
 	cci_model_view mv;
 
 	prepare(pr, v, sh, p, &mv);
@@ -151,16 +168,19 @@ static int view_normal(const problem *pr, int v, const double *p,
 	memset(A, 0, (size_t)LDA * (size_t)m * sizeof *A);
 	memset(g, 0, sizeof g);
 	for (size_t k = 0; k < vw->n; k++) {
-		double r[2], J[2][CC_NVIEW], w, f0[CC_NVIEW], f1[CC_NVIEW];
+		double r[2], J[2][CC_NVIEW], Jw[2][2], w, f0[NCOL], f1[NCOL];
 		if (vw->mask && !vw->mask[k])
 			continue;
-		if (cci_model_residual_v(&mv, &vw->pts[k], r, JtJ ? J : NULL))
+		if (residual(pr, p, &mv, &vw->pts[k], r, JtJ ? J : NULL, Jw))
 			return -1;
 		*cost += loss(pr, r[0] * r[0] + r[1] * r[1], &w);
 		if (JtJ == NULL)
 			continue;
-		for (int a = 0; a < m; a++)
-			f0[a] = J[0][col[a]], f1[a] = J[1][col[a]];
+		for (int a = 0; a < m; a++) {
+			int c = col[a];
+			f0[a] = c < CC_NVIEW ? J[0][c] : Jw[0][c - CC_NVIEW];
+			f1[a] = c < CC_NVIEW ? J[1][c] : Jw[1][c - CC_NVIEW];
+		}
 		for (int b = 0; b < m; b++) {
 			double u = w * f0[b], t = w * f1[b];
 			g[b] += u * r[0] + t * r[1];
@@ -234,6 +254,11 @@ static void setup_shared(problem *pr, const cc_intrinsics *in,
 		}
 		p[nf] = b[i];
 		pr->map[i] = nf++;
+	}
+	if (pr->warp) { /* a flat board to start */
+		pr->iw = nf;
+		p[nf++] = 0;
+		p[nf++] = 0;
 	}
 	pr->ns = nf;
 }
@@ -312,7 +337,7 @@ static void residual_scale(const problem *pr, const double *p, size_t *used,
 			double r[2], w;
 			if (vw->mask && !vw->mask[k])
 				continue;
-			if (cci_model_residual_v(&mv, &vw->pts[k], r, NULL) != 0)
+			if (residual(pr, p, &mv, &vw->pts[k], r, NULL, NULL) != 0)
 				continue;
 			loss(pr, r[0] * r[0] + r[1] * r[1], &w);
 			wss += w * (r[0] * r[0] + r[1] * r[1]);
@@ -335,6 +360,9 @@ static void uncertainty(const problem *pr, const double *p, double *cov,
 	for (int i = 0; i < CC_P_COUNT; i++)
 		res->sigma[i] = -1;
 	res->sigma_fy = -1;
+	res->warp_sigma[0] = res->warp_sigma[1] = -1;
+	if (pr->warp)
+		memcpy(res->warp, p + pr->iw, sizeof res->warp);
 	if (!res->lm.cov_ok)
 		return;
 	/* the solver scaled by sum rho / (m - n); rescale to sigma_hat^2 */
@@ -349,6 +377,9 @@ static void uncertainty(const problem *pr, const double *p, double *cov,
 			                sqrt(cov[j + (size_t)nf * j]);
 	}
 	res->sigma_fy = fy_sigma(pr, full, cov, nf);
+	for (int i = 0; pr->warp && i < 2; i++)
+		res->warp_sigma[i] = sqrt(cov[pr->iw + i + (size_t)nf *
+		                              (pr->iw + i)]);
 }
 
 /*
@@ -457,7 +488,9 @@ static cc_status refine_from(cci_view *views, int nviews,
 		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
 		                "a robust loss needs a positive scale");
 	pr.c2 = o->loss_scale * o->loss_scale;
-	p = malloc((NS + (size_t)CC_NPOSE * nviews) * sizeof *p);
+	pr.warp = o->warp_extent[0] > 0 && o->warp_extent[1] > 0;
+	memcpy(pr.extent, o->warp_extent, sizeof pr.extent);
+	p = malloc((NS + 2 + (size_t)CC_NPOSE * nviews) * sizeof *p);
 	pr.R0 = malloc((size_t)nviews * sizeof *pr.R0);
 	pr.frame = malloc((size_t)nviews * sizeof *pr.frame);
 	if (p == NULL || pr.R0 == NULL || pr.frame == NULL) {

@@ -22,6 +22,8 @@ typedef struct {
 	double sigma_hat;         /* per-coordinate, pixels */
 	int nfree;
 	size_t used;              /* points used, over all views */
+	double warp[2];           /* the board's warp (o->warp_extent set) */
+	double warp_sigma[2];     /* its 1 sigma; < 0 unknown */
 } cci_refine_result;
 
 /*
