@@ -158,6 +158,38 @@ while read -r name model th f k; do
 	    "$([ $rc -eq 0 ] && le "$w" 1e-9; echo $?)" "$(what)"
 done <lenses
 
+# A calibrated camera, beyond the region its points cover: the sample's
+# pixels span about 100-700 x 40-560; a grid over -200..1000 x -200..800
+# goes to world rays (200 units out along each), back to pixels through
+# project, and to the same rays again.  Far out the fitted lens folds
+# (--nan marks those pixels); every pixel of the points' region has a ray.
+# (The rational model fitted to the sample folds at 9 degrees, inside
+# its points: `info` says so, and unproject refuses the pixels past it.)
+for dist in fp brown; do
+	tang=
+	[ $dist = brown ] && tang=--tangential
+	run calibrate --distortion $dist --radial 3 $tang "$ROOT/data/sample.txt"
+	cp out cal_$dist.yaml
+	awk 'BEGIN { for (u = -200; u <= 1000; u += 25) for (v = -200; v <= 800; v += 25) print u, v }' >grid.px
+	run unproject --nan --world cal_$dist.yaml grid.px
+	paste -d ' ' grid.px out | awk '$3 != "nan"' >grid.ok
+	awk '$1 >= 100 && $1 <= 700 && $2 >= 40 && $2 <= 560' grid.px | wc -l >inside.n
+	awk '$1 >= 100 && $1 <= 700 && $2 >= 40 && $2 <= 560' grid.ok | wc -l >inside.ok
+	awk '{ print $1, $2 }' grid.ok >grid.okpx
+	awk '{ printf "%.17g %.17g %.17g\n", $3 + 200 * $6, $4 + 200 * $7, $5 + 200 * $8 }' grid.ok >grid.P
+	awk '{ print $6, $7, $8 }' grid.ok >grid.dir
+	run project cal_$dist.yaml grid.P
+	w=$(worst out grid.okpx)
+	check "calibrated $dist: project(unproject(p)) is p beyond the points' region ($(wc -l <grid.ok) of $(wc -l <grid.px) pixels have a ray, all $(cat inside.n) inside; worst $w px)" \
+	    "$([ $rc -eq 0 ] && [ "$(cat inside.n)" = "$(cat inside.ok)" ] && [ "$(wc -l <grid.ok)" -gt "$(cat inside.n)" ] && le "$w" 1e-9; echo $?)" "$(what)"
+	cp out grid.back
+	run unproject --world cal_$dist.yaml grid.back
+	awk '{ print $4, $5, $6 }' out >grid.dir2
+	w=$(worst grid.dir2 grid.dir)
+	check "calibrated $dist: and unproject of that is the same ray (worst $w)" \
+	    "$([ $rc -eq 0 ] && [ -s grid.dir2 ] && le "$w" 1e-12; echo $?)" "$(what)"
+done
+
 # A fisheye pixel past 90 degrees has a ray but no normalised point.
 awk '$3 < 0 { print NR; exit }' fisheye.ray >line
 L=$(cat line)
