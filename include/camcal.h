@@ -161,6 +161,17 @@ typedef cc_status (*cc_board_view_fn)(const char *image, const cc_corr *pts,
                                       size_t n, void *ctx, cc_error *err);
 cc_status cc_board_read_vnl(FILE *f, const char *name, const cc_board *b,
                             cc_board_view_fn fn, void *ctx, cc_error *err);
+/*
+ * A board's warp (model.c, design §4.12; mrcal's calobject_warp): each
+ * board point (X, Y, 0) of a board whose corners span [0, extent[0]] x
+ * [0, extent[1]] ((cols - 1) square by (rows - 1) square) moves to
+ * Z += k[0] (1 - xn^2) + k[1] (1 - yn^2), xn = 2 X / extent[0] - 1,
+ * yn = 2 Y / extent[1] - 1: a bow of k[0] along the rows and k[1] along
+ * the columns at the centre, 0 at the edges, in world units.  Applied to
+ * n points in place (what a joint calibration with warp predicts).
+ */
+void cc_board_warp(const double extent[2], const double k[2], cc_corr *pts,
+                   size_t n);
 
 /* ------------------------------------------------------------------ */
 /* Linear calibration: DLT (dlt.c)                                     */
@@ -295,6 +306,18 @@ cc_status cc_decompose(double M[3][4], const cc_corr *pts, size_t n,
  * the camera plane as long as they are inside that angle.
  */
 cc_status cc_project(const cc_camera *cam, const double P[3], double p[2]);
+
+/*
+ * The inverse of cc_project without the pose: the unit ray (X, Y, Z) of
+ * the camera frame that projects to pixel p, by K^-1 (skew included) and
+ * cc_undistort_ray (design §3.9: converged to 1e-12 in normalised units).
+ * A fisheye pixel past 90 degrees gives Z < 0.  CC_ERR_NUMERIC for a
+ * pixel that is not finite, past the fold of the model or where the
+ * inverse does not converge; CC_ERR_INVAL for a model that does not
+ * exist.  The world ray is the centre cc_camera_center and R^T ray.
+ */
+cc_status cc_unproject(const cc_camera *cam, const double p[2],
+                       double ray[3]);
 
 /*
  * The residual observed - predicted pixel of one correspondence under cam.
@@ -612,6 +635,13 @@ typedef struct {
 	 * inliers) then point here.
 	 */
 	unsigned char *inliers;
+	/*
+	 * Joint calibration of a board (cc_board_warp): both > 0 to refine
+	 * the board's warp k, shared by every view, with the camera; 0 (the
+	 * default) for a flat board.  Every view's points must be the
+	 * board's (X, Y, 0).
+	 */
+	double warp_extent[2];
 } cc_calib_opts;
 
 /* Parameters that can carry a 1-sigma; the index into cc_calib.sigma. */
@@ -634,7 +664,8 @@ enum {
  *     robust:     nrejected, inliers (reject / RANSAC), ransac_iterations,
  *                 loss, loss_scale;
  *     joint:      nviews, views, view_names (cc_calibrate_joint); cam
- *                 then carries view 1's pose;
+ *                 then carries view 1's pose; warp, warp_k, warp_sigma,
+ *                 warp_extent with opts.warp_extent;
  *   affine (affine == 1): aff, final; cam holds no camera.
  * inliers, views and view_names point into the caller's memory (the
  * options' inliers buffer, cc_calibrate_joint's vres, names the caller
@@ -667,6 +698,10 @@ typedef struct {
 	int nviews;            /* joint calibration: the views' results */
 	const struct cc_view_result *views; /* caller's vres */
 	const char *const *view_names; /* caller's; may be NULL */
+	int warp;              /* the board's warp was refined: */
+	double warp_k[2];      /* its k (cc_board_warp), world units */
+	double warp_sigma[2];  /* their 1 sigma; < 0: unknown */
+	double warp_extent[2]; /* the board's extent it applies to */
 	void *owned;           /* what cc_camera_read allocated for the views,
 	                          their names and the kept-point masks:
 	                          released by cc_calib_free */
@@ -750,9 +785,12 @@ cc_status cc_calibrate_joint(const cc_view_data *views, int nviews,
 /* ------------------------------------------------------------------ */
 /* Camera files (camfile.c, yaml_camcal.c, yaml_opencv.c, yaml_ros.c)  */
 
-typedef enum { CC_FMT_CAMCAL = 0, CC_FMT_OPENCV, CC_FMT_ROS } cc_format;
+typedef enum {
+	CC_FMT_CAMCAL = 0, CC_FMT_OPENCV, CC_FMT_ROS, CC_FMT_KALIBR
+} cc_format;
 
-/* "camcal", "opencv" or "ros" to a format; CC_ERR_INVAL otherwise. */
+/* "camcal", "opencv", "ros" or "kalibr" to a format; CC_ERR_INVAL
+   otherwise. */
 cc_status cc_format_parse(const char *s, cc_format *fmt);
 const char *cc_format_name(cc_format fmt);
 
@@ -801,18 +839,29 @@ cc_status cc_yaml_write_opencv(FILE *f, const cc_calib *c, cc_error *err);
  */
 cc_status cc_yaml_write_ros(FILE *f, const cc_calib *c,
                             const char *camera_name, cc_error *err);
+/*
+ * Kalibr camchain YAML: cam0 with camera_model pinhole, intrinsics [fu,
+ * fv, pu, pv], distortion_model radtan (k1 k2 p1 p2: brown with k3 = 0),
+ * equidistant (fisheye) or none, distortion_coeffs, resolution [w, h].
+ * CC_ERR_INVAL when the image size is unknown; CC_ERR_UNSUPPORTED for
+ * skew, k3, the fp, rational, thin-prism and tilt terms, an affine
+ * camera.
+ */
+cc_status cc_yaml_write_kalibr(FILE *f, const cc_calib *c, cc_error *err);
 
 /*
- * Read a camera file of any of the three formats, told apart by its keys:
+ * Read a camera file of any of the four formats, told apart by its keys:
  * `camcal` (camcal), camera_matrix tagged !!opencv-matrix (OpenCV),
- * camera_matrix, distortion_model or projection_matrix untagged (ROS).
+ * camera_matrix, distortion_model or projection_matrix untagged (ROS), a
+ * mapping cam0 (or cam1 ..: a Kalibr camchain, whose cam0 is read).
  * name is used in messages.  *fmt (fmt may be NULL) receives the format.
  *
  * Filled: cam.in (theta_deg = 90 exactly when K01 = 0), cam.dist (from
  * OpenCV: fisheye with fisheye_model 1, else by the coefficient count: 4
  * and 5 brown, 8 rational, 12 and 14 rational with thin prism (and tilt),
  * or brown when k4..k6 are 0; from ROS: plumb_bob brown,
- * rational_polynomial rational, equidistant fisheye; nrad and tangential
+ * rational_polynomial rational, equidistant fisheye; from Kalibr: radtan
+ * brown (k3 = 0), equidistant fisheye, none; nrad and tangential
  * those of the nonzero terms), cam.width and height (0 when unknown),
  * cam.mirrored, final.rms
  * and final.n when the file has them, camera_name; from a camcal file also
