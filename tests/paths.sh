@@ -212,5 +212,41 @@ else
 	ok "[P8] skipped: no unprivileged user to test with"
 fi
 
+# [P31] names a YAML 1.1 reader would take for null, a boolean or a number
+for name in yes Off null '~' 007 0x1F 12:30 .inf; do
+	W calibrate --format ros --image-size 768x576 --camera-name "$name" \
+	    -o n.yaml "$SAMPLE" >out 2>err
+	W convert --format ros n.yaml >out 2>err
+	check "[P31] --camera-name '$name': written quoted, read back the same" \
+	    "$(grep -qx "camera_name: \"$name\"" n.yaml && cmp -s out n.yaml; echo $?)" "$(grep camera_name n.yaml)"
+done
+
+# [P28] the hint for a ROS file without an image size names an option
+# that convert has
+W calibrate --distortion brown --zero-skew -o ns.yaml "$SAMPLE" >out 2>err
+W convert --format ros ns.yaml >out 2>err
+rc=$?
+hint=$(grep -o 'use --image-size' err)
+W convert --format ros --image-size 768x576 ns.yaml >out 2>err
+rc2=$?
+W convert --format ros --image-size 640x480 out >out2 2>err
+rc3=$?
+check "[P28] convert --format ros: the hint's --image-size works; a different size is refused" \
+    "$([ $rc -eq 1 ] && [ -n "$hint" ] && [ $rc2 -eq 0 ] && grep -q '^image_width: 768' out && [ $rc3 -eq 1 ]; echo $?)" "exit $rc $rc2 $rc3"
+
+# [P27] project and unproject answer a line from a pipe as it comes
+for cmd in project unproject; do
+	rm -f pin
+	mkfifo pin
+	{ if [ $cmd = project ]; then printf '0 0 0\n'; else printf '300 200\n'; fi
+	  sleep 6; } >pin &
+	wpid=$!
+	line=$(timeout 4 "$CAMCAL" $cmd ref.yaml pin | timeout 4 head -n 1)
+	kill $wpid 2>/dev/null
+	wait $wpid 2>/dev/null
+	check "[P27] $cmd from a pipe: the answer before the writer is done" \
+	    "$([ -n "$line" ]; echo $?)" "got '$line'"
+done
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -8,6 +8,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "cli.h"
 #include "cmd.h"
@@ -322,4 +323,12 @@ void cli_put_escaped(FILE *f, const char *s)
 		else
 			fwrite(p, 1, (size_t)n, f);
 	}
+}
+
+void cli_stream_stdout(FILE *in)
+{
+	struct stat st;
+
+	if (fstat(fileno(in), &st) == 0 && !S_ISREG(st.st_mode))
+		setvbuf(stdout, NULL, _IOLBF, 0);
 }

@@ -57,6 +57,12 @@ void cli_put_escaped(FILE *f, const char *s);
 const char *cli_display_name(const char *path);
 /* Read the camera at path into a new cc_calib; NULL after a message. */
 cc_calib *cli_load_camera(const char *path, cc_format *fmt);
+/*
+ * A filter reading in from a pipe, FIFO or terminal answers each line as
+ * it comes: standard output becomes line-buffered (from a file it stays
+ * fully buffered, for speed).  Call before the first output.
+ */
+void cli_stream_stdout(FILE *in);
 /* Release a camera cli_load_camera made (NULL: nothing). */
 void cli_free_camera(cc_calib *c);
 

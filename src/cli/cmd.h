@@ -83,7 +83,8 @@ typedef struct {
 #define CMD_DECOMPOSE_USAGE \
 	"       camcal decompose [-o FILE] [FILE]\n"
 #define CMD_CONVERT_USAGE \
-	"       camcal convert --format camcal|opencv|ros|kalibr [-o FILE] CAMERA\n"
+	"       camcal convert --format camcal|opencv|ros|kalibr [--image-size WxH]\n" \
+	"                      [-o FILE] CAMERA\n"
 #define CMD_INFO_USAGE \
 	"       camcal info [--sensor WxH] [--image-size WxH] CAMERA\n"
 

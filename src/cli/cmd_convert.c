@@ -11,16 +11,39 @@
 #include "cmd.h"
 #include "output.h"
 
-enum { O_FORMAT = 256 };
+enum { O_FORMAT = 256, O_SIZE };
 
 static const struct option convert_opts[] = {
 	{ "help", no_argument, NULL, 'h' },
 	{ "output", required_argument, NULL, 'o' },
 	{ "format", required_argument, NULL, O_FORMAT },
+	{ "image-size", required_argument, NULL, O_SIZE },
 	{ NULL, 0, NULL, 0 }
 };
 
-static int convert(const char *path, cc_format fmt, const char *output)
+/*
+ * The image size a file lacks (ROS and Kalibr need it); one that differs
+ * from the file's is refused: the intrinsics belong to the file's size.
+ */
+static int set_size(cc_calib *c, const char *path, const int size[2])
+{
+	cc_camera *cam = &c->cam;
+
+	if (size[0] == 0)
+		return 0;
+	if (cam->width > 0 &&
+	    (cam->width != size[0] || cam->height != size[1])) {
+		cli_msg("%s: the camera is for %dx%d images, not --image-size "
+		        "%dx%d", cli_display_name(path), cam->width, cam->height,
+		        size[0], size[1]);
+		return -1;
+	}
+	cam->width = size[0], cam->height = size[1];
+	return 0;
+}
+
+static int convert(const char *path, cc_format fmt, const char *output,
+                   const int size[2])
 {
 	cc_calib *c = cli_load_camera(path, NULL);
 	cli_out out;
@@ -30,6 +53,8 @@ static int convert(const char *path, cc_format fmt, const char *output)
 
 	if (c == NULL)
 		return EXIT_FAIL;
+	if (set_size(c, path, size) != 0)
+		goto done;
 	memset(&err, 0, sizeof err);
 	if (cli_out_open(&out, output) != 0)
 		goto done;
@@ -58,7 +83,8 @@ int cmd_convert(int argc, char **argv)
 {
 	const char *output = NULL;
 	cc_format fmt = CC_FMT_CAMCAL;
-	int c, have_fmt = 0;
+	int c, have_fmt = 0, size[2] = { 0, 0 };
+	double w, h;
 
 	optind = 1;
 	while ((c = getopt_long(argc, argv, "ho:", convert_opts, NULL)) != -1) {
@@ -74,6 +100,14 @@ int cmd_convert(int argc, char **argv)
 				return cmd_usage_error(CMD_CONVERT_USAGE);
 			}
 			have_fmt = 1;
+			break;
+		case O_SIZE:
+			if (cli_size(optarg, &w, &h, 1) != 0) {
+				cli_msg("invalid argument for --image-size: '%s' "
+				        "(WxH, whole pixels)", optarg);
+				return cmd_usage_error(CMD_CONVERT_USAGE);
+			}
+			size[0] = (int)w, size[1] = (int)h;
 			break;
 		default:
 			return cmd_usage_error(CMD_CONVERT_USAGE);
@@ -95,6 +129,6 @@ int cmd_convert(int argc, char **argv)
 		if ((c = cli_out_paths(outs, names, 1, ins, 1)) != 0)
 			return c;
 	}
-	return convert(argv[optind], fmt, output);
+	return convert(argv[optind], fmt, output, size);
 }
 

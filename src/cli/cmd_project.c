@@ -161,6 +161,7 @@ int cmd_project(int argc, char **argv)
 	if (f == NULL) {
 		cli_msg("%s: %s", in, strerror(errno));
 	} else {
+		cli_stream_stdout(f);
 		s = cc_table_read(f, pc.name, 0, NULL, project_row, &pc, &err);
 		if (s != CC_OK)
 			cli_error(&err, s, pc.name);

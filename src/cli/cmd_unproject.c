@@ -232,6 +232,7 @@ int cmd_unproject(int argc, char **argv)
 	if (f == NULL) {
 		cli_msg("%s: %s", in, strerror(errno));
 	} else {
+		cli_stream_stdout(f);
 		s = cc_table_read(f, uc.name, 0, NULL, unproject_row, &uc, &err);
 		if (s != CC_OK)
 			cli_error(&err, s, uc.name);

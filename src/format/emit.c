@@ -78,9 +78,36 @@ static void scalar(cci_ye *y, const char *s, yaml_scalar_style_t style)
 	                                          1, 1, style));
 }
 
+/*
+ * A string that a YAML 1.1 reader (PyYAML, ROS's tools) would take for
+ * null, a boolean or a number unless it is quoted: "", ~, null, yes, no,
+ * on, off, y, n, true, false in any case, and anything that starts like a
+ * number (007, 0x1F, 1_000, 12:30, .5, .inf).
+ */
+static int looks_typed(const char *s)
+{
+	static const char *const words[] = {
+		"~", "null", "yes", "no", "on", "off", "y", "n", "true", "false"
+	};
+	const char *d = s + (s[0] == '+' || s[0] == '-');
+
+	if (s[0] == '\0' || (d[0] >= '0' && d[0] <= '9') || d[0] == '.')
+		return 1;
+	for (size_t i = 0; i < sizeof words / sizeof words[0]; i++) {
+		size_t k = 0;
+		while (words[i][k] != '\0' && s[k] != '\0' &&
+		       (s[k] | 0x20) == words[i][k])
+			k++;
+		if (words[i][k] == '\0' && s[k] == '\0')
+			return 1;
+	}
+	return 0;
+}
+
 void cci_ye_str(cci_ye *y, const char *s)
 {
-	scalar(y, s, YAML_ANY_SCALAR_STYLE);
+	scalar(y, s, looks_typed(s) ? YAML_DOUBLE_QUOTED_SCALAR_STYLE
+	                            : YAML_ANY_SCALAR_STYLE);
 }
 
 void cci_ye_num(cci_ye *y, double v)

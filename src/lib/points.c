@@ -12,6 +12,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #include "internal.h"
 #include "text.h"
@@ -42,6 +43,7 @@ enum { BLOCK = 1 << 16 };
 
 typedef struct {
 	FILE *f;
+	int lines;        /* a pipe or terminal: read a line at a time */
 	char *blk;        /* BLOCK bytes read ahead */
 	size_t pos, end;  /* unread part of blk */
 	int eof;
@@ -66,11 +68,25 @@ static int grow(line_reader *r, size_t need)
 	return 0;
 }
 
-/* Read the next block into r->blk; -2 on a read error. */
+/*
+ * Read the next block into r->blk; -2 on a read error.  From a pipe or a
+ * terminal the block ends at a newline: fread would wait for BLOCK bytes,
+ * and a filter (project, unproject) would answer nothing until then.
+ */
 static int refill(line_reader *r)
 {
 	r->pos = 0;
-	r->end = fread(r->blk, 1, BLOCK, r->f);
+	if (r->lines) {
+		int c = 0;
+		size_t n = 0;
+		flockfile(r->f);
+		while (n < BLOCK && c != '\n' && (c = getc_unlocked(r->f)) != EOF)
+			r->blk[n++] = (char)c;
+		funlockfile(r->f);
+		r->end = n;
+	} else {
+		r->end = fread(r->blk, 1, BLOCK, r->f);
+	}
 	if (r->end == 0) {
 		if (ferror(r->f))
 			return -2;
@@ -529,6 +545,11 @@ cc_status cc_table_read(FILE *f, const char *name, int ncol,
 		                "count outside 0 to %d", CC_TABLE_MAXCOL);
 	memset(&r, 0, sizeof r);
 	r.f = f;
+	{
+		struct stat st;
+		int fd = fileno(f);
+		r.lines = fd >= 0 && fstat(fd, &st) == 0 && !S_ISREG(st.st_mode);
+	}
 	r.blk = malloc(BLOCK);
 	if (r.blk == NULL)
 		return cci_fail(err, CC_ERR_NOMEM, t.name, 0, "out of memory");
