@@ -203,7 +203,11 @@ touch ro/ro.yaml
 chmod 444 ro/ro.yaml
 chmod 777 ro
 chmod 755 "$T" # the other user must reach ro/
-if [ -n "$nobody" ] || [ "$(id -u)" -ne 0 ]; then
+# ... and run camcal where it is (not under a private home directory)
+if [ -n "$nobody" ] && ! (cd ro && $nobody "$CAMCAL" --version) >/dev/null 2>&1; then
+	nobody=""
+	ok "[P8] skipped: the other user cannot run $CAMCAL here"
+elif [ -n "$nobody" ] || [ "$(id -u)" -ne 0 ]; then
 	$nobody "$CAMCAL" calibrate -o ro/ro.yaml ro/s.txt >out 2>err
 	rc=$?
 	check "[P8] a write-protected (0444) file is not replaced" \
