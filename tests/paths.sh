@@ -238,6 +238,17 @@ rc3=$?
 check "[P28] convert --format ros: the hint's --image-size works; a different size is refused" \
     "$([ $rc -eq 1 ] && [ -n "$hint" ] && [ $rc2 -eq 0 ] && grep -q '^image_width: 768' out && [ $rc3 -eq 1 ]; echo $?)" "exit $rc $rc2 $rc3"
 
+# [P24] a batch's progress line on a terminal is cleared before a message
+if command -v script >/dev/null 2>&1; then
+	mkdir -p d3
+	printf '1 2 3\n' >bad.txt
+	script -qc "\"$CAMCAL\" calibrate -O d3 \"$SAMPLE\" bad.txt >/dev/null" /dev/null >tty.out 2>&1
+	check "[P24] batch on a terminal: a message starts its own line" \
+	    "$(grep -q 'bad.txt:1:' tty.out && ! sed 's/\x1b\[K//g' tty.out | grep -q 'txtcamcal:'; echo $?)" "$(od -c tty.out | head -3)"
+else
+	ok "[P24] skipped: no script(1)"
+fi
+
 # [P27] project and unproject answer a line from a pipe as it comes
 for cmd in project unproject; do
 	rm -f pin

@@ -91,6 +91,7 @@ static void progress_end(progress *p)
 		progress_label(p);
 	fputs("\033[K", stderr);
 	p->shown = 0;
+	cli_line_pending = p->nfiles > 0; /* the batch's label is back */
 }
 
 static void ransac_progress(void *ctx, long done, long total)
@@ -109,6 +110,7 @@ static void ransac_progress(void *ctx, long done, long total)
 	fputc('\r', stderr);
 	progress_label(p);
 	fprintf(stderr, ": RANSAC: samples %ld/%ld\033[K", done, total);
+	cli_line_pending = 1;
 }
 
 /*
@@ -389,11 +391,13 @@ int calibrate_batch(const options *o, int nfiles, char **files)
 			fputc('\r', stderr);
 			progress_label(&pr);
 			fprintf(stderr, "\033[K");
+			cli_line_pending = 1;
 		}
 		ok = batch_one(o, files[i], tty ? &pr : NULL, &pts, c, &mask);
 		failed += !ok;
 		if (tty)
 			fprintf(stderr, "\r\033[K"); /* the row gets a line of its own */
+		cli_line_pending = 0;
 		batch_row(files[i], &pts, c, ok);
 	}
 	if (tty)

@@ -14,6 +14,16 @@
 #include "cmd.h"
 
 const char *cli_prog = "camcal";
+int cli_line_pending;
+
+/* A progress line on the terminal is cleared before a message. */
+static void clear_pending(void)
+{
+	if (cli_line_pending) {
+		fputs("\r\033[K", stderr);
+		cli_line_pending = 0;
+	}
+}
 
 /*
  * A message is one line: the file names it quotes are escaped as in the
@@ -36,6 +46,7 @@ void cli_msg(const char *fmt, ...)
 		va_end(ap);
 		text = big;
 	}
+	clear_pending();
 	fprintf(stderr, "%s: ", cli_prog);
 	cli_put_escaped(stderr, n < 0 ? fmt : text);
 	fputc('\n', stderr);
@@ -50,6 +61,7 @@ void cli_warnings(const cc_error *e)
 		const char *nl = strchr(s, '\n');
 		size_t len = nl ? (size_t)(nl - s) : strlen(s);
 		char *line = strndup(s, len);
+		clear_pending();
 		fprintf(stderr, "%s: warning: ", cli_prog);
 		if (line != NULL)
 			cli_put_escaped(stderr, line);

@@ -14,6 +14,9 @@ enum { EXIT_OK = 0, EXIT_FAIL = 1, EXIT_USAGE = 2 };
 
 extern const char *cli_prog; /* "camcal" */
 
+/* Set while a progress line without its newline is on the terminal:
+   the next message clears it first. */
+extern int cli_line_pending;
 /* "camcal: ..." on stderr. */
 void cli_msg(const char *fmt, ...)
 #if defined(__GNUC__)
