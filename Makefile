@@ -237,6 +237,7 @@ test-run: $(B)/camcal $(B)/libcamcal.a $(TEST_BIN) $(TEST_CAMCAL) \
 	@echo "== tests/cli.sh"; sh tests/cli.sh $(TEST_CAMCAL)
 	@echo "== tests/hostile.sh"; $(HOSTILE_ENV) sh tests/hostile.sh $(TEST_CAMCAL)
 	@echo "== tests/trust.sh"; sh tests/trust.sh $(TEST_CAMCAL)
+	@echo "== tests/agree.sh"; sh tests/agree.sh $(TEST_CAMCAL)
 	@echo "== tests/board.sh"; sh tests/board.sh $(TEST_CAMCAL)
 	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh $(TEST_CAMCAL) $(TEST_PROBE)
 	@echo "== tests/install.sh"; if [ "$(INSTALL_TEST)" = no ]; then \
@@ -288,6 +289,8 @@ valgrind: deps
 	    sh tests/hostile.sh ./camcal
 	CAMCAL_WRAP="valgrind -q --error-exitcode=99 --leak-check=full" \
 	    sh tests/trust.sh ./camcal
+	CAMCAL_WRAP="valgrind -q --error-exitcode=99 --leak-check=full" \
+	    sh tests/agree.sh ./camcal
 
 camcal.pc: Makefile FORCE
 	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$(LIBDIR)' 'includedir=$(INCDIR)' '' \

@@ -847,6 +847,13 @@ cc_status cc_camera_load(const char *path, cc_calib *c, cc_format *fmt,
  */
 cc_status cc_svg_write(FILE *f, const cc_camera *cam, const cc_corr *pts,
                        size_t n, const unsigned char *kept, cc_error *err);
+/*
+ * The same for an affine camera (model affine): predictions A P + b, the
+ * image width x height (0 x 0: unknown, the frame of the points).
+ */
+cc_status cc_svg_write_affine(FILE *f, const cc_affine *a, int width,
+                              int height, const cc_corr *pts, size_t n,
+                              cc_error *err);
 /* The same for a joint calibration: one panel per view, stacked. */
 cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
                              const cc_view_data *d, int nviews, cc_error *err);

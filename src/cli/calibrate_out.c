@@ -35,15 +35,26 @@ fail:
 	return -1;
 }
 
-/* One residual line: [view] index, observed x y, predicted x y, error. */
+/*
+ * One residual line: [view] index, observed x y, predicted x y, error.
+ * aff: an affine camera's prediction A P + b instead of cam's.
+ */
 static void residual_line(FILE *f, int view, size_t i, const cc_camera *cam,
-                          const cc_corr *p)
+                          const cc_affine *aff, const cc_corr *p)
 {
 	double r[2];
+	cc_status s = CC_OK;
 
 	if (view > 0)
 		fprintf(f, "%d ", view);
-	if (cc_residual(cam, p, r) != CC_OK)
+	if (aff != NULL) {
+		double P[3] = { p->X, p->Y, p->Z }, q[2];
+		cc_affine_project(aff, P, q);
+		r[0] = p->x - q[0], r[1] = p->y - q[1];
+	} else {
+		s = cc_residual(cam, p, r);
+	}
+	if (s != CC_OK)
 		fprintf(f, "%zu %.17g %.17g nan nan nan\n", i, p->x, p->y);
 	else
 		fprintf(f, "%zu %.17g %.17g %.17g %.17g %.17g\n", i, p->x, p->y,
@@ -56,13 +67,15 @@ static void put_residuals(FILE *f, const cc_calib *c, const cc_points *pts,
 	if (d == NULL) {
 		fprintf(f, "# index x y x_pred y_pred error_px\n");
 		for (size_t i = 0; i < pts->n; i++)
-			residual_line(f, 0, i, &c->cam, &pts->p[i]);
+			residual_line(f, 0, i, &c->cam, c->affine ? &c->aff : NULL,
+			              &pts->p[i]);
 		return;
 	}
 	fprintf(f, "# view index x y x_pred y_pred error_px\n");
 	for (int k = 0; k < c->nviews; k++)
 		for (size_t i = 0; i < d[k].n; i++)
-			residual_line(f, k + 1, i, &c->views[k].cam, &d[k].pts[i]);
+			residual_line(f, k + 1, i, &c->views[k].cam, NULL,
+			              &d[k].pts[i]);
 }
 
 static cc_status put_plot(FILE *f, const cc_calib *c, const cc_points *pts,
@@ -70,6 +83,9 @@ static cc_status put_plot(FILE *f, const cc_calib *c, const cc_points *pts,
 {
 	if (d != NULL)
 		return cc_svg_write_views(f, c->views, d, c->nviews, err);
+	if (c->affine)
+		return cc_svg_write_affine(f, &c->aff, c->cam.width, c->cam.height,
+		                           pts->p, pts->n, err);
 	return cc_svg_write(f, &c->cam, pts->p, pts->n, c->inliers, err);
 }
 

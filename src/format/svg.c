@@ -24,6 +24,14 @@
 
 typedef struct { double x0, y0, x1, y1; } svg_box;
 
+/* What predicts the pixels: a camera, or an affine camera (aff set). */
+typedef struct {
+	const cc_camera *cam;  /* NULL when aff is set */
+	const cc_affine *aff;  /* p = A P + b, or NULL */
+	int width, height;     /* the image, 0 when unknown */
+	int mirrored;          /* pixel y points up */
+} svg_src;
+
 typedef struct {
 	svg_box ext;   /* image-pixel region shown in the plot area */
 	svg_box frame; /* the image, or the points' box when its size is unknown */
@@ -59,11 +67,18 @@ static double svg_y(const svg_map *m, double y)
  * The residual of one point, or 0 when it cannot be drawn: not projected,
  * or non-finite (which would poison the statistics and the coordinates).
  */
-static int svg_residual(const cc_camera *cam, const cc_corr *c, double r[2])
+static int svg_residual(const svg_src *src, const cc_corr *c, double r[2])
 {
-	return isfinite(c->x) && isfinite(c->y) &&
-	       cc_residual(cam, c, r) == CC_OK && isfinite(r[0]) &&
-	       isfinite(r[1]);
+	if (!isfinite(c->x) || !isfinite(c->y))
+		return 0;
+	if (src->aff != NULL) { /* observed - A P - b: never "behind" */
+		double P[3] = { c->X, c->Y, c->Z }, p[2];
+		cc_affine_project(src->aff, P, p);
+		r[0] = c->x - p[0], r[1] = c->y - p[1];
+	} else if (cc_residual(src->cam, c, r) != CC_OK) {
+		return 0;
+	}
+	return isfinite(r[0]) && isfinite(r[1]);
 }
 
 /* The nearest (in ratio) of 1, 2, 5 x 10^k to v > 0. */
@@ -102,7 +117,7 @@ static int svg_kept(const svg_stats *st, size_t i)
  * points the fit kept (the rejected ones would set the title and the
  * magnification); and the thinning.
  */
-static void svg_stats_compute(const cc_camera *cam, const cc_corr *pts,
+static void svg_stats_compute(const svg_src *src, const cc_corr *pts,
                               size_t n, const unsigned char *kept,
                               svg_stats *st)
 {
@@ -118,7 +133,7 @@ static void svg_stats_compute(const cc_camera *cam, const cc_corr *pts,
 			st->rejected++;
 			continue;
 		}
-		if (!svg_residual(cam, &pts[i], r)) {
+		if (!svg_residual(src, &pts[i], r)) {
 			st->failed++;
 			continue;
 		}
@@ -168,15 +183,15 @@ static svg_box svg_grow(svg_box b, double d)
  * The frame (image, or the points' box with a margin) and the region shown:
  * the frame and every observed point, so points outside the image show.
  */
-static void svg_regions(const cc_camera *cam, const cc_corr *pts, size_t n,
+static void svg_regions(const svg_src *src, const cc_corr *pts, size_t n,
                         svg_map *m)
 {
 	svg_box bb;
 	int any = svg_bbox(pts, n, &bb);
 
-	m->known = cam->width > 0 && cam->height > 0;
+	m->known = src->width > 0 && src->height > 0;
 	if (m->known) {
-		svg_box img = { 0, 0, cam->width, cam->height };
+		svg_box img = { 0, 0, src->width, src->height };
 		m->frame = img;
 		if (any) {
 			img.x0 = fmin(img.x0, bb.x0), img.x1 = fmax(img.x1, bb.x1);
@@ -197,14 +212,14 @@ static void svg_regions(const cc_camera *cam, const cc_corr *pts, size_t n,
 }
 
 /* Scale and picture size; CC_ERR_INVAL when coordinates overflow. */
-static cc_status svg_layout(const cc_camera *cam, const cc_corr *pts,
+static cc_status svg_layout(const svg_src *src, const cc_corr *pts,
                             size_t n, svg_map *m, cc_error *err)
 {
 	double ew, eh;
 
 	memset(m, 0, sizeof *m);
-	svg_regions(cam, pts, n, m);
-	m->flip = cam->mirrored != 0;
+	svg_regions(src, pts, n, m);
+	m->flip = src->mirrored != 0;
 	ew = m->ext.x1 - m->ext.x0;
 	eh = m->ext.y1 - m->ext.y0;
 	if (!isfinite(ew) || !isfinite(eh) || !(ew > 0) || !(eh > 0))
@@ -229,7 +244,7 @@ static void svg_magnification(const svg_map *m, svg_stats *st)
 		st->mag = svg_nice_round(SVG_TARGET * diag / st->mean);
 }
 
-static void svg_header(FILE *f, const svg_map *m, const cc_camera *cam,
+static void svg_header(FILE *f, const svg_map *m, const svg_src *src,
                        const svg_stats *st)
 {
 	if (m->panel < 0)
@@ -257,7 +272,7 @@ static void svg_header(FILE *f, const svg_map *m, const cc_camera *cam,
 	fprintf(f, "</text>\n<text x=\"%.2f\" y=\"44\" font-size=\"13\">"
 	        "residuals magnified &#215;%g", SVG_LEFT, st->mag);
 	if (m->known)
-		fprintf(f, "; image %d &#215; %d px", cam->width, cam->height);
+		fprintf(f, "; image %d &#215; %d px", src->width, src->height);
 	else
 		fprintf(f, "; image size unknown: frame of the points");
 	if (m->flip)
@@ -342,7 +357,7 @@ static void svg_axes(FILE *f, const svg_map *m)
  * the plot; the other is cut at SVG_FAR, keeping the direction, so that a
  * wild outlier cannot write a number no viewer parses; the clip hides it.
  */
-static void svg_vectors(FILE *f, const cc_camera *cam, const cc_corr *pts,
+static void svg_vectors(FILE *f, const svg_src *src, const cc_corr *pts,
                         const svg_map *m, const svg_stats *st)
 {
 	int open = 0;
@@ -350,7 +365,7 @@ static void svg_vectors(FILE *f, const cc_camera *cam, const cc_corr *pts,
 
 	for (size_t i = 0; i < st->n; i += st->step) {
 		double dx, dy, len;
-		if (!svg_kept(st, i) || !svg_residual(cam, &pts[i], r))
+		if (!svg_kept(st, i) || !svg_residual(src, &pts[i], r))
 			continue;
 		dx = -r[0] * st->mag * m->s;
 		dy = (m->flip ? r[1] : -r[1]) * st->mag * m->s;
@@ -370,7 +385,7 @@ static void svg_vectors(FILE *f, const cc_camera *cam, const cc_corr *pts,
 }
 
 /* Observed points (open circles) and reprojected ones (dots). */
-static void svg_points(FILE *f, const cc_camera *cam, const cc_corr *pts,
+static void svg_points(FILE *f, const svg_src *src, const cc_corr *pts,
                        const svg_map *m, const svg_stats *st, int predicted)
 {
 	double r[2];
@@ -380,7 +395,7 @@ static void svg_points(FILE *f, const cc_camera *cam, const cc_corr *pts,
 	                       "stroke-width=\"1\">\n");
 	for (size_t i = 0; i < st->n; i += st->step) {
 		double x, y;
-		if (!svg_kept(st, i) || !svg_residual(cam, &pts[i], r))
+		if (!svg_kept(st, i) || !svg_residual(src, &pts[i], r))
 			continue;
 		x = pts[i].x - (predicted ? r[0] : 0);
 		y = pts[i].y - (predicted ? r[1] : 0);
@@ -436,45 +451,74 @@ static void svg_legend(FILE *f, const svg_map *m, const svg_stats *st)
 }
 
 /* One picture, or one panel of a stack (m->panel, m->yoff set). */
-static void svg_draw(FILE *f, const cc_camera *cam, const cc_corr *pts,
+static void svg_draw(FILE *f, const svg_src *src, const cc_corr *pts,
                      size_t n, const unsigned char *kept, svg_map *m)
 {
 	svg_stats st;
 
-	svg_stats_compute(cam, pts, n, kept, &st);
+	svg_stats_compute(src, pts, n, kept, &st);
 	svg_magnification(m, &st);
-	svg_header(f, m, cam, &st);
+	svg_header(f, m, src, &st);
 	svg_frame(f, m);
 	svg_axes(f, m);
 	/* Vectors under the circles, dots on top, as in the chapter's figures. */
-	svg_vectors(f, cam, pts, m, &st);
-	svg_points(f, cam, pts, m, &st, 0);
-	svg_points(f, cam, pts, m, &st, 1);
+	svg_vectors(f, src, pts, m, &st);
+	svg_points(f, src, pts, m, &st, 0);
+	svg_points(f, src, pts, m, &st, 1);
 	svg_rejected(f, pts, m, &st);
 	svg_legend(f, m, &st);
 	fprintf(f, "</svg>\n");
 }
 
-cc_status cc_svg_write(FILE *f, const cc_camera *cam, const cc_corr *pts,
-                       size_t n, const unsigned char *kept, cc_error *err)
+static svg_src svg_camera(const cc_camera *cam)
+{
+	svg_src src = { cam, NULL, cam->width, cam->height, cam->mirrored };
+
+	return src;
+}
+
+/* One picture of src's residuals. */
+static cc_status svg_write_one(FILE *f, const svg_src *src,
+                               const cc_corr *pts, size_t n,
+                               const unsigned char *kept, cc_error *err)
 {
 	svg_map m;
 	cc_status s;
 
-	if (f == NULL || cam == NULL || (pts == NULL && n > 0))
-		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
-		               "cc_svg_write: NULL argument");
-	if ((s = svg_layout(cam, pts, n, &m, err)) != CC_OK)
+	if ((s = svg_layout(src, pts, n, &m, err)) != CC_OK)
 		return s;
 	m.panel = -1;
 	m.yoff = 0;
-	svg_draw(f, cam, pts, n, kept, &m);
+	svg_draw(f, src, pts, n, kept, &m);
 	if (ferror(f))
 		return cci_fail(err, CC_ERR_IO, NULL, 0,
 		               "writing the SVG plot failed");
 	return CC_OK;
 }
 
+cc_status cc_svg_write(FILE *f, const cc_camera *cam, const cc_corr *pts,
+                       size_t n, const unsigned char *kept, cc_error *err)
+{
+	svg_src src;
+
+	if (f == NULL || cam == NULL || (pts == NULL && n > 0))
+		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
+		               "cc_svg_write: NULL argument");
+	src = svg_camera(cam);
+	return svg_write_one(f, &src, pts, n, kept, err);
+}
+
+cc_status cc_svg_write_affine(FILE *f, const cc_affine *a, int width,
+                              int height, const cc_corr *pts, size_t n,
+                              cc_error *err)
+{
+	svg_src src = { NULL, a, width, height, 0 };
+
+	if (f == NULL || a == NULL || (pts == NULL && n > 0))
+		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
+		               "cc_svg_write_affine: NULL argument");
+	return svg_write_one(f, &src, pts, n, NULL, err);
+}
 cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
                              const cc_view_data *d, int nviews, cc_error *err)
 {
@@ -486,7 +530,8 @@ cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
 		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
 		               "cc_svg_write_views: NULL argument");
 	for (int k = 0; k < nviews; k++) {
-		if ((s = svg_layout(&vr[k].cam, d[k].pts, d[k].n, &m, err)) != CC_OK)
+		svg_src src = svg_camera(&vr[k].cam);
+		if ((s = svg_layout(&src, d[k].pts, d[k].n, &m, err)) != CC_OK)
 			return s;
 		H += m.H;
 	}
@@ -496,10 +541,11 @@ cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
 	        SVG_W, H, SVG_W, H);
 	H = 0;
 	for (int k = 0; k < nviews; k++) {
-		svg_layout(&vr[k].cam, d[k].pts, d[k].n, &m, err);
+		svg_src src = svg_camera(&vr[k].cam);
+		svg_layout(&src, d[k].pts, d[k].n, &m, err);
 		m.panel = k;
 		m.yoff = H;
-		svg_draw(f, &vr[k].cam, d[k].pts, d[k].n, vr[k].inliers, &m);
+		svg_draw(f, &src, d[k].pts, d[k].n, vr[k].inliers, &m);
 		H += m.H;
 	}
 	fprintf(f, "</svg>\n");

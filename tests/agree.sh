@@ -1,0 +1,69 @@
+#!/bin/sh
+# tests/agree.sh - what camcal writes agrees with itself: the residuals and
+# the plot with the fit, the options with each other, a header with its
+# columns, a file's figures with its numbers.  Each case guards a problem a
+# second adversarial review found (the number in brackets is its item).
+#
+#   sh tests/agree.sh ./camcal
+#   CAMCAL_WRAP="valgrind -q --error-exitcode=99" sh tests/agree.sh ./camcal
+#
+# Every case prints "ok - NAME" or "FAIL - NAME: DETAIL"; the last line is
+# "N passed, N failed".
+
+CAMCAL=${1:-./camcal}
+case $CAMCAL in
+	/*) ;;
+	*) CAMCAL=$(pwd)/$CAMCAL ;;
+esac
+CAMCAL_WRAP=${CAMCAL_WRAP-}
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+SAMPLE=$ROOT/data/sample.txt
+
+T=$(mktemp -d "${TMPDIR:-/tmp}/camcal-agree.XXXXXX") || exit 1
+trap 'rm -rf "$T"' EXIT
+trap 'exit 1' HUP INT TERM
+cd "$T" || exit 1
+
+PASS=0
+FAILN=0
+ok() { PASS=$((PASS + 1)); echo "ok - $1"; }
+fail() { FAILN=$((FAILN + 1)); echo "FAIL - $1: $2"; }
+check() { # NAME CONDITION-STATUS DETAIL
+	if [ "$2" -eq 0 ]; then ok "$1"; else fail "$1" "$3"; fi
+}
+run() {
+	$CAMCAL_WRAP "$CAMCAL" "$@" >out 2>err </dev/null
+	rc=$?
+}
+what() { echo "exit $rc, stderr '$(head -n 1 err | cut -c 1-160)'"; }
+yget() { # FILE KEY: a top-level or fit. scalar of a camcal file
+	awk -v k="$2" '
+		BEGIN { n = split(k, p, ".") }
+		n == 1 && $1 == p[1] ":" { sub(/^[^:]*: */, ""); print; exit }
+		n == 2 && $0 ~ "^" p[1] ":" { in1 = 1; next }
+		n == 2 && in1 && /^[^ ]/ { in1 = 0 }
+		n == 2 && in1 && $1 == p[2] ":" { sub(/^[^:]*: */, ""); print; exit }' "$1"
+}
+# near A B TOL: |A - B| <= TOL |B|
+near() { awk -v a="$1" -v b="$2" -v t="$3" 'BEGIN { d = a - b; if (d < 0) d = -d; m = b < 0 ? -b : b; exit !(a != "" && d <= t * m) }'; }
+# rms FILE: the RMS of a residual table's last column
+rms() { awk '!/^#/ { s += $NF * $NF; n++ } END { if (n) printf "%.17g\n", sqrt(s / n) }' "$1"; }
+
+grep -v '^#' "$SAMPLE" >pts.txt
+
+# ---------------------------------------------------------------------------
+# [23] an affine camera's residuals and plot are its predictions A P + b
+run calibrate --model affine --residuals aff.res --plot aff.svg pts.txt
+check "[23] --model affine --residuals: no nan, the RMS of fit.rms_px (1e-12)" \
+    "$([ $rc -eq 0 ] && ! grep -q nan aff.res &&
+       [ "$(grep -vc '^#' aff.res)" = "$(yget out fit.points)" ] &&
+       near "$(rms aff.res)" "$(yget out fit.rms_px)" 1e-12; echo $?)" \
+    "$(what), RMS $(rms aff.res) vs $(yget out fit.rms_px)"
+title=$(grep -o 'RMS [0-9.e+-]* px' aff.svg)
+want=$(awk -v r="$(yget out fit.rms_px)" 'BEGIN { printf "RMS %.3g px\n", r }')
+check "[23] --model affine --plot: the title's RMS is fit.rms_px, every point drawn" \
+    "$([ "$title" = "$want" ] && ! grep -q 'not projected' aff.svg; echo $?)" \
+    "title '$title', want '$want'"
+
+echo "$PASS passed, $FAILN failed"
+[ "$FAILN" -eq 0 ]
