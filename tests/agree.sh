@@ -65,5 +65,32 @@ check "[23] --model affine --plot: the title's RMS is fit.rms_px, every point dr
     "$([ "$title" = "$want" ] && ! grep -q 'not projected' aff.svg; echo $?)" \
     "title '$title', want '$want'"
 
+# [7] project: --camera-frame with --view conflicts; a view the file does
+# not have is found in it (exit 1, as EXIT STATUS says); standard input
+# named twice is refused
+for k in 1 2 3; do awk -v k=$k 'NF == 5 && $k == 0' pts.txt >face$k.txt; done
+run calibrate --joint --distortion brown --zero-skew -o faces.yaml face1.txt face2.txt face3.txt
+run calibrate -o one.yaml pts.txt
+printf '1 2 10\n' >p3.txt
+run project --view 2 --camera-frame faces.yaml p3.txt
+check "[7] project --view 2 --camera-frame: exit 2, nothing written" \
+    "$([ $rc -eq 2 ] && [ ! -s out ] && grep -q conflict err; echo $?)" "$(what)"
+for v in "0 faces.yaml" "1 one.yaml"; do
+	set -- $v
+	run project --view "$1" "$2" p3.txt
+	check "[7] project --view $1 $2: no such view, exit 1" \
+	    "$([ $rc -eq 1 ] && grep -q 'no view' err; echo $?)" "$(what)"
+done
+for name in /dev/fd/0 /dev/stdin; do
+	[ -e "$name" ] || continue
+	cat one.yaml | "$CAMCAL" project - "$name" >out 2>err
+	rc=$?
+	check "[7] cat cam | project - $name: both standard input, exit 2" \
+	    "$([ $rc -eq 2 ] && grep -q 'standard input' err; echo $?)" "$(what)"
+done
+"$CAMCAL" project one.yaml p3.txt <p3.txt >out 2>err
+rc=$?
+check "[7] project CAM FILE < FILE: not standard input twice" "$([ $rc -eq 0 ] && [ -s out ]; echo $?)" "$(what)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

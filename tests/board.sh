@@ -192,7 +192,7 @@ for v in 2 v3.txt; do
 	    "$([ $rc -eq 0 ] && paste -d ' ' out "$want" | awk '{ d = ($1 - $3)^2 + ($2 - $4)^2; if (d > 1e-12) bad = 1 } END { exit bad }'; echo $?)" "$(what)"
 done
 run project --view 9 joint.yaml obj.txt
-check "project --view 9 of 4 views: usage error" "$([ $rc -eq 2 ] && grep -q 'no view' err; echo $?)" "$(what)"
+check "project --view 9 of 4 views: an error found in the file (exit 1)" "$([ $rc -eq 1 ] && grep -q 'no view' err; echo $?)" "$(what)"
 printf '0 0 1000\n10 -20 500\n' >cf.txt
 run project --camera-frame joint.yaml cf.txt
 check "project --camera-frame: (0, 0, Z) lands on the principal point" \

@@ -8,6 +8,8 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "cli.h"
 #include "cmd.h"
@@ -160,6 +162,16 @@ cc_status cli_fail(cc_error *err, cc_status s, const char *where, long line,
 const char *cli_display_name(const char *path)
 {
 	return strcmp(path, "-") == 0 ? "<stdin>" : path;
+}
+
+int cli_is_stdin(const char *path)
+{
+	struct stat sp, s0;
+
+	if (strcmp(path, "-") == 0)
+		return 1;
+	return fstat(STDIN_FILENO, &s0) == 0 && stat(path, &sp) == 0 &&
+	       sp.st_dev == s0.st_dev && sp.st_ino == s0.st_ino;
 }
 
 /* Read the camera at path into a new cc_calib; NULL after a message. */

@@ -55,6 +55,11 @@ void cli_put_escaped(FILE *f, const char *s);
 
 /* "<stdin>" for "-", else the path itself: how messages name an input. */
 const char *cli_display_name(const char *path);
+/*
+ * 1 when path names standard input: "-", or a name of the file open on
+ * descriptor 0 (/dev/stdin, /dev/fd/0, the file redirected).
+ */
+int cli_is_stdin(const char *path);
 /* Read the camera at path into a new cc_calib; NULL after a message. */
 cc_calib *cli_load_camera(const char *path, cc_format *fmt);
 /* Release a camera cli_load_camera made (NULL: nothing). */

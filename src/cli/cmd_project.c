@@ -91,9 +91,10 @@ static int choose_pose(project_ctx *pc, const char *name)
 				if (strcmp(c->view_names[i], pc->view) == 0)
 					k = i + 1;
 		if (k == 0) {
+			/* found in the file, after reading it: exit 1 */
 			cli_msg("%s: no view '%s' (the file has %d)", name, pc->view,
 			        c->nviews);
-			return c->nviews > 0 ? EXIT_USAGE : EXIT_FAIL;
+			return EXIT_FAIL;
 		}
 		memcpy(pc->cam.R, c->views[k - 1].cam.R, sizeof pc->cam.R);
 		memcpy(pc->cam.t, c->views[k - 1].cam.t, sizeof pc->cam.t);
@@ -127,9 +128,18 @@ static int parse(int argc, char **argv, project_ctx *pc, const char **cam,
 	}
 	if (argc - optind < 1 || argc - optind > 2)
 		return cmd_usage_error(CMD_PROJECT_USAGE);
+	if (pc->cframe && pc->view != NULL) {
+		cli_msg("--camera-frame and --view conflict: the points are in "
+		        "the camera's frame or in a view's world frame");
+		return EXIT_USAGE;
+	}
+	if (pc->view != NULL && pc->view[0] == '\0') {
+		cli_msg("--view: an empty view name");
+		return EXIT_USAGE;
+	}
 	*cam = argv[optind];
 	*in = argc - optind == 2 ? argv[optind + 1] : "-";
-	if (strcmp(*cam, "-") == 0 && strcmp(*in, "-") == 0) {
+	if (cli_is_stdin(*cam) && cli_is_stdin(*in)) {
 		cli_msg("the camera and the points cannot both be standard input");
 		return EXIT_USAGE;
 	}
