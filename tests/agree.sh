@@ -92,5 +92,22 @@ done
 rc=$?
 check "[7] project CAM FILE < FILE: not standard input twice" "$([ $rc -eq 0 ] && [ -s out ]; echo $?)" "$(what)"
 
+# [21] the plot's frame: the image, or the points kept; a dropped outlier
+# far outside is marked at the edge, and does not squeeze the others
+span() { # SVG: the x extent of the observed-point circles (plot units)
+	grep -o '<circle cx="[0-9.]*" cy="[0-9.]*" r="3.5"/>' "$1" |
+	    awk -F'"' 'NR == 1 || $2 < lo { lo = $2 } NR == 1 || $2 > hi { hi = $2 } END { print hi - lo + 0 }'
+}
+awk 'NR == 20 { print "0 20 240 46242.6983 54.440959"; next } { print }' pts.txt >typo.txt
+awk 'NR == 20 { print "0 0 0 1e10 250.45"; next } { print }' pts.txt >far.txt
+for c in "typo.txt --image-size 768x576" "far.txt"; do
+	set -- $c
+	run calibrate --ransac --plot far.svg "$@"
+	check "[21] --ransac --plot $*: the kept points span the plot, the outlier at its edge" \
+	    "$([ $rc -eq 0 ] && awk -v s="$(span far.svg)" 'BEGIN { exit !(s > 400) }' &&
+	       grep -q 'class="outside"' far.svg && grep -q 'beyond the frame' far.svg; echo $?)" \
+	    "$(what), span $(span far.svg) of about 800"
+done
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

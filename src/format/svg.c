@@ -48,6 +48,7 @@ typedef struct {
 	const unsigned char *kept; /* NULL, or 0 for each rejected point */
 	size_t n, failed; /* all points, and those that could not be projected */
 	size_t rejected;  /* points rejected by the fit, drawn apart */
+	size_t outside;   /* rejected points outside the region shown */
 	size_t step, drawn; /* every step-th point is drawn, drawn in all */
 	double rms, max, mean; /* pixels, over the projected points */
 	double mag;    /* residual magnification */
@@ -61,6 +62,13 @@ static double svg_x(const svg_map *m, double x)
 static double svg_y(const svg_map *m, double y)
 {
 	return SVG_TOP + (m->flip ? m->ext.y1 - y : y - m->ext.y0) * m->s;
+}
+
+/* A point outside the region shown (an infinite one too). */
+static int svg_outside(const svg_map *m, double x, double y)
+{
+	return !(x >= m->ext.x0 && x <= m->ext.x1 && y >= m->ext.y0 &&
+	         y <= m->ext.y1);
 }
 
 /*
@@ -152,14 +160,18 @@ static void svg_stats_compute(const svg_src *src, const cc_corr *pts,
 	st->drawn = (n + st->step - 1) / st->step;
 }
 
-/* The bounding box of the finite observed points; 0 when there are none. */
-static int svg_bbox(const cc_corr *pts, size_t n, svg_box *b)
+/*
+ * The bounding box of the finite observed points the fit kept (kept NULL:
+ * all); 0 when there are none.
+ */
+static int svg_bbox(const cc_corr *pts, size_t n, const unsigned char *kept,
+                    svg_box *b)
 {
 	int any = 0;
 
 	for (size_t i = 0; i < n; i++) {
 		double x = pts[i].x, y = pts[i].y;
-		if (!isfinite(x) || !isfinite(y))
+		if (!isfinite(x) || !isfinite(y) || (kept != NULL && !kept[i]))
 			continue;
 		if (!any) {
 			b->x0 = b->x1 = x, b->y0 = b->y1 = y, any = 1;
@@ -180,14 +192,17 @@ static svg_box svg_grow(svg_box b, double d)
 }
 
 /*
- * The frame (image, or the points' box with a margin) and the region shown:
- * the frame and every observed point, so points outside the image show.
+ * The frame (image, or the kept points' box with a margin) and the region
+ * shown: the frame and every kept point, so kept points outside the image
+ * show.  The points the fit dropped set neither: one wild outlier would
+ * squeeze the others into a dot; svg_rejected marks those outside at the
+ * edge.
  */
 static void svg_regions(const svg_src *src, const cc_corr *pts, size_t n,
-                        svg_map *m)
+                        const unsigned char *kept, svg_map *m)
 {
 	svg_box bb;
-	int any = svg_bbox(pts, n, &bb);
+	int any = svg_bbox(pts, n, kept, &bb);
 
 	m->known = src->width > 0 && src->height > 0;
 	if (m->known) {
@@ -213,12 +228,13 @@ static void svg_regions(const svg_src *src, const cc_corr *pts, size_t n,
 
 /* Scale and picture size; CC_ERR_INVAL when coordinates overflow. */
 static cc_status svg_layout(const svg_src *src, const cc_corr *pts,
-                            size_t n, svg_map *m, cc_error *err)
+                            size_t n, const unsigned char *kept, svg_map *m,
+                            cc_error *err)
 {
 	double ew, eh;
 
 	memset(m, 0, sizeof *m);
-	svg_regions(src, pts, n, m);
+	svg_regions(src, pts, n, kept, m);
 	m->flip = src->mirrored != 0;
 	ew = m->ext.x1 - m->ext.x0;
 	eh = m->ext.y1 - m->ext.y0;
@@ -266,7 +282,12 @@ static void svg_header(FILE *f, const svg_map *m, const svg_src *src,
 	        st->n - st->rejected, st->n - st->rejected == 1 ? "" : "s",
 	        st->rms, st->max);
 	if (st->rejected > 0)
-		fprintf(f, " (%zu rejected, grey crosses)", st->rejected);
+		fprintf(f, " (%zu rejected, grey crosses", st->rejected);
+	if (st->outside > 0)
+		fprintf(f, "; %zu beyond the frame, circled at its edge",
+		        st->outside);
+	if (st->rejected > 0)
+		fprintf(f, ")");
 	if (st->failed > 0)
 		fprintf(f, ", %zu not projected (skipped)", st->failed);
 	fprintf(f, "</text>\n<text x=\"%.2f\" y=\"44\" font-size=\"13\">"
@@ -409,22 +430,46 @@ static void svg_points(FILE *f, const svg_src *src, const cc_corr *pts,
 	fprintf(f, "</g>\n");
 }
 
-/* The rejected points: grey crosses where they were observed. */
+/*
+ * The rejected points: grey crosses where they were observed; one outside
+ * the region shown (it does not set the frame) is clamped to its edge and
+ * circled there, in the direction it lies.
+ */
 static void svg_rejected(FILE *f, const cc_corr *pts, const svg_map *m,
                          const svg_stats *st)
 {
+	int edge = 0;
+
 	if (st->rejected == 0)
 		return;
 	fprintf(f, "<path clip-path=\"url(#plot%d)\" fill=\"none\" "
 	        "stroke=\"#888\" stroke-width=\"1.2\" d=\"", m->panel + 1);
 	for (size_t i = 0; i < st->n; i += st->step) {
-		double x, y;
-		if (svg_kept(st, i) || !isfinite(pts[i].x) || !isfinite(pts[i].y))
+		double x = pts[i].x, y = pts[i].y;
+		if (svg_kept(st, i) || isnan(x) || isnan(y))
 			continue;
-		x = svg_x(m, pts[i].x), y = svg_y(m, pts[i].y);
-		fprintf(f, "M%.2f %.2fl6 6m0 -6l-6 6\n", x - 3, y - 3);
+		if (svg_outside(m, x, y)) {
+			edge = 1;
+			x = fmin(fmax(x, m->ext.x0), m->ext.x1);
+			y = fmin(fmax(y, m->ext.y0), m->ext.y1);
+		}
+		fprintf(f, "M%.2f %.2fl6 6m0 -6l-6 6\n", svg_x(m, x) - 3,
+		        svg_y(m, y) - 3);
 	}
 	fprintf(f, "\"/>\n");
+	if (!edge)
+		return;
+	fprintf(f, "<g fill=\"none\" stroke=\"#888\" stroke-width=\"1\">\n");
+	for (size_t i = 0; i < st->n; i += st->step) {
+		double x = pts[i].x, y = pts[i].y;
+		if (svg_kept(st, i) || isnan(x) || isnan(y) || !svg_outside(m, x, y))
+			continue;
+		x = fmin(fmax(x, m->ext.x0), m->ext.x1);
+		y = fmin(fmax(y, m->ext.y0), m->ext.y1);
+		fprintf(f, "<circle class=\"outside\" cx=\"%.2f\" cy=\"%.2f\" "
+		        "r=\"6\"/>\n", svg_x(m, x), svg_y(m, y));
+	}
+	fprintf(f, "</g>\n");
 }
 
 /* The legend, with a bar giving the magnified length of a round residual. */
@@ -457,6 +502,9 @@ static void svg_draw(FILE *f, const svg_src *src, const cc_corr *pts,
 	svg_stats st;
 
 	svg_stats_compute(src, pts, n, kept, &st);
+	for (size_t i = 0; i < n; i++)
+		st.outside += !svg_kept(&st, i) && !isnan(pts[i].x) &&
+		              !isnan(pts[i].y) && svg_outside(m, pts[i].x, pts[i].y);
 	svg_magnification(m, &st);
 	svg_header(f, m, src, &st);
 	svg_frame(f, m);
@@ -485,7 +533,7 @@ static cc_status svg_write_one(FILE *f, const svg_src *src,
 	svg_map m;
 	cc_status s;
 
-	if ((s = svg_layout(src, pts, n, &m, err)) != CC_OK)
+	if ((s = svg_layout(src, pts, n, kept, &m, err)) != CC_OK)
 		return s;
 	m.panel = -1;
 	m.yoff = 0;
@@ -531,7 +579,8 @@ cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
 		               "cc_svg_write_views: NULL argument");
 	for (int k = 0; k < nviews; k++) {
 		svg_src src = svg_camera(&vr[k].cam);
-		if ((s = svg_layout(&src, d[k].pts, d[k].n, &m, err)) != CC_OK)
+		if ((s = svg_layout(&src, d[k].pts, d[k].n, vr[k].inliers, &m,
+		                    err)) != CC_OK)
 			return s;
 		H += m.H;
 	}
@@ -542,7 +591,7 @@ cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
 	H = 0;
 	for (int k = 0; k < nviews; k++) {
 		svg_src src = svg_camera(&vr[k].cam);
-		svg_layout(&src, d[k].pts, d[k].n, &m, err);
+		svg_layout(&src, d[k].pts, d[k].n, vr[k].inliers, &m, err);
 		m.panel = k;
 		m.yoff = H;
 		svg_draw(f, &src, d[k].pts, d[k].n, vr[k].inliers, &m);
