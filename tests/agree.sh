@@ -109,5 +109,35 @@ for c in "typo.txt --image-size 768x576" "far.txt"; do
 	    "$(what), span $(span far.svg) of about 800"
 done
 
+# [13] a view given twice is warned like a repeated point; views that
+# share a name keep it, and project --view refuses the ambiguous name
+view() { awk -v ax="$1" -v ay="$2" 'BEGIN { cx = cos(ax); sx = sin(ax); cy = cos(ay); sy = sin(ay)
+	for (r = 0; r < 6; r++) for (c = 0; c < 9; c++) { X = 25 * c - 100; Y = 25 * r - 62.5; y1 = cx * Y; z1 = sx * Y
+	x = cy * X + sy * z1 + 10; y = y1 - 5; z = -sy * X + cy * z1 + 600; printf "%.17g %.17g\n", 800 * x / z + 330, 790 * y / z + 245 } }'; }
+view 0.3 0.1 >b1.txt; view -0.2 0.35 >b2.txt; view 0.1 -0.4 >b3.txt; view -0.35 -0.15 >b4.txt
+{ echo "# filename x y level"; for i in 1 2 3 4; do awk -v f=img$i.png '{ print f, $1, $2, 0 }' b$i.txt; done; } >c.vnl
+B="--board 9x6 --square 25 --distortion brown --radial 0 --zero-skew"
+run calibrate $B b1.txt b2.txt b3.txt b4.txt
+check "[13] four distinct views: no warning" "$([ $rc -eq 0 ] && [ ! -s err ]; echo $?)" "$(what)"
+run calibrate $B b1.txt b2.txt b3.txt b4.txt b1.txt
+check "[13] a file given twice: warned, view 5 = view 1, and the shared name" \
+    "$([ $rc -eq 0 ] && grep -q '1 of 5 views repeats an earlier view exactly (view 5 = view 1)' err &&
+       grep -q 'name of an earlier one (the first: view 5 = view 1, b1.txt)' err; echo $?)" "$(what)"
+run calibrate $B -o twice.yaml c.vnl c.vnl
+check "[13] a corners.vnl given twice: 4 of 8 views warned" \
+    "$([ $rc -eq 0 ] && grep -q '4 of 8 views repeat an earlier view exactly (view 5 = view 1, view 6 = view 2' err; echo $?)" "$(what)"
+awk '$1 == "img3.png" { $1 = "img1.png" } { print }' c.vnl >dupname.vnl
+run calibrate $B dupname.vnl
+check "[13] an image name met twice (other corners): the name warned, not a repeat" \
+    "$([ $rc -eq 0 ] && grep -q '1 of 4 views has the name of an earlier one (the first: view 3 = view 1, img1.png)' err &&
+       ! grep -q 'repeats an earlier view' err; echo $?)" "$(what)"
+run board 9x6 --square 25
+cp out corners.txt
+run project --view img1.png twice.yaml corners.txt
+check "[13] project --view NAME that two views have: refused, exit 1" \
+    "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q 'views 1 and 5 are both named' err; echo $?)" "$(what)"
+run project --view 5 twice.yaml corners.txt
+check "[13] project --view 5 of the same file: its number works" "$([ $rc -eq 0 ] && [ -s out ]; echo $?)" "$(what)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

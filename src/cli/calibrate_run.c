@@ -249,6 +249,32 @@ static void check_sides(const joint_mem *m)
 			        "swapped?)", k + 1, m->v.names[k]);
 }
 
+/*
+ * Views that share a name (a file given twice, an image met twice in a
+ * corners.vnl): the camera file keeps the names as given, and project
+ * refuses such a name for --view (its number tells them apart).
+ */
+static void check_names(const viewset *v)
+{
+	int count = 0, first = 0, of = 0;
+
+	for (int k = 1; k < v->n; k++)
+		for (int j = 0; j < k; j++)
+			if (strcmp(v->names[j], v->names[k]) == 0) {
+				if (count++ == 0)
+					first = k, of = j;
+				break;
+			}
+	if (count == 0)
+		return;
+	fprintf(stderr, "%s: warning: %d of %d views %s the name of an "
+	        "earlier one (the first: view %d = view %d, ", cli_prog, count,
+	        v->n, count == 1 ? "has" : "have", first + 1, of + 1);
+	cli_put_escaped(stderr, v->names[first]);
+	fprintf(stderr, "); project --view takes their numbers, not the "
+	        "name\n");
+}
+
 /* Load and calibrate the views; 0, or -1 after a message. */
 static int joint_calibrate(const options *o, int nfiles, char **files,
                            joint_mem *m)
@@ -271,6 +297,7 @@ static int joint_calibrate(const options *o, int nfiles, char **files,
 		return -1;
 	}
 	cli_warnings(&err);
+	check_names(&m->v);
 	m->c->view_names = (const char *const *)m->v.names;
 	m->c->cam.width = o->width;
 	m->c->cam.height = o->height;

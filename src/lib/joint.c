@@ -302,6 +302,51 @@ static cc_status count_points(const cc_view_data *views, int nviews,
 	return CC_OK;
 }
 
+/* 1 when views a and b hold the same points, all five coordinates. */
+static int same_view(const cc_view_data *a, const cc_view_data *b)
+{
+	if (a->n != b->n || a->n == 0)
+		return 0;
+	for (size_t i = 0; i < a->n; i++) {
+		const cc_corr *p = &a->pts[i], *q = &b->pts[i];
+		if (p->x != q->x || p->y != q->y || p->X != q->X ||
+		    p->Y != q->Y || p->Z != q->Z)
+			return 0;
+	}
+	return 1;
+}
+
+/*
+ * A view that repeats an earlier one point for point (a file given twice,
+ * a corners.vnl concatenated with itself) weighs twice in the fit, as a
+ * repeated point does: the uncertainties shrink (by sqrt 2 when all are
+ * doubled).  Kept, with a warning naming the first few.
+ */
+static void warn_view_repeats(const cc_view_data *views, int nviews,
+                              cc_error *err)
+{
+	char list[160] = "";
+	size_t used = 0;
+	int count = 0;
+
+	for (int k = 1; k < nviews; k++)
+		for (int j = 0; j < k; j++) {
+			if (!same_view(&views[j], &views[k]))
+				continue;
+			if (++count <= 4 && used < sizeof list)
+				used += (size_t)snprintf(list + used, sizeof list - used,
+				                         "%sview %d = view %d",
+				                         count > 1 ? ", " : "", k + 1,
+				                         j + 1);
+			break;
+		}
+	if (count > 0)
+		cci_warn(err, "%d of %d views repeat%s an earlier view exactly "
+		         "(%s%s); a repeat counts again in the fit, so the "
+		         "uncertainties come out too small", count, nviews,
+		         count == 1 ? "s" : "", list, count > 4 ? ", ..." : "");
+}
+
 cc_status cc_calibrate_joint(const cc_view_data *views, int nviews,
                              const cc_calib_opts *o, cc_calib *out,
                              cc_view_result *vres, cc_error *err)
@@ -358,6 +403,8 @@ cc_status cc_calibrate_joint(const cc_view_data *views, int nviews,
 		vres[k].planar = iv[k].planar;
 		cci_warn_repeats(views[k].pts, views[k].n, k + 1, err);
 	}
+	if (s == CC_OK)
+		warn_view_repeats(views, nviews, err);
 	out->inliers = o->inliers;
 	if (s == CC_OK && out->cam.mirrored)
 		cci_warn(err, "the pixel frame is mirrored relative to the world "
