@@ -104,7 +104,9 @@ cc_status cc_points_read(FILE *f, const char *name, cc_points *pts,
 cc_status cc_points_load(const char *path, cc_points *pts, cc_error *err);
 /*
  * The reader underneath: a table of numbers, a row a line, with the same
- * rules (comments, separators, header, CRLF).  ncol > 0 requires exactly
+ * rules (comments, separators, CRLF; a header, which must name as many
+ * columns as the first data row has, and the coordinates' own names in
+ * the order X Y Z x y, design §1).  ncol > 0 requires exactly
  * that many columns (cols names them in messages); 0 accepts any number up
  * to CC_TABLE_MAXCOL.  fn is called for every data row with its k values
  * and line number (LONG_MAX past it, as in cc_error); a status other than CC_OK stops the read and is

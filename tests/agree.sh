@@ -139,5 +139,25 @@ check "[13] project --view NAME that two views have: refused, exit 1" \
 run project --view 5 twice.yaml corners.txt
 check "[13] project --view 5 of the same file: its number works" "$([ $rc -eq 0 ] && [ -s out ]; echo $?)" "$(what)"
 
+# [14] a header that contradicts the columns is refused, naming its line
+awk 'BEGIN { print "u v X Y Z" } { print $4, $5, $1, $2, $3 }' pts.txt >uvfirst.txt
+run calibrate uvfirst.txt
+check "[14] 'u v X Y Z' over pixels-first columns: refused at file:1" \
+    "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q '^camcal: uvfirst.txt:1: the header .u v X Y Z. orders the columns' err; echo $?)" "$(what)"
+{ echo "# a comment"; echo "X Y Z"; cat pts.txt; } >three.txt
+run calibrate three.txt
+check "[14] three names over five columns: refused at the header's line (2)" \
+    "$([ $rc -eq 1 ] && grep -q '^camcal: three.txt:2: the header names 3 columns' err; echo $?)" "$(what)"
+run calibrate -o cam.yaml pts.txt
+printf 'X Y\n1 2 30\n' >two.txt
+run project cam.yaml two.txt
+check "[14] project: two names over three columns: refused at file:1" \
+    "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q 'two.txt:1: the header names 2 columns' err; echo $?)" "$(what)"
+for h in "X Y Z x y" "x_mm y_mm z_mm u_px v_px" '"X","Y","Z","u","v"' "a b c d e"; do
+	{ echo "$h"; cat pts.txt; } >named.txt
+	run calibrate named.txt
+	check "[14] the header '$h' over X Y Z x y: accepted" "$([ $rc -eq 0 ]; echo $?)" "$(what)"
+done
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -316,6 +316,116 @@ static char *not_header(char *s)
 	return NULL;
 }
 
+/*
+ * What a header says of its columns: how many it names, and for names
+ * camcal's own documentation uses (X Y Z x y, x_mm ... u_px v_px) the
+ * coordinate each names, so that a reordering ("u v X Y Z", pixels first)
+ * is refused rather than read as world points.
+ */
+enum { AX_NONE = -1, AX_X, AX_Y, AX_Z, AX_PX, AX_PY };
+
+typedef struct {
+	long line;               /* its line number; 0: no header */
+	int count;               /* the names */
+	int axis[CC_TABLE_MAXCOL]; /* each name's coordinate, or AX_NONE */
+	char text[96];           /* its first bytes, for messages */
+} header;
+
+/* The coordinate a name of n bytes at s (quotes included) stands for. */
+static int name_axis(const char *s, size_t n, int uv)
+{
+	size_t len;
+
+	if (*s == '"')
+		s++, n -= 2;
+	len = strcspn(s, "_.([ /");
+	if (len > n)
+		len = n;
+	if (len != 1)
+		return AX_NONE;
+	switch (*s) {
+	case 'u': case 'U': return AX_PX;
+	case 'v': case 'V': return AX_PY;
+	case 'z': case 'Z': return AX_Z;
+	case 'X': return AX_X;
+	case 'Y': return AX_Y;
+	case 'x': return uv ? AX_X : AX_PX; /* "x y z u v": x is the world's */
+	case 'y': return uv ? AX_Y : AX_PY;
+	default: return AX_NONE;
+	}
+}
+
+/* Record the header line s (past its blanks; not_header(s) is NULL). */
+static void header_read(char *s, long line, header *h)
+{
+	size_t len[CC_TABLE_MAXCOL];
+	char *at[CC_TABLE_MAXCOL];
+	int uv = 0;
+
+	memset(h, 0, sizeof *h);
+	h->line = line;
+	snprintf(h->text, sizeof h->text, "%s", s);
+	for (size_t e = strcspn(h->text, "\r\n"); ; e--) {
+		h->text[e] = '\0'; /* the line end and trailing blanks */
+		if (e == 0 || !is_sep(h->text[e - 1]))
+			break;
+	}
+	while (*s != '\0') {
+		size_t n = name_len(s);
+		if (h->count < CC_TABLE_MAXCOL) {
+			at[h->count] = s, len[h->count] = n;
+			/* with uv set, only u and v name pixels */
+			uv |= name_axis(s, n, 1) == AX_PX ||
+			      name_axis(s, n, 1) == AX_PY;
+		}
+		h->count++;
+		s += n;
+		skip_sep(&s);
+	}
+	for (int i = 0; i < h->count && i < CC_TABLE_MAXCOL; i++)
+		h->axis[i] = name_axis(at[i], len[i], uv);
+}
+
+/*
+ * The header against the first data line's k columns: it must name each
+ * of them, and names of coordinates must come in the order read (world
+ * X Y Z, then pixel x y; x y alone for a board's corners).
+ */
+static cc_status header_check(const header *h, const char *name, int k,
+                              long data_line, cc_error *err)
+{
+	static const int five[] = { AX_X, AX_Y, AX_Z, AX_PX, AX_PY };
+	static const int three[] = { AX_X, AX_Y, AX_Z };
+	static const int two[] = { AX_PX, AX_PY };
+	const int *want = k == 5 ? five : k == 3 ? three : k == 2 ? two : NULL;
+	unsigned seen = 0, need = 0;
+	int inorder = 1;
+
+	if (h->line == 0)
+		return CC_OK;
+	if (h->count != k)
+		return cci_fail(err, CC_ERR_PARSE, name, h->line, "the header "
+		               "names %d column%s ('%s'), the data has %d (line "
+		               "%ld): a header names every column", h->count,
+		               h->count == 1 ? "" : "s", h->text, k, data_line);
+	if (want == NULL)
+		return CC_OK;
+	for (int i = 0; i < k; i++) {
+		if (h->axis[i] == AX_NONE)
+			return CC_OK; /* names camcal does not know: not judged */
+		seen |= 1u << h->axis[i];
+		need |= 1u << want[i];
+		inorder &= h->axis[i] == want[i];
+	}
+	if (seen != need || inorder)
+		return CC_OK;
+	return cci_fail(err, CC_ERR_PARSE, name, h->line, "the header '%s' "
+	               "orders the columns otherwise than camcal reads them "
+	               "(%s): reorder the columns, e.g. with awk", h->text,
+	               k == 5 ? "X Y Z x y: world, then pixel"
+	                      : k == 3 ? "X Y Z" : "x y");
+}
+
 /* ------------------------------------------------------------------ */
 /* Lines                                                               */
 
@@ -470,8 +580,11 @@ static cc_status read_lines(line_reader *r, const table *t, cc_error *err)
 	long len;
 	long long count = 0; /* lines read; 2^63 is not reached by reading */
 	long lineno = 0;
-	int seen_content = 0;
+	int seen_content = 0, seen_data = 0;
+	header h;
 	cc_status s;
+
+	h.line = 0;
 
 	if ((s = first_block(r, t, err)) != CC_OK)
 		return s;
@@ -495,8 +608,13 @@ static cc_status read_lines(line_reader *r, const table *t, cc_error *err)
 		if (kind == LINE_BLANK)
 			continue;
 		seen_content = 1;
-		if (kind == LINE_HEADER)
+		if (kind == LINE_HEADER) {
+			header_read(b + strspn(b, " \t"), lineno, &h);
 			continue;
+		}
+		if (!seen_data++ &&
+		    (s = header_check(&h, t->name, k, lineno, err)) != CC_OK)
+			return s;
 		if (t->ncol > 0 && k != t->ncol)
 			return bad_count(t, lineno, k, err);
 		if ((s = t->fn(v, k, lineno, t->ctx, err)) != CC_OK)
