@@ -159,5 +159,22 @@ for h in "X Y Z x y" "x_mm y_mm z_mm u_px v_px" '"X","Y","Z","u","v"' "a b c d e
 	check "[14] the header '$h' over X Y Z x y: accepted" "$([ $rc -eq 0 ]; echo $?)" "$(what)"
 done
 
+# [18] an OpenCV file of 12 or 14 coefficients whose thin-prism and tilt
+# terms are 0 converts to ROS: plumb_bob, or rational_polynomial
+run calibrate --format opencv --distortion brown --zero-skew --image-size 768x576 -o cv5.yaml pts.txt
+for c in "14 0 plumb_bob 5" "12 0 plumb_bob 5" "14 0.2 rational_polynomial 8"; do
+	set -- $c
+	extra=$(awk -v n="$1" 'BEGIN { for (i = 6; i <= n; i++) printf ", 0" }')
+	sed "s/data: \[-0.1[^]]*\]/data: [0.1, 0.01, 0, 0, 0$extra]/; s/cols: 5/cols: $1/" cv5.yaml |
+	    awk -v k4="$2" '/data: \[0.1, 0.01/ { sub(/0, 0, 0, 0, 0, 0/, "0, 0, 0, " k4 ", 0, 0") } { print }' >cvn.yaml
+	run convert --format ros cvn.yaml
+	check "[18] OpenCV $1 coefficients, prism and tilt 0, k4 $2: ROS $3 with $4" \
+	    "$([ $rc -eq 0 ] && grep -q "^distortion_model: $3" out &&
+	       grep -A2 '^distortion_coefficients' out | grep -q "cols: $4"; echo $?)" "$(what)"
+done
+sed "s/data: \[-0.1[^]]*\]/data: [0.1, 0.01, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.001, 0]/; s/cols: 5/cols: 14/" cv5.yaml >cvtilt.yaml
+run convert --format ros cvtilt.yaml
+check "[18] a tilt that is not 0: still refused for ROS" "$([ $rc -eq 1 ] && grep -q 'tilt' err; echo $?)" "$(what)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -96,13 +96,40 @@ static cc_status holds(cc_format fmt, int affine, double theta_deg, int fp,
 	               CC_WHY_LAYOUT);
 }
 
+/* 1 when the n slots of d->k from j on are all exactly 0. */
+static int zero_slots(const cc_distortion *d, int j, int n)
+{
+	for (int i = j; i < j + n; i++)
+		if (d->k[i] != 0)
+			return 0;
+	return 1;
+}
+
+unsigned cci_dist_flags_nonzero(const cc_distortion *d)
+{
+	unsigned f = d->flags;
+
+	if (d->model != CC_DIST_BROWN && d->model != CC_DIST_RATIONAL)
+		return f;
+	if ((f & CC_DIST_THIN_PRISM) && zero_slots(d, 8, 4)) /* s1..s4 */
+		f &= ~CC_DIST_THIN_PRISM;
+	if ((f & CC_DIST_TILT) && zero_slots(d, 12, 2))      /* tau_x, tau_y */
+		f &= ~CC_DIST_TILT;
+	return f;
+}
+
+/*
+ * ROS has no slots for thin-prism or tilt terms: a camera whose terms are
+ * all 0 there is held exactly by plumb_bob or rational_polynomial.
+ */
 cc_status cci_format_check(const cc_calib *c, cc_format fmt,
                            cc_error *err)
 {
 	const cc_distortion *d = &c->cam.dist;
 
 	return holds(fmt, c->affine, c->cam.in.theta_deg,
-	             d->model == CC_DIST_FP && d->nrad > 0, d->model, d->flags,
+	             d->model == CC_DIST_FP && d->nrad > 0, d->model,
+	             fmt == CC_FMT_ROS ? cci_dist_flags_nonzero(d) : d->flags,
 	             err);
 }
 

@@ -16,4 +16,11 @@
  */
 cc_status cci_format_check(const cc_calib *c, cc_format fmt, cc_error *err);
 
+/*
+ * d->flags without the extra terms whose coefficients are all exactly 0
+ * (an OpenCV file of 12 or 14 with s1..s4 or tau_x, tau_y zero): what a
+ * layout without those slots must hold.
+ */
+unsigned cci_dist_flags_nonzero(const cc_distortion *d);
+
 #endif

@@ -36,14 +36,19 @@ cc_status cc_yaml_write_ros(FILE *f, const cc_calib *c,
 {
 	const cc_camera *cam = &c->cam;
 	const cci_dist_desc *t = cci_dist_desc_of(cam->dist.model);
-	int n = cam->dist.model == CC_DIST_NONE ? 5 : cc_dist_count(&cam->dist);
+	cc_distortion held = cam->dist;
 	double K[3][3], P[3][4] = { { 0 } }, d[CC_DIST_MAXK] = { 0 };
 	double I[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
 	cc_status s;
 	cci_ye y;
+	int n;
 
 	if ((s = cci_format_check(c, CC_FMT_ROS, err)) != CC_OK)
 		return s;
+	/* thin-prism and tilt slots all 0 (the check allows no others):
+	   the first 5 or 8 coefficients hold the camera */
+	held.flags = cci_dist_flags_nonzero(&held);
+	n = held.model == CC_DIST_NONE ? 5 : cc_dist_count(&held);
 	if (cam->width <= 0 || cam->height <= 0)
 		return cci_why(err, cci_fail(err, CC_ERR_INVAL, NULL, 0,
 		               "the ROS camera_info format needs the image size, "
