@@ -176,5 +176,19 @@ sed "s/data: \[-0.1[^]]*\]/data: [0.1, 0.01, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.001
 run convert --format ros cvtilt.yaml
 check "[18] a tilt that is not 0: still refused for ROS" "$([ $rc -eq 1 ] && grep -q 'tilt' err; echo $?)" "$(what)"
 
+# [22] a fisheye camera in OpenCV's layout keeps its skew; ROS's forces 0
+k01() { # FILE: K01 of an OpenCV or ROS file's camera_matrix
+	grep -A5 '^camera_matrix' "$1" | grep 'data:' | awk -F'[][,]' '{ gsub(/ /, "", $3); print $3 }'; }
+run calibrate --distortion fisheye -o fe.yaml pts.txt
+run convert --format opencv fe.yaml
+cp out fe_cv.yaml
+run calibrate --distortion fisheye --format opencv pts.txt
+check "[22] --distortion fisheye --format opencv: the skew is fitted, as convert writes it (1e-9)" \
+    "$([ $rc -eq 0 ] && ! grep -q 'zero skew' err && [ "$(k01 out)" != 0 ] &&
+       near "$(k01 out)" "$(k01 fe_cv.yaml)" 1e-9; echo $?)" "$(what), K01 $(k01 out) vs $(k01 fe_cv.yaml)"
+run calibrate --distortion fisheye --format ros --image-size 768x576 pts.txt
+check "[22] --distortion fisheye --format ros: zero skew, said" \
+    "$([ $rc -eq 0 ] && grep -q 'zero skew' err && [ "$(k01 out)" = 0 ]; echo $?)" "$(what), K01 $(k01 out)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -279,15 +279,20 @@ static int inapplicable(const options *o)
 
 /*
  * A layout given without the model options: calibrate the model it can
- * hold (OpenCV's and ROS's: brown, zero skew), saying so; options given
- * still win, and one the layout cannot hold is refused below.
+ * hold (OpenCV's and ROS's: brown; zero skew, except a fisheye camera in
+ * OpenCV's layout, whose K carries cv::fisheye's skew alpha), saying so;
+ * each option given still wins, and one the layout cannot hold is
+ * refused below.
  */
 static void layout_defaults(options *o)
 {
 	int dist = !GIVEN(o, O_DIST), skew = !GIVEN(o, O_ZSKEW);
 
-	if (o->format == CC_FMT_CAMCAL || o->co.affine || !o->co.nonlinear ||
-	    (!dist && !skew))
+	if (o->format == CC_FMT_CAMCAL || o->co.affine || !o->co.nonlinear)
+		return;
+	if (!dist && o->dist == CC_DIST_FISHEYE && o->format == CC_FMT_OPENCV)
+		skew = 0; /* the layout holds the fisheye skew */
+	if (!dist && !skew)
 		return;
 	if (dist)
 		o->dist = CC_DIST_BROWN;
