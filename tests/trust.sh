@@ -120,10 +120,12 @@ awk 'BEGIN { srand(7); for (i = 0; i < 1000000; i++)
 	printf "%.4f %.4f %.4f %.3f %.3f\n", rand(), rand(), rand() + 5, rand() * 640, rand() * 480 }' >big.txt
 # A background job of a non-interactive shell starts with SIGINT ignored,
 # and camcal keeps a signal ignored on entry: env resets it to the default.
+# The points come through a pipe held open past the signal, so that the
+# signal finds camcal working however fast the machine reads them.
 for sig in INT TERM HUP; do
 	rm -f sig.yaml sig.res
-	env --default-signal="$sig" $CAMCAL calibrate --linear -o sig.yaml \
-	    --residuals sig.res big.txt >/dev/null 2>&1 &
+	{ cat big.txt; sleep 2; } | env --default-signal="$sig" $CAMCAL \
+	    calibrate --linear -o sig.yaml --residuals sig.res - >/dev/null 2>&1 &
 	pid=$!
 	sleep 0.3
 	kill -"$sig" "$pid" 2>/dev/null
