@@ -190,5 +190,17 @@ run calibrate --distortion fisheye --format ros --image-size 768x576 pts.txt
 check "[22] --distortion fisheye --format ros: zero skew, said" \
     "$([ $rc -eq 0 ] && grep -q 'zero skew' err && [ "$(k01 out)" = 0 ]; echo $?)" "$(what), K01 $(k01 out)"
 
+# [9] info never prints nan or inf: a figure out of range is said to be
+run calibrate --format opencv --distortion brown --zero-skew --image-size 768x576 -o cvk.yaml pts.txt
+for k in "1e-300, 0, 388, 0, 1e-300, 279" "1000, 0, 1e308, 0, 1000, -1e308" "5e-324, 0, 388, 0, 1e300, 279"; do
+	sed "s/data: \[1006[^]]*\]/data: [$k, 0, 0, 1]/" cvk.yaml >absurd.yaml
+	run info --sensor 6x4 absurd.yaml
+	check "[9] info of K = [$k ...]: no nan or inf, the figure said not finite" \
+	    "$([ $rc -eq 0 ] && ! grep -qi 'nan\|inf' out &&
+	       grep -q 'not finite for these intrinsics' out; echo $?)" "$(what), '$(grep -i 'nan\|inf' out | head -n 1)'"
+done
+run info --sensor 6x4 cvk.yaml
+check "[9] info of a real camera: every figure a number" "$([ $rc -eq 0 ] && ! grep -q 'not finite' out; echo $?)" "$(what)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

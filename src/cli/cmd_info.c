@@ -36,6 +36,25 @@ static double fov_deg(double c, double f, double size)
 	return fov * (180.0 / PI);
 }
 
+/*
+ * One figure, or the pair a b (sep between them, b NULL for one), with 15
+ * digits; a figure that overflows or is undefined for the file's numbers
+ * (a focal length of 1e-300 px, a principal point at 1e308) is said to be
+ * so rather than printed as inf or nan.
+ */
+static void put_fig(FILE *f, const char *label, double a, const char *sep,
+                    const double *b)
+{
+	if (!isfinite(a) || (b != NULL && !isfinite(*b))) {
+		fprintf(f, "%s: not finite for these intrinsics\n", label);
+		return;
+	}
+	fprintf(f, "%s: %.15g", label, a);
+	if (b != NULL)
+		fprintf(f, "%s%.15g", sep, *b);
+	fputc('\n', f);
+}
+
 static double dot3(const double *a, const double *b)
 {
 	return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
@@ -73,8 +92,8 @@ static void print_intrinsics(FILE *f, const cc_calib *c, double K[3][3])
 	fprintf(f, "cy: %.15g\n", K[1][2]);
 	if (K[0][1] != 0)
 		fprintf(f, "skew (K01): %.15g\n", K[0][1]);
-	fprintf(f, "aspect ratio: %.15g\n", in->alpha / in->beta);
-	fprintf(f, "skew angle (deg): %.15g\n", fabs(in->theta_deg - 90));
+	put_fig(f, "aspect ratio", in->alpha / in->beta, NULL, NULL);
+	put_fig(f, "skew angle (deg)", fabs(in->theta_deg - 90), NULL, NULL);
 	fprintf(f, "mirrored: %s\n", c->cam.mirrored ? "yes" : "no");
 }
 
@@ -95,11 +114,14 @@ static double off_axis(const cc_camera *cam, double u, double v)
 /* Two edges' angles off the axis, summed: a fisheye's field of view. */
 static void print_fisheye_fov(FILE *f, const char *what, double a, double b)
 {
+	char label[32];
+
+	snprintf(label, sizeof label, "%s fov (deg)", what);
 	if (a < 0 || b < 0)
-		fprintf(f, "%s fov (deg): past the lens model's fold at the image "
-		        "edge\n", what);
+		fprintf(f, "%s: past the lens model's fold at the image edge\n",
+		        label);
 	else
-		fprintf(f, "%s fov (deg): %.15g\n", what, a + b);
+		put_fig(f, label, a + b, NULL, NULL);
 }
 
 /*
@@ -123,7 +145,7 @@ static void print_fisheye(FILE *f, const cc_camera *cam, double K[3][3])
 static void print_geometry(FILE *f, const cc_camera *cam, double K[3][3],
                            const double *sensor)
 {
-	double w = cam->width, h = cam->height;
+	double w = cam->width, h = cam->height, oy;
 
 	if (cam->width <= 0 || cam->height <= 0) {
 		fprintf(f, "field of view: needs the image size, which the "
@@ -132,29 +154,30 @@ static void print_geometry(FILE *f, const cc_camera *cam, double K[3][3],
 			fprintf(f, "focal length (mm): needs the image size\n");
 		return;
 	}
-	fprintf(f, "principal point offset (px): %.15g %.15g\n",
-	        K[0][2] - w / 2, K[1][2] - h / 2);
+	oy = K[1][2] - h / 2;
+	put_fig(f, "principal point offset (px)", K[0][2] - w / 2, " ", &oy);
 	if (cam->dist.model == CC_DIST_FISHEYE) {
 		print_fisheye(f, cam, K);
 	} else {
-		fprintf(f, "horizontal fov (deg): %.15g\n",
-		        fov_deg(K[0][2], K[0][0], w));
-		fprintf(f, "vertical fov (deg): %.15g\n",
-		        fov_deg(K[1][2], K[1][1], h));
-		fprintf(f, "diagonal fov (deg): %.15g\n",
-		        diag_fov_deg(&cam->in, w, h));
+		put_fig(f, "horizontal fov (deg)", fov_deg(K[0][2], K[0][0], w),
+		        NULL, NULL);
+		put_fig(f, "vertical fov (deg)", fov_deg(K[1][2], K[1][1], h),
+		        NULL, NULL);
+		put_fig(f, "diagonal fov (deg)", diag_fov_deg(&cam->in, w, h),
+		        NULL, NULL);
 	}
 	if (sensor == NULL)
 		return;
 	/* OpenCV's mx, my: pixels per millimetre along each axis */
-	fprintf(f, "focal length (mm): %.15g\n", K[0][0] / (w / sensor[0]));
-	fprintf(f, "focal length y (mm): %.15g\n",
-	        fabs(K[1][1]) / (h / sensor[1]));
-	fprintf(f, "principal point (mm): %.15g %.15g\n",
-	        K[0][2] / (w / sensor[0]), K[1][2] / (h / sensor[1]));
-	fprintf(f, "pixel size (mm): %.15g x %.15g\n", sensor[0] / w,
-	        sensor[1] / h);
-	fprintf(f, "pixel aspect: %.15g\n", (sensor[0] / w) / (sensor[1] / h));
+	put_fig(f, "focal length (mm)", K[0][0] / (w / sensor[0]), NULL, NULL);
+	put_fig(f, "focal length y (mm)", fabs(K[1][1]) / (h / sensor[1]),
+	        NULL, NULL);
+	oy = K[1][2] / (h / sensor[1]);
+	put_fig(f, "principal point (mm)", K[0][2] / (w / sensor[0]), " ", &oy);
+	oy = sensor[1] / h;
+	put_fig(f, "pixel size (mm)", sensor[0] / w, " x ", &oy);
+	put_fig(f, "pixel aspect", (sensor[0] / w) / (sensor[1] / h), NULL,
+	        NULL);
 }
 
 /*
