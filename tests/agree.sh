@@ -202,5 +202,18 @@ done
 run info --sensor 6x4 cvk.yaml
 check "[9] info of a real camera: every figure a number" "$([ $rc -eq 0 ] && ! grep -q 'not finite' out; echo $?)" "$(what)"
 
+# [11] decompose: det A of a matrix with a zero row is 0, and standard
+# input is "<stdin>" in every message
+printf '0 0 0 0\n0 1 0 0\n0 0 1 5\n' >zerorow.txt
+"$CAMCAL" decompose <zerorow.txt >out 2>err
+rc=$?
+check "[11] decompose of a zero row on stdin: 'det A = 0', named <stdin>" \
+    "$([ $rc -eq 1 ] && grep -q '^camcal: <stdin>: not a perspective camera: det A = 0 ' err; echo $?)" "$(what)"
+for m in '1 2 x' '1 2 3'; do
+	printf '%s\n' "$m" | "$CAMCAL" decompose - >out 2>err
+	rc=$?
+	check "[11] decompose - of '$m': named <stdin>" "$([ $rc -eq 1 ] && grep -q '^camcal: <stdin>[:]' err; echo $?)" "$(what)"
+done
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -32,7 +32,7 @@ static cc_status matrix_row(const double *v, int k, long line, void *ctx,
 /* Read 12 numbers, in any arrangement of lines, from path. */
 static cc_status read_matrix(const char *path, double M[3][4], cc_error *err)
 {
-	matrix_ctx m = { { 0 }, 0, strcmp(path, "-") == 0 ? "<stdin>" : path };
+	matrix_ctx m = { { 0 }, 0, cli_display_name(path) };
 	FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "r");
 	cc_status s;
 
@@ -79,7 +79,7 @@ int cmd_decompose(int argc, char **argv)
 		s = cc_decompose(M, NULL, 0, &c->cam, &c->diag, &err);
 	rc = EXIT_FAIL;
 	if (s != CC_OK) {
-		cli_error(&err, s, in);
+		cli_error(&err, s, cli_display_name(in));
 	} else if (cli_out_open(&out, output) == 0) {
 		cli_warnings(&err);
 		if (c->cam.mirrored)

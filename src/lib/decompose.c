@@ -32,8 +32,12 @@ void cc_diagnose(double M[3][4], cc_diag *d)
 	cci_cross3(M[1], M[2], c23);
 	n13 = sqrt(cci_dot3(c13, c13));
 	n23 = sqrt(cci_dot3(c23, c23));
-	d->det_a = det3(M[0], M[1], M[2]) /
-	           (n3 * sqrt(cci_dot3(M[0], M[0])) * sqrt(cci_dot3(M[1], M[1])));
+	{
+		/* a zero row a1 or a2: det A is 0 itself, not the ratio 0/0 */
+		double den = n3 * sqrt(cci_dot3(M[0], M[0])) *
+		             sqrt(cci_dot3(M[1], M[1]));
+		d->det_a = den > 0 ? det3(M[0], M[1], M[2]) / den : 0;
+	}
 	if (n13 > 0 && n23 > 0) {
 		d->skew_resid = cci_dot3(c13, c23) / (n13 * n23);
 		d->aspect_resid = (n13 - n23) / (n13 + n23);
