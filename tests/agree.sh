@@ -215,5 +215,36 @@ for m in '1 2 x' '1 2 3'; do
 	check "[11] decompose - of '$m': named <stdin>" "$([ $rc -eq 1 ] && grep -q '^camcal: <stdin>[:]' err; echo $?)" "$(what)"
 done
 
+# [19] the manuals say what the readers do: an affine file reads back;
+# every key the OpenCV detection looks for, and every dt it takes, is
+# documented in camcal(5)
+run calibrate --model affine -o aff.yaml pts.txt
+printf '0 0 0\n' >zero.txt
+run project aff.yaml zero.txt
+p_ok=$rc
+run convert --format camcal aff.yaml
+check "[19] an affine file reads back (project, info, convert), and camcal(1) says so" \
+    "$([ $p_ok -eq 0 ] && [ $rc -eq 0 ] && cmp -s out aff.yaml && "$CAMCAL" info aff.yaml >/dev/null 2>&1 &&
+       ! tr '\n' ' ' <"$ROOT/man/camcal.1" | grep -q 'cannot yet be read back'; echo $?)" "$(what)"
+printf 'nothing: 1\n' >none.yaml
+run info none.yaml
+keys=$(grep -o "'[A-Za-z_]*'" err | tr -d "'" | sort -u)
+missing=
+for k in $keys; do
+	grep -q "^\.B[R]* $k\( \|$\)" "$ROOT/man/camcal.5" || missing="$missing $k"
+done
+check "[19] camcal(5) names every key the layout detection looks for" \
+    "$([ -n "$keys" ] && [ -z "$missing" ]; echo $?)" "not documented:$missing"
+run calibrate --format opencv --distortion brown --zero-skew -o dt.yaml pts.txt
+missing=
+for dt in d f i; do
+	sed "s/dt: d/dt: $dt/" dt.yaml >dt_$dt.yaml
+	run info dt_$dt.yaml
+	[ $rc -eq 0 ] || missing="$missing $dt(refused)"
+	sed -n '/^\.SS The OpenCV layout/,/^\.SS The ROS layout/p' "$ROOT/man/camcal.5" |
+	    sed -n '/^\.B dt$/,/^and$/p' | grep -qw "$dt" || missing="$missing $dt"
+done
+check "[19] OpenCV dt d, f and i are read, and camcal(5) lists them" "$([ -z "$missing" ]; echo $?)" "missing:$missing"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]
