@@ -372,6 +372,8 @@ static void header_read(char *s, long line, header *h)
 	}
 	while (*s != '\0') {
 		size_t n = name_len(s);
+		if (n == 0)
+			break; /* not reached: not_header(s) said every field is one */
 		if (h->count < CC_TABLE_MAXCOL) {
 			at[h->count] = s, len[h->count] = n;
 			/* with uv set, only u and v name pixels */
