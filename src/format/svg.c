@@ -282,12 +282,7 @@ static void svg_header(FILE *f, const svg_map *m, const svg_src *src,
 	        st->n - st->rejected, st->n - st->rejected == 1 ? "" : "s",
 	        st->rms, st->max);
 	if (st->rejected > 0)
-		fprintf(f, " (%zu rejected, grey crosses", st->rejected);
-	if (st->outside > 0)
-		fprintf(f, "; %zu beyond the frame, circled at its edge",
-		        st->outside);
-	if (st->rejected > 0)
-		fprintf(f, ")");
+		fprintf(f, " (%zu rejected, grey crosses)", st->rejected);
 	if (st->failed > 0)
 		fprintf(f, ", %zu not projected (skipped)", st->failed);
 	fprintf(f, "</text>\n<text x=\"%.2f\" y=\"44\" font-size=\"13\">"
@@ -298,6 +293,9 @@ static void svg_header(FILE *f, const svg_map *m, const svg_src *src,
 		fprintf(f, "; image size unknown: frame of the points");
 	if (m->flip)
 		fprintf(f, "; mirrored: pixel y up");
+	if (st->outside > 0)
+		fprintf(f, "; %zu rejected beyond the frame, circled at its edge",
+		        st->outside);
 	if (st->step > 1)
 		fprintf(f, "; 1 point in %zu drawn (%zu of %zu)", st->step,
 		        st->drawn, st->n);
