@@ -114,9 +114,9 @@ LIB_SRC = src/lib/status.c src/lib/points.c src/lib/text.c src/lib/corr.c \
           src/lib/decompose.c src/lib/lm.c src/lib/refine.c \
           src/lib/ransac.c src/lib/reject.c src/lib/affine.c \
           src/lib/planar.c src/lib/fisheye_init.c src/lib/calib.c \
-          src/lib/joint.c src/lib/board.c src/lib/weak.c
+          src/lib/joint.c src/lib/board.c src/lib/weak.c src/lib/cov.c
 FMT_SRC = src/format/format.c src/format/emit.c src/format/reader.c \
-          src/format/camcal_yaml.c src/format/camcal_views.c \
+          src/format/camcal_yaml.c src/format/camcal_views.c src/format/camcal_cov.c \
           src/format/opencv_yaml.c \
           src/format/ros_yaml.c src/format/camfile.c src/format/svg.c
 CLI_SRC = src/cli/main.c src/cli/cli.c src/cli/output.c \
@@ -130,7 +130,7 @@ CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)
 
 TESTS   = test_io test_dlt test_decompose test_model test_distort test_lm \
           test_calib test_ransac test_weak test_affine test_planar \
-          test_joint test_yaml test_nist test_api test_sizes
+          test_joint test_yaml test_nist test_api test_sizes test_cov
 TEST_BIN = $(TESTS:%=$(B)/tests/%)
 
 # Each layer sees what is below it, and the command line only include/.

@@ -622,6 +622,34 @@ enum {
 };
 
 /*
+ * The covariance of a calibration's free parameters (design §4.12), in
+ * the parameters camcal(5)'s `covariance` names: the intrinsics
+ * (alpha, beta, theta in radians, x0, y0: CC_P_ALPHA..CC_P_Y0), the
+ * distortion slots (CC_P_D0 + j) and, when the camera has a pose, a
+ * perturbation of it: R' = exp([r]x) R (r = CC_P_RX..CC_P_RZ, radians)
+ * and t' = t + dt (CC_P_TX..CC_P_TZ, world units).  For a joint
+ * calibration the pose rows are not view 1's own but the mean shift of
+ * the views' frames that the projection uncertainty needs (design
+ * §4.12).  Fixed parameters have no row; with unit aspect alpha and beta
+ * both have one, their rows equal up to sign.
+ */
+enum { CC_P_RX = CC_P_COUNT, CC_P_RY, CC_P_RZ, CC_P_TX, CC_P_TY, CC_P_TZ,
+       CC_P_ALL };
+typedef struct {
+	int n;              /* rows, 0 when there is no covariance */
+	int idx[CC_P_ALL];  /* the parameter of each row, ascending */
+	double C[CC_P_ALL * CC_P_ALL]; /* n x n, row-major, symmetric */
+} cc_covariance;
+
+/*
+ * The name of parameter i (CC_P_*, CC_P_RX..CC_P_TZ) of a camera with
+ * distortion model m, as camcal(5) writes it: "alpha", "beta",
+ * "theta_rad", "x0", "y0", the coefficient names, "rx".."tz"; NULL for a
+ * slot the model does not have.
+ */
+const char *cc_param_name(cc_dist_model m, int i);
+
+/*
  * A calibration result.  Which fields hold what:
  *   always:       cam.width, cam.height (the caller's), final, ninput,
  *                 camera_name;
@@ -630,7 +658,7 @@ enum {
  *                 file without R, t); dlt, diag, linear (the linear
  *                 estimate; dlt.sv[0] == 0 when there was none, as in a
  *                 file from OpenCV or ROS);
- *     nonlinear:  lm, sigma, sigma_fy, sigma_hat, nfree;
+ *     nonlinear:  lm, sigma, sigma_fy, sigma_hat, cov, nfree;
  *     robust:     nrejected, inliers (reject / RANSAC), ransac_iterations,
  *                 loss, loss_scale;
  *     joint:      nviews, views, view_names (cc_calibrate_joint); cam
@@ -654,6 +682,7 @@ typedef struct {
 	double sigma[CC_P_COUNT]; /* 1 sigma (theta in radians); < 0: fixed */
 	double sigma_fy;       /* 1 sigma of K[1][1] = beta / sin(theta) */
 	double sigma_hat;      /* sqrt(SSE / (2n - p)) in pixels */
+	cc_covariance cov;     /* of the free parameters; cov.n = 0: none */
 	int nfree;             /* free parameters p */
 	int has_pose;          /* R, t are known (not for files without) */
 	size_t nrejected;      /* points dropped by reject / ransac */
@@ -678,6 +707,20 @@ typedef struct {
  * a no-op.  Cannot fail.
  */
 void cc_calib_free(cc_calib *c);
+
+/*
+ * The pixel p of point P and its first-order covariance S (Sxx, Sxy,
+ * Syy, pixels^2) from c->cov (design §4.12): P is a world point of
+ * c->cam's pose, or with camera_frame a point of the camera frame.  With
+ * pose rows in c->cov the pose's share (a joint calibration's: the
+ * shift of the reference frame) is included; without, only the lens's.
+ * J (may be NULL) receives d p / d(parameter of row k) in J[0][k],
+ * J[1][k].  CC_ERR_INVAL when c has no covariance, CC_ERR_NUMERIC
+ * where cc_project fails.
+ */
+cc_status cc_project_cov(const cc_calib *c, const double P[3],
+                         int camera_frame, double p[2], double S[3],
+                         double J[2][CC_P_ALL]);
 
 /* Defaults: normalised DLT, nonlinear with fp, 2 radial terms. */
 cc_calib_opts cc_calib_default_opts(void);

@@ -279,7 +279,7 @@ g_ragK() { awk '/^K:/ { k = 1 } k && /^- \[0, [^0]/ { sub(/\]$/, ", 4]"); k = 0 
 g_laughs() { { laughs; cat "$D/cam.yaml"; } >"$D/y13.yaml"; }
 g_laughs_t() { { laughs; camrep t 't: *l9'; } >"$D/y14.yaml"; changed y14.yaml; }
 g_deep() { { cat "$D/cam.yaml"; printf 'extra: '; longstr 100000 '['; longstr 100000 ']'; echo; } >"$D/y15.yaml"; }
-g_trunc_lines() { _n=$(wc -l <"$D/cam.yaml"); head -n $((_n / 2)) "$D/cam.yaml" >"$D/y16.yaml"; }
+g_trunc_lines() { _n=$(wc -l <"$D/cam.yaml"); head -n $((_n / 3)) "$D/cam.yaml" >"$D/y16.yaml"; }
 g_trunc_flow() {	# cut in the middle of the rvec flow list
 	_o=$(grep -b '^rvec:' "$D/cam.yaml" | cut -d: -f1)
 	head -c $((_o + 20)) "$D/cam.yaml" >"$D/y17.yaml"
@@ -627,7 +627,7 @@ camera: ragged K (a row of 4)              | g_ragK         | 1 | y12.yaml 'K' r
 camera: billion laughs (9x9 aliases)       | g_laughs       | 1 | y13.yaml alias                                 | -    | -    | info "$D/y13.yaml"
 camera: billion laughs as t                | g_laughs_t     | 1 | y14.yaml alias                                 | -    | -    | project "$D/y14.yaml" "$D/p3.txt"
 camera: lists nested 10^5 deep             | g_deep         | 1 | y15.yaml nested/deep                           | keep | -    | convert --format camcal "$D/y15.yaml"
-camera: first half of the lines            | g_trunc_lines  | 1 | y16.yaml missing                               | -    | -    | info "$D/y16.yaml"
+camera: first third of the lines           | g_trunc_lines  | 1 | y16.yaml missing                               | -    | -    | info "$D/y16.yaml"
 camera: cut inside a flow list             | g_trunc_flow   | 1 | y17.yaml yaml                                  | -    | -    | project "$D/y17.yaml" "$D/p3.txt"
 camera: a 2 MB file (over the 1 MiB cap)   | g_y2mb         | 1 | y18.yaml larger/size/too~large/big             | new  | -    | convert --format camcal "$D/y18.yaml"
 camera: /dev/zero (endless)                | -              | 1 | /dev/zero larger/size/too~large/big/binary     | -    | -    | info /dev/zero

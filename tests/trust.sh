@@ -387,5 +387,41 @@ check "[13] a 200-byte ROS camera_name: convert gives the same file" "$([ $rc -e
 run calibrate --distortion brown --zero-skew --image-size 768x576 --format ros --camera-name "$name$name" "$SAMPLE"
 check "[13] a 400-byte --camera-name: usage error" "$([ $rc -eq 2 ]; echo $?)" "$(what)"
 
+# The covariance (design §4.12): kept by convert, refused when edited into
+# something that is not a covariance of this camera.
+run convert --format camcal good.yaml
+check "covariance: convert camcal -> camcal gives the same file" \
+    "$([ $rc -eq 0 ] && cmp -s out good.yaml && grep -q '^covariance:' out; echo $?)" "$(what)"
+# covedit NAME AWK-PROGRAM: edited.yaml = good.yaml with the covariance's
+# rows changed (r: the row number from 1, in the matrix; names: the line)
+covedit() {
+	awk "
+		/^covariance:/ { cov = 1 }
+		cov && /^  matrix:/ { mat = 1; print; next }
+		cov && mat && /^  - \[/ { r++; $2; print; next }
+		cov && /^  names:/ { $2; print; next }
+		/^[^ ]/ && !/^covariance:/ { cov = 0; mat = 0 }
+		{ print }" good.yaml >edited.yaml
+	run info edited.yaml
+	check "covariance: $1 is refused, naming the file" \
+	    "$([ $rc -eq 1 ] && grep -q "edited.yaml:[0-9]*: .*covariance" err; echo $?)" "$(what)"
+}
+covedit "an asymmetric matrix" 'if (r == 1) sub(/, [^,]*,/, ", 7,")'
+covedit "a negative variance" 'if (r == 2) { split($0, f, ", "); sub(/^  - \[/, "", f[1]); $0 = "  - [" f[1] ", -" f[2]; for (i = 3; i in f; i++) $0 = $0 ", " f[i] }'
+covedit "a matrix of the wrong size" 'if (r == 13) next'
+covedit "a name of another model" 'sub(/kappa1/, "k1")'
+covedit "names out of order" 'sub(/alpha, beta/, "beta, alpha")'
+covedit "no pose rows for a camera with a pose" 'sub(/, rx, ry, rz, tx, ty, tz/, "")'
+# alpha and beta correlated 10 times beyond 1: not a covariance
+awk '/^covariance:/ { cov = 1 } cov && /^  - \[/ { r++
+	if (r <= 2) { n = split($0, f, ", "); sub(/^  - \[/, "", f[1])
+		if (r == 1) big = 10 * f[2]
+		f[3 - r] = big
+		$0 = "  - [" f[1]; for (i = 2; i <= n; i++) $0 = $0 ", " f[i] } }
+	{ print }' good.yaml >edited.yaml
+run info edited.yaml
+check "covariance: a matrix that is not positive semidefinite is refused, naming the file" \
+    "$([ $rc -eq 1 ] && grep -q "edited.yaml:[0-9]*: .*positive semidefinite" err; echo $?)" "$(what)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -235,6 +235,7 @@ static void put_perspective(cci_ye *y, const cc_calib *c)
 	put_fit(y, c);
 	if (c->nonlinear)
 		put_uncertainty(y, c);
+	cci_put_covariance(y, c);
 	if (c->dlt.sv[0] > 0)
 		put_linear(y, c);
 	/* Theorem 1 of the DLT's M, or of the matrix `decompose` was given */
@@ -663,7 +664,7 @@ cc_status cci_read_camcal(cci_yr *r, yaml_node_t *root, cc_calib *c,
 	    (s = cci_read_views(r, root, c, err)))
 		return s;
 	/* uncertainty names depend on the distortion model, read above */
-	if (c->nonlinear)
-		return get_uncertainty(r, root, c, err);
-	return CC_OK;
+	if (c->nonlinear && (s = get_uncertainty(r, root, c, err)))
+		return s;
+	return cci_read_covariance(r, root, c, err);
 }

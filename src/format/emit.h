@@ -34,4 +34,7 @@ void cci_ye_vec(cci_ye *y, const double *v, int n);
 /* A block sequence of r flow rows of c numbers, row-major input. */
 void cci_ye_mat(cci_ye *y, const double *m, int r, int c);
 
+/* The camcal layout's covariance block, when c has one (camcal_cov.c). */
+void cci_put_covariance(cci_ye *y, const cc_calib *c);
+
 #endif

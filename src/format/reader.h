@@ -110,6 +110,11 @@ cc_status cci_check_rvec(cci_yr *r, yaml_node_t *m, const char *in,
 cc_status cci_check_derived(cci_yr *r, yaml_node_t *root, const cc_calib *c,
                             cc_error *err);
 
+/* The covariance of design §4.12, checked against the camera's model
+   and pose, into c->cov (camcal_cov.c); absent: c->cov untouched. */
+cc_status cci_read_covariance(cci_yr *r, yaml_node_t *root, cc_calib *c,
+                              cc_error *err);
+
 /* The key of an OpenCV camera matrix (tagged !!opencv-matrix), or NULL. */
 const char *cci_opencv_K_key(cci_yr *r, yaml_node_t *root);
 

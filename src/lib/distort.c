@@ -75,22 +75,40 @@ int cci_fp_undistort_radius(const double kappa[3], double r_ideal,
 /*
  * fp projects a new point by solving lambda(r_d^2) r_d = |n| (design
  * §3.3); the refinement does not use this (its lambda comes from the
- * observed pixel, model.c), so there is no Jacobian.
+ * observed pixel, model.c).  The Jacobians are those of the projection
+ * (design §4.12): xd = q n with q = r_d / |n|, and by the implicit
+ * function g(r_d) = r_d lambda(r_d^2) - |n| = 0, d r_d / d|n| = 1 / g',
+ * d r_d / d kappa_j = -r_d^(2j+1) / g' (j = 1..3).
  */
 static int fp_forward(const cci_dist *d, const double n[2], double xd[2],
                       double dn[2][2], double dk[2][CC_ND])
 {
-	double ri = hypot(n[0], n[1]), rd;
+	double ri = hypot(n[0], n[1]), rd = 0, q = 1, dq = 0, g1 = 1;
 
-	if (dn != NULL || dk != NULL)
-		return -1;
-	xd[0] = n[0], xd[1] = n[1];
 	if (ri > 0) {
+		double r2;
 		if (cci_fp_undistort_radius(d->k, ri, &rd) != 0)
 			return -1;
-		xd[0] = n[0] * rd / ri;
-		xd[1] = n[1] * rd / ri;
+		r2 = rd * rd;
+		g1 = 1 + r2 * (3 * d->k[0] + r2 * (5 * d->k[1] +
+		                                    7 * r2 * d->k[2]));
+		q = rd / ri;
+		dq = (1 / g1 - q) / ri; /* d q / d|n| */
 	}
+	xd[0] = n[0] * q, xd[1] = n[1] * q;
+	if (dn != NULL)
+		for (int i = 0; i < 2; i++)
+			for (int j = 0; j < 2; j++)
+				dn[i][j] = (i == j) * q +
+				           (ri > 0 ? n[i] * dq * n[j] / ri : 0);
+	if (dk != NULL)
+		for (int i = 0; i < 2; i++) {
+			double u = ri > 0 ? n[i] / ri : 0, rp = rd;
+			for (int j = 0; j < 3; j++) {
+				rp *= rd * rd;
+				dk[i][j] = -u * rp / g1;
+			}
+		}
 	return 0;
 }
 

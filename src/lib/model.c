@@ -289,6 +289,54 @@ cc_status cc_project(const cc_camera *cam, const double P[3], double p[2])
 	return CC_OK;
 }
 
+int cci_project_jac(const cc_camera *cam, const double Xc[3], double p[2],
+                    double J[2][CCI_NJP])
+{
+	double in[CC_NI] = { cam->in.alpha, cam->in.beta,
+	                     cci_rad(cam->in.theta_deg), cam->in.x0,
+	                     cam->in.y0 }, k5[5], dk5[5][3], dX[2][3];
+	distorted o;
+	cci_dist d;
+
+	if (cci_dist_prepare_of(&cam->dist, &d) != 0)
+		return -1;
+	memset(&o, 0, sizeof o);
+	if (d.desc->forward_ray != NULL) {
+		if (d.desc->forward_ray(&d, Xc, o.xd, o.dxd_dX, o.dxd_dk) != 0)
+			return -1;
+	} else {
+		double n[2];
+		if (!(Xc[2] > 0))
+			return -1;
+		n[0] = Xc[0] / Xc[2], n[1] = Xc[1] / Xc[2];
+		if (d.desc->forward_n(&d, n, o.xd, o.dxd_dn, o.dxd_dk) != 0)
+			return -1;
+	}
+	intrinsics_k5(in, k5, dk5);
+	p[0] = k5[FX] * o.xd[0] + k5[SK] * o.xd[1] + k5[CX];
+	p[1] = k5[FY] * o.xd[1] + k5[CY];
+	{
+		/* the residual's Jacobian is minus the projection's */
+		cci_model_view mv;
+		double J2[2][CC_NVIEW], I6[3][6] = { { 0 } };
+		memset(&mv, 0, sizeof mv);
+		mv.d = d;
+		memcpy(mv.k5, k5, sizeof k5);
+		memcpy(mv.dk5, dk5, sizeof dk5);
+		for (int i = 0; i < 3; i++)
+			I6[i][3 + i] = 1; /* d Xc / d t: the Xc columns */
+		jacobian(&mv, &o, Xc, I6, J2);
+		for (int i = 0; i < 2; i++) {
+			for (int j = 0; j < CC_NI + CC_ND; j++)
+				J[i][j] = j < CC_NI + d.nk ? -J2[i][j] : 0;
+			for (int j = 0; j < 3; j++)
+				dX[i][j] = -J2[i][CC_J_POSE + 3 + j];
+			memcpy(&J[i][CC_NI + CC_ND], dX[i], sizeof dX[i]);
+		}
+	}
+	return 0;
+}
+
 void cci_model_prepare_camera(const cc_camera *cam, cci_model_view *v)
 {
 	double intr[CC_NI] = { cam->in.alpha, cam->in.beta,

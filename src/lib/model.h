@@ -72,6 +72,16 @@ void cci_model_set_pose(cci_model_view *v, const double pose[CC_NPOSE],
                         const double *R0);
 int cci_model_residual_v(const cci_model_view *v, const cc_corr *c,
                          double r[2], double J[2][CC_NVIEW]);
+/*
+ * The projection p of camera-frame point Xc through cam's intrinsics and
+ * distortion (cc_project without the pose), and its Jacobian: columns
+ * [0, CC_NI) by (alpha, beta, theta in radians, x0, y0), the next CC_ND
+ * by the distortion slots (0 past the model's), the last 3 by Xc
+ * (design §4.12).  0, or -1 outside the model's domain.
+ */
+enum { CCI_NJP = CC_NI + CC_ND + 3 };
+int cci_project_jac(const cc_camera *cam, const double Xc[3], double p[2],
+                    double J[2][CCI_NJP]);
 /* The view of a camera: its intrinsics, distortion and pose R, t. */
 void cci_model_prepare_camera(const cc_camera *cam, cci_model_view *v);
 

@@ -20,6 +20,7 @@
 #include "refine.h"
 #include "rotation.h"
 #include "distort.h"
+#include "cov.h"
 
 /* The shared entries of the full vector, in the order of CC_P_*. */
 enum { NS = CC_NI + CC_ND };
@@ -352,6 +353,91 @@ static void uncertainty(const problem *pr, const double *p, double *cov,
 }
 
 /*
+ * The rows of the kept covariance as a linear map L of the solver's
+ * parameters (design §4.12), stored transposed in B (nf x nr): the free
+ * shared parameters through the map, then the pose rows r, dt.  View v's
+ * R = exp([w]x) R0 and t = t'/s - R c move by r_v = Jl dw and
+ * dt_v = dt'/s + (R c) x r_v; the kept rows are their mean over the
+ * views as seen from view 1's pose, r = mean r_v and
+ * dt = mean(dt_v + t_v x r_v) - t_1 x r (for one view, its own).
+ */
+static int cov_map(const problem *pr, const double *p, int nf,
+                   cc_covariance *cv, double *B)
+{
+	int nr = 0, nsh, N = pr->nviews;
+	const double *t1 = pr->views[0].cam->t;
+
+	for (int i = 0; i < NS; i++)
+		if (pr->map[i] >= 0) {
+			B[pr->map[i] + (size_t)nf * nr] = pr->coef[i];
+			cv->idx[nr++] = i;
+		}
+	nsh = nr;
+	for (int i = 0; i < CC_NPOSE; i++)
+		cv->idx[nr++] = CC_P_RX + i;
+	for (int v = 0; v < N; v++) {
+		const cc_camera *cam = pr->views[v].cam;
+		int o = pr->ns + CC_NPOSE * v;
+		double Jl[3][3], a[3], s = pr->frame[v][3];
+		cci_left_jacobian(p + o, Jl);
+		for (int i = 0; i < 3; i++)
+			a[i] = cci_dot3(cam->R[i], pr->frame[v]) + cam->t[i] - t1[i];
+		for (int j = 0; j < 3; j++) {
+			double c[3] = { Jl[0][j], Jl[1][j], Jl[2][j] };
+			double x[3] = { a[1] * c[2] - a[2] * c[1],
+			                a[2] * c[0] - a[0] * c[2],
+			                a[0] * c[1] - a[1] * c[0] }; /* a x c */
+			for (int i = 0; i < 3; i++) {
+				B[o + j + (size_t)nf * (nsh + i)] = c[i] / N;
+				B[o + j + (size_t)nf * (nsh + 3 + i)] = x[i] / N;
+			}
+			B[o + 3 + j + (size_t)nf * (nsh + 3 + j)] = 1 / (s * N);
+		}
+	}
+	return nr;
+}
+
+/*
+ * The covariance the camera keeps: sigma_hat^2 L (J^T W J)^-1 L^T, with
+ * J^T W J formed again at the solution and solved by blocks (§4.5), so
+ * that the poses of a joint calibration are not left out.
+ */
+static void stored_cov(const problem *pr, const double *p,
+                       cci_refine_result *res)
+{
+	int nf = res->nfree, nr;
+	size_t nn = (size_t)nf * (size_t)nf, nb = (size_t)nf * CC_P_ALL;
+	cc_covariance *cv = &res->cov;
+	double *H = calloc(nn + 2 * nb + (size_t)nf, sizeof *H), sse = 0;
+	double *B = H + nn, *X = B + nb, *g = X + nb;
+	double s2 = res->sigma_hat * res->sigma_hat;
+
+	cv->n = 0;
+	if (H == NULL || !res->lm.cov_ok) {
+		free(H);
+		return;
+	}
+	nr = cov_map(pr, p, nf, cv, B);
+	memcpy(X, B, (size_t)nf * (size_t)nr * sizeof *X);
+	if (normal_eq(p, &sse, H, g, (void *)pr) != 0 ||
+	    cci_cov_arrow_solve(H, nf, pr->ns, X, nr) != 0) {
+		free(H);
+		return;
+	}
+	for (int a = 0; a < nr; a++)
+		for (int b = 0; b <= a; b++) {
+			double s = 0, t = 0;
+			for (int j = 0; j < nf; j++) {
+				s += B[j + (size_t)nf * a] * X[j + (size_t)nf * b];
+				t += B[j + (size_t)nf * b] * X[j + (size_t)nf * a];
+			}
+			cv->C[a * nr + b] = cv->C[b * nr + a] = s2 * (s + t) / 2;
+		}
+	cv->n = nr;
+	free(H);
+}
+
+/*
  * A view's world frame for the refinement (design §4.10): the centroid c
  * of its points and a power of two s near 1 / their mean distance from
  * it.  The pose then acts on points of extent ~1 about the origin, so
@@ -420,6 +506,7 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 	if (s == CC_OK) {
 		collect(pr, p, o);
 		uncertainty(pr, p, cov, res);
+		stored_cov(pr, p, res);
 	}
 	free(cov);
 	return s;
@@ -432,6 +519,7 @@ void cci_refine_copy(const cci_refine_result *rr, cc_calib *out)
 	memcpy(out->sigma, rr->sigma, sizeof out->sigma);
 	out->sigma_fy = rr->sigma_fy;
 	out->sigma_hat = rr->sigma_hat;
+	out->cov = rr->cov;
 	out->nfree = rr->nfree;
 }
 

@@ -20,6 +20,7 @@ typedef struct {
 	double sigma[CC_P_COUNT]; /* 1 sigma; < 0 for fixed parameters */
 	double sigma_fy;
 	double sigma_hat;         /* per-coordinate, pixels */
+	cc_covariance cov;        /* what the camera file keeps (§4.12) */
 	int nfree;
 	size_t used;              /* points used, over all views */
 } cci_refine_result;

@@ -1,0 +1,27 @@
+/*
+ * cov.h - the covariance a calibration keeps (design §4.12).  Internal:
+ * the refinement forms it, cc_project_cov uses it (cov.c).
+ */
+#ifndef CCI_COV_H
+#define CCI_COV_H
+
+#include "camcal.h"
+
+/*
+ * B = H^-1 B for an nf x nf symmetric positive definite H with the arrow
+ * shape of design §4.5 (ns shared parameters, then blocks of 6), both
+ * triangles given, column-major; H is destroyed.  B is nf x nrhs,
+ * column-major.  0, or -1 when a block is not positive definite (or
+ * memory fails).
+ */
+int cci_cov_arrow_solve(double *H, int nf, int ns, double *B, int nrhs);
+
+/*
+ * Whether C (n x n, row-major) can be a covariance (design §4.12): 0;
+ * 1 not symmetric at (*bi, *bj); 2 a negative or non-finite diagonal at
+ * *bi; 3 not positive semidefinite, *eig the smallest eigenvalue of the
+ * correlation matrix; -1 a size out of range.
+ */
+int cci_cov_validate(const double *C, int n, int *bi, int *bj, double *eig);
+
+#endif

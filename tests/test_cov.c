@@ -1,0 +1,291 @@
+/*
+ * test_cov.c - the covariance a calibration keeps and the uncertainty of
+ * a projection (design §4.12): the projection's analytic Jacobian
+ * against central differences for every lens model, the kept
+ * covariance against the solver's 1-sigma (single view and joint), the
+ * file's round trip.
+ */
+#include <check.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "testutil.h"
+#include "suite_main.h"
+
+/* Parameter q of c moved by h (theta in radians, the pose on the left). */
+static void nudge(cc_calib *c, int q, double h)
+{
+	cc_camera *cam = &c->cam;
+
+	switch (q) {
+	case CC_P_ALPHA: cam->in.alpha += h; return;
+	case CC_P_BETA: cam->in.beta += h; return;
+	case CC_P_THETA: cam->in.theta_deg += h * 180 / 3.14159265358979323846;
+		return;
+	case CC_P_X0: cam->in.x0 += h; return;
+	case CC_P_Y0: cam->in.y0 += h; return;
+	default: break;
+	}
+	if (q < CC_P_COUNT) {
+		cam->dist.k[q - CC_P_D0] += h;
+	} else if (q <= CC_P_RZ) {
+		double w[3] = { 0, 0, 0 }, E[3][3], R[3][3];
+		w[q - CC_P_RX] = h;
+		cc_rodrigues(w, E);
+		for (int i = 0; i < 3; i++)
+			for (int j = 0; j < 3; j++)
+				R[i][j] = E[i][0] * cam->R[0][j] + E[i][1] * cam->R[1][j] +
+				          E[i][2] * cam->R[2][j];
+		memcpy(cam->R, R, sizeof R);
+	} else {
+		cam->t[q - CC_P_TX] += h;
+	}
+}
+
+/* A camera of model m with every parameter of the covariance. */
+static void model_camera(int m, cc_calib *c)
+{
+	static const double k[CC_DIST_MAXK] = { -0.21, 0.06, 0.0011, -0.0007,
+		-0.012, 0.03, 0.004, -0.002, 0.0015, -0.0004, 0.0008, 0.0003,
+		0.01, -0.008 };
+	cc_camera *cam = &c->cam;
+	double w[3] = { 0.3, -0.2, 0.1 };
+
+	memset(c, 0, sizeof *c);
+	cam->in.alpha = 810, cam->in.beta = 790, cam->in.theta_deg = 89.7;
+	cam->in.x0 = 330, cam->in.y0 = 250;
+	cc_rodrigues(w, cam->R);
+	cam->t[0] = 0.2, cam->t[1] = -0.1, cam->t[2] = 5;
+	c->has_pose = 1;
+	cam->dist.model = (cc_dist_model)(m > 4 ? CC_DIST_RATIONAL : m);
+	cam->dist.nrad = 3;
+	cam->dist.tangential = m == CC_DIST_BROWN || m >= CC_DIST_RATIONAL;
+	if (m > 4) /* rational with thin prism and tilt */
+		cam->dist.flags = CC_DIST_THIN_PRISM | CC_DIST_TILT;
+	if (m == CC_DIST_FISHEYE)
+		cam->dist.nrad = 4;
+	memcpy(cam->dist.k, k, sizeof k);
+	if (m == CC_DIST_FP)
+		cam->dist.k[0] = -0.05, cam->dist.k[1] = 0.01, cam->dist.k[2] = 0;
+	for (int j = cc_dist_count(&cam->dist); j < CC_DIST_MAXK; j++)
+		cam->dist.k[j] = 0;
+	if (m == CC_DIST_BROWN)
+		for (int j = 5; j < 8; j++)
+			cam->dist.k[j] = 0;
+	if (m == CC_DIST_FISHEYE)
+		cam->dist.k[0] = 0.05, cam->dist.k[1] = -0.01,
+		cam->dist.k[2] = 0.002, cam->dist.k[3] = -0.0003;
+	for (int i = 0; i < CC_P_ALL; i++) {
+		int nd = cc_dist_count(&cam->dist);
+		if (i >= CC_P_D0 + nd && i < CC_P_COUNT)
+			continue;
+		c->cov.idx[c->cov.n++] = i;
+	}
+	for (int a = 0; a < c->cov.n; a++)
+		c->cov.C[a * c->cov.n + a] = 1;
+}
+
+/*
+ * The Jacobian of cc_project_cov against central differences of
+ * cc_project, each model, world and camera-frame points near the centre,
+ * an edge and a corner.  h = 1e-6 relative: the truncation error is
+ * O(h^2) of the second derivatives, the rounding 1e-16/h of the pixel,
+ * so agreement to 1e-6 of the column's scale (plus 1e-9 px / h) is expected.
+ */
+START_TEST(test_jacobian)
+{
+	static const double pts[][3] = { { 0, 0, 0 }, { 1.5, 0.2, 0.5 },
+	                                 { -1.4, -1.1, -0.3 } };
+	cc_calib c;
+	int m = _i;
+
+	model_camera(m, &c);
+	for (int k = 0; k < 3; k++) {
+		double p[2], S[3], J[2][CC_P_ALL];
+		ck_assert_int_eq(cc_project_cov(&c, pts[k], 0, p, S, J), CC_OK);
+		for (int a = 0; a < c.cov.n; a++) {
+			int q = c.cov.idx[a];
+			double v = q == CC_P_ALPHA || q == CC_P_BETA || q == CC_P_X0 ||
+			           q == CC_P_Y0 ? 800 : q >= CC_P_TX ? 5 : 1;
+			double h = 1e-6 * v, pp[2], pm[2];
+			cc_calib cp = c, cm = c;
+			nudge(&cp, q, h);
+			nudge(&cm, q, -h);
+			ck_assert_int_eq(cc_project(&cp.cam, pts[k], pp), CC_OK);
+			ck_assert_int_eq(cc_project(&cm.cam, pts[k], pm), CC_OK);
+			for (int i = 0; i < 2; i++) {
+				double num = (pp[i] - pm[i]) / (2 * h);
+				double tol = 1e-6 * (fabs(num) + 1) + 1e-9 / h;
+				ck_assert_msg(fabs(J[i][a] - num) <= tol,
+				              "model %d point %d param %d row %d: %.9g vs "
+				              "%.9g", m, k, q, i, J[i][a], num);
+			}
+		}
+		/* identity covariance: S is the sum of the squared columns */
+		{
+			double sxx = 0;
+			for (int a = 0; a < c.cov.n; a++)
+				sxx += J[0][a] * J[0][a];
+			ck_assert_double_lt(fabs(S[0] - sxx), 1e-9 * sxx);
+		}
+	}
+}
+END_TEST
+
+/* The kept covariance's diagonal gives back the solver's 1-sigma. */
+static void same_sigma(const cc_calib *c)
+{
+	const cc_covariance *cv = &c->cov;
+
+	ck_assert_int_gt(cv->n, 0);
+	for (int a = 0; a < cv->n; a++) {
+		int q = cv->idx[a];
+		double s = sqrt(cv->C[a * cv->n + a]);
+		if (q < CC_P_COUNT)
+			ck_assert_msg(fabs(s - c->sigma[q]) <= 1e-6 * c->sigma[q],
+			              "param %d: %.17g vs %.17g", q, s, c->sigma[q]);
+		for (int b = 0; b < cv->n; b++)
+			ck_assert(cv->C[a * cv->n + b] == cv->C[b * cv->n + a]);
+	}
+}
+
+START_TEST(test_single_view)
+{
+	enum { N = 300 };
+	cc_corr *pts = malloc(N * sizeof *pts);
+	cc_camera cam;
+	cc_calib c;
+	cc_calib_opts o = cc_calib_default_opts();
+	tu_rng r;
+
+	tu_seed(&r, 41);
+	tu_camera(&r, 0, 1, &cam);
+	ck_assert_int_eq(tu_points(&r, &cam, 1, N, 0.3, pts), 0);
+	cc_calib_opts_dist(&o, CC_DIST_BROWN);
+	ck_assert_int_eq(cc_calibrate(pts, N, &o, &c, NULL), CC_OK);
+	same_sigma(&c);
+	ck_assert_int_eq(c.cov.n, 5 + 2 + 6);
+	ck_assert_int_eq(c.cov.idx[c.cov.n - 1], CC_P_TZ);
+	free(pts);
+}
+END_TEST
+
+/* Unit aspect: alpha and beta both kept, perfectly correlated. */
+START_TEST(test_unit_aspect)
+{
+	enum { N = 200 };
+	cc_corr *pts = malloc(N * sizeof *pts);
+	cc_camera cam;
+	cc_calib c;
+	cc_calib_opts o = cc_calib_default_opts();
+	tu_rng r;
+
+	tu_seed(&r, 42);
+	tu_camera(&r, 0, 1, &cam);
+	cam.in.beta = cam.in.alpha;
+	ck_assert_int_eq(tu_points(&r, &cam, 1, N, 0.3, pts), 0);
+	o.fix = CC_FIX_RATIO | CC_FIX_SKEW;
+	ck_assert_int_eq(cc_calibrate(pts, N, &o, &c, NULL), CC_OK);
+	same_sigma(&c);
+	ck_assert_int_eq(c.cov.idx[0], CC_P_ALPHA);
+	ck_assert_int_eq(c.cov.idx[1], CC_P_BETA);
+	ck_assert_int_eq(c.cov.idx[2], CC_P_X0);
+	ck_assert(c.cov.C[0] == c.cov.C[1]);
+	free(pts);
+}
+END_TEST
+
+/*
+ * Joint: the shared block of the kept covariance (formed by blocks from
+ * J^T J) is the solver's (its Schur complement's inverse).
+ */
+START_TEST(test_joint_block)
+{
+	enum { V = 4, N = 150 };
+	cc_corr *pts = malloc(V * N * sizeof *pts);
+	cc_view_data d[V];
+	cc_view_result vr[V];
+	cc_camera cam;
+	cc_calib c;
+	cc_calib_opts o = cc_calib_default_opts();
+	tu_rng r;
+
+	tu_seed(&r, 43);
+	tu_camera(&r, 0, 1, &cam);
+	for (int v = 0; v < V; v++) {
+		double w[3] = { 0.1 * v, -0.05 * v, 0.02 }, R[3][3], Rn[3][3];
+		cc_camera cv = cam;
+		cc_rodrigues(w, R);
+		for (int i = 0; i < 3; i++)
+			for (int j = 0; j < 3; j++)
+				Rn[i][j] = cam.R[i][0] * R[0][j] + cam.R[i][1] * R[1][j] +
+				           cam.R[i][2] * R[2][j];
+		memcpy(cv.R, Rn, sizeof Rn);
+		ck_assert_int_eq(tu_points(&r, &cv, 1, N, 0.3, pts + v * N), 0);
+		d[v].pts = pts + v * N;
+		d[v].n = N;
+	}
+	cc_calib_opts_dist(&o, CC_DIST_BROWN);
+	ck_assert_int_eq(cc_calibrate_joint(d, V, &o, &c, vr, NULL), CC_OK);
+	same_sigma(&c);
+	ck_assert_int_eq(c.cov.idx[c.cov.n - 1], CC_P_TZ);
+	free(pts);
+}
+END_TEST
+
+/* Written and read back: the same doubles. */
+START_TEST(test_round_trip)
+{
+	enum { N = 200 };
+	cc_corr *pts = malloc(N * sizeof *pts);
+	cc_camera cam;
+	cc_calib c, back;
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_error err;
+	char *buf = NULL;
+	size_t len = 0;
+	FILE *f;
+	tu_rng r;
+
+	memset(&err, 0, sizeof err);
+	memset(&back, 0, sizeof back);
+	tu_seed(&r, 44);
+	tu_camera(&r, 0, 1, &cam);
+	ck_assert_int_eq(tu_points(&r, &cam, 1, N, 0.3, pts), 0);
+	ck_assert_int_eq(cc_calibrate(pts, N, &o, &c, NULL), CC_OK);
+	f = open_memstream(&buf, &len);
+	ck_assert_int_eq(cc_camera_write(f, &c, CC_FMT_CAMCAL, NULL, NULL),
+	                 CC_OK);
+	fclose(f);
+	f = fmemopen(buf, len, "r");
+	ck_assert_msg(cc_camera_read(f, "mem", &back, NULL, &err) == CC_OK,
+	              "%s", err.msg);
+	fclose(f);
+	ck_assert_int_eq(back.cov.n, c.cov.n);
+	for (int a = 0; a < c.cov.n; a++)
+		ck_assert_int_eq(back.cov.idx[a], c.cov.idx[a]);
+	for (int a = 0; a < c.cov.n * c.cov.n; a++)
+		ck_assert(back.cov.C[a] == c.cov.C[a]);
+	cc_calib_free(&back);
+	free(buf);
+	free(pts);
+}
+END_TEST
+
+static Suite *cov_suite(void)
+{
+	Suite *s = suite_create("cov");
+	TCase *t = tcase_create("core");
+
+	tcase_add_loop_test(t, test_jacobian, 0, 6);
+	tcase_add_test(t, test_single_view);
+	tcase_add_test(t, test_unit_aspect);
+	tcase_add_test(t, test_joint_block);
+	tcase_add_test(t, test_round_trip);
+	suite_add_tcase(s, t);
+	return s;
+}
+
+SUITE_MAIN(cov_suite)
