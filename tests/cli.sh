@@ -1344,6 +1344,52 @@ if [ "$rc" -eq 0 ] && between "$(sed -n 's/^diagonal fov (deg): //p' "$T/out")" 
 else fail "$N" "$(what) $(grep fov "$T/out")"; fi
 
 # ---------------------------------------------------------------------------
+# project --sigma: each pixel's 1-sigma ellipse from the kept covariance.
+grep -v '^#' "$SAMPLE" | awk 'NR % 50 == 1 { print $1, $2, $3 }' >"$T/sg.pts"
+run calibrate -o "$T/sg.yaml" "$SAMPLE"
+run project "$T/sg.yaml" "$T/sg.pts"
+cp "$T/out" "$T/sg.plain"
+run project --sigma "$T/sg.yaml" "$T/sg.pts"
+N="project --sigma: x y sx sy rho, the pixel as without it, sigma > 0, |rho| <= 1"
+if [ "$rc" -eq 0 ] && [ ! -s "$T/err" ] &&
+   [ "$(wc -l <"$T/out")" -eq "$(wc -l <"$T/sg.pts")" ] &&
+   awk '{ print $1, $2 }' "$T/out" | cmp -s - "$T/sg.plain" &&
+   awk 'NF != 5 || !($3 > 0) || !($4 > 0) || $5 > 1 || $5 < -1 { bad = 1 } END { exit bad }' "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(firstline "$T/out")"; fi
+N="project --sigma: 1-sigma below the fit's sigma_px at the calibration points (507 points, 13 parameters)"
+if awk -v s="$(yget "$T/sg.yaml" fit.sigma_px)" '!($3 < s && $4 < s) { bad = 1 } END { exit bad }' "$T/out"
+then ok "$N"; else fail "$N" "$(firstline "$T/out")"; fi
+printf '0 0 -1\n' >"$T/sg.behind"
+run project --sigma --nan --camera-frame "$T/sg.yaml" "$T/sg.behind"
+N="project --sigma --nan: nan for all five columns"
+if [ "$rc" -eq 0 ] && [ "$(cat "$T/out")" = "nan nan nan nan nan" ]; then ok "$N"
+else fail "$N" "$(what) $(firstline "$T/out")"; fi
+run calibrate --distortion brown --zero-skew --format opencv -o "$T/sg.cv.yaml" "$SAMPLE"
+run project --sigma "$T/sg.cv.yaml" "$T/sg.pts"
+expect_err "project --sigma of an OpenCV file: refused, the layout holds no covariance" 1 'OpenCV files cannot hold'
+run convert --format camcal "$T/sg.cv.yaml"
+cp "$T/out" "$T/sg.cv2.yaml"
+run project --sigma --camera-frame "$T/sg.cv2.yaml" "$T/sg.pts"
+expect_err "project --sigma of a camcal file converted from OpenCV: refused" 1 'no covariance'
+run calibrate --linear -o "$T/sg.lin.yaml" "$SAMPLE"
+run project --sigma "$T/sg.lin.yaml" "$T/sg.pts"
+expect_err "project --sigma of a linear fit: refused, no covariance" 1 'no covariance'
+# noisy boards: the joint figure at a board point and far beyond the boards
+for v in 1 2 3 4; do
+	awk -v s=$v 'BEGIN { srand(s) } { printf "%s %s %s %.6f %.6f\n", $1, $2, $3,
+	    $4 + 0.3 * sqrt(12) * (rand() - 0.5), $5 + 0.3 * sqrt(12) * (rand() - 0.5) }' \
+	    "$T/v$v.txt" >"$T/sgv$v.txt"
+done
+run calibrate --joint --distortion brown --zero-skew -o "$T/sg.joint.yaml" "$T/sgv1.txt" "$T/sgv2.txt" "$T/sgv3.txt" "$T/sgv4.txt"
+printf '135 90 0\n' | { runin /dev/stdin project --sigma --view 2 "$T/sg.joint.yaml" -; cp "$T/out" "$T/sg.j1"; }
+printf '0 0 600\n3000 2000 1000\n' >"$T/sg.cf"
+run project --sigma --camera-frame "$T/sg.joint.yaml" "$T/sg.cf"
+N="project --sigma of a joint file: a board centre (--view 2) well determined, a ray far off the boards much less"
+if [ "$rc" -eq 0 ] && awk 'NR == FNR { c = $3 + $4; next } FNR == 1 { a = $3 + $4 } FNR == 2 { b = $3 + $4 }
+    END { exit !(c > 0 && c < 0.3 && a > 0 && b > 5 * a) }' "$T/sg.j1" "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(cat "$T/sg.j1") | $(tr '\n' '|' <"$T/out")"; fi
+
+# ---------------------------------------------------------------------------
 [ "$SKIPN" -gt 0 ] && echo "# $SKIPN skipped"
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

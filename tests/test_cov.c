@@ -274,6 +274,255 @@ START_TEST(test_round_trip)
 }
 END_TEST
 
+/* ------------------------------------------------------------------ */
+/* Monte Carlo: the reported sigma against the spread of re-calibrations */
+
+/* The test pixels: centre, two edges, two corners, beyond a corner. */
+static const double mc_pix[][2] = { { 322, 238 }, { 0, 240 }, { 320, 0 },
+                                    { 0, 0 }, { 640, 480 },
+                                    { -160, -120 } };
+enum { NPIX = sizeof mc_pix / sizeof mc_pix[0] };
+
+typedef struct {
+	double s[NPIX][2], s2[NPIX][2]; /* sums of the predicted pixels */
+	double rep[NPIX][2];            /* sums of the reported sigma */
+	double lens[NPIX][2];           /* and of the lens's share alone */
+	int n;
+} mc_acc;
+
+/* The camera-frame point at depth z whose true pixel is pix. */
+static void mc_point(const cc_camera *truth, const double pix[2], double z,
+                     double X[3])
+{
+	double xd[2], xn[2];
+
+	cc_camera_ray(&truth->in, pix, xd);
+	ck_assert_int_eq(cc_undistort(&truth->dist, xd, xn), CC_OK);
+	X[0] = xn[0] * z, X[1] = xn[1] * z, X[2] = z;
+}
+
+/* c's covariance without its pose rows (the last six): the lens's share. */
+static void lens_only(const cc_calib *c, cc_calib *l)
+{
+	int n = c->cov.n, m = n - 6;
+
+	*l = *c;
+	for (int a = 0; a < m; a++)
+		for (int b = 0; b < m; b++)
+			l->cov.C[a * m + b] = c->cov.C[a * n + b];
+	l->cov.n = m;
+}
+
+/* Add one re-calibration: predicted pixels q, the reported S of each. */
+static void mc_add(mc_acc *a, int k, const double q[2], const double S[3],
+                   const double Sl[3])
+{
+	for (int i = 0; i < 2; i++) {
+		a->s[k][i] += q[i];
+		a->s2[k][i] += q[i] * q[i];
+		a->rep[k][i] += sqrt(S[2 * i]);
+		a->lens[k][i] += sqrt(Sl[2 * i]);
+	}
+}
+
+/*
+ * The table (pixel, mean reported sigma, the Monte Carlo spread), and
+ * the assertion: within 10 %.  With D draws the spread's own relative
+ * standard error is 1/sqrt(2 (D - 1)): 2.2 % at 1000 draws, 2.9 % at
+ * 600, so 10 % is 3.4 of them and more; first-order errors beyond the
+ * calibrated region come on top.
+ */
+static void mc_report(const char *what, const mc_acc *a)
+{
+	printf("%s: %d re-calibrations\n  pixel          reported sx   sy     "
+	       "lens only sx  sy     Monte Carlo sx  sy\n", what, a->n);
+	for (int k = 0; k < NPIX; k++) {
+		double sd[2], rep[2], lens[2];
+		for (int i = 0; i < 2; i++) {
+			double m = a->s[k][i] / a->n;
+			sd[i] = sqrt((a->s2[k][i] - a->n * m * m) / (a->n - 1));
+			rep[i] = a->rep[k][i] / a->n;
+			lens[i] = a->lens[k][i] / a->n;
+		}
+		printf("  (%4.0f, %4.0f)   %.4f %.4f     %.4f %.4f     %.4f %.4f\n",
+		       mc_pix[k][0], mc_pix[k][1], rep[0], rep[1], lens[0],
+		       lens[1], sd[0], sd[1]);
+		for (int i = 0; i < 2; i++)
+			ck_assert_msg(fabs(sd[i] / rep[i] - 1) < 0.10,
+			              "%s pixel %d axis %d: spread %.4g, reported "
+			              "%.4g", what, k, i, sd[i], rep[i]);
+	}
+}
+
+/* One rig, 300 points, 0.3 px, brown k1 k2: world points. */
+START_TEST(test_monte_carlo_single)
+{
+	enum { N = 300, D = 1000 };
+	cc_corr *clean = malloc(N * sizeof *clean), *pts = malloc(N * sizeof *pts);
+	double P[NPIX][3], w[3] = { 0.2, -0.3, 0.1 };
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_camera truth;
+	mc_acc acc;
+	tu_rng r;
+
+	memset(&truth, 0, sizeof truth);
+	memset(&acc, 0, sizeof acc);
+	truth.in.alpha = 600, truth.in.beta = 606, truth.in.theta_deg = 90;
+	truth.in.x0 = 322, truth.in.y0 = 238;
+	truth.dist.model = CC_DIST_BROWN, truth.dist.nrad = 2;
+	truth.dist.k[0] = -0.2, truth.dist.k[1] = 0.05;
+	cc_rodrigues(w, truth.R);
+	truth.t[2] = 4;
+	tu_seed(&r, 2026);
+	for (int j = 0; j < N; j++) {
+		double Q[3] = { tu_uniform(&r, -1.5, 1.5), tu_uniform(&r, -1.1, 1.1),
+		                tu_uniform(&r, -1, 1) }, X[3], p[2];
+		for (int i = 0; i < 3; i++) /* the box in the camera's axes */
+			X[i] = Q[i] + (i == 2 ? 4 : 0);
+		for (int i = 0; i < 3; i++) /* P = R^T (X - t) */
+			Q[i] = truth.R[0][i] * X[0] + truth.R[1][i] * X[1] +
+			       truth.R[2][i] * (X[2] - 4);
+		ck_assert_int_eq(cc_project(&truth, Q, p), CC_OK);
+		clean[j].X = Q[0], clean[j].Y = Q[1], clean[j].Z = Q[2];
+		clean[j].x = p[0], clean[j].y = p[1];
+	}
+	for (int k = 0; k < NPIX; k++) {
+		double X[3];
+		mc_point(&truth, mc_pix[k], 4, X);
+		for (int i = 0; i < 3; i++)
+			P[k][i] = truth.R[0][i] * X[0] + truth.R[1][i] * X[1] +
+			          truth.R[2][i] * (X[2] - 4);
+	}
+	cc_calib_opts_dist(&o, CC_DIST_BROWN);
+	for (int d = 0; d < D; d++) {
+		cc_calib c, l;
+		for (int j = 0; j < N; j++) {
+			pts[j] = clean[j];
+			pts[j].x += 0.3 * tu_gauss(&r);
+			pts[j].y += 0.3 * tu_gauss(&r);
+		}
+		ck_assert_int_eq(cc_calibrate(pts, N, &o, &c, NULL), CC_OK);
+		lens_only(&c, &l);
+		for (int k = 0; k < NPIX; k++) {
+			double q[2], p[2], S[3], Sl[3];
+			ck_assert_int_eq(cc_project(&c.cam, P[k], q), CC_OK);
+			ck_assert_int_eq(cc_project_cov(&c, P[k], 0, p, S, NULL), CC_OK);
+			ck_assert_int_eq(cc_project_cov(&l, P[k], 0, p, Sl, NULL),
+			                 CC_OK);
+			mc_add(&acc, k, q, S, Sl);
+		}
+		acc.n++;
+	}
+	mc_report("single view, world points at depth 4", &acc);
+	free(clean);
+	free(pts);
+}
+END_TEST
+
+enum { GX = 10, GY = 7, NB = GX * GY, MAXV = 8 };
+
+/* View k of a 10 x 7 board (30 mm), tilted 15-45 degrees, 500-800 mm. */
+static void board_view(tu_rng *r, const cc_camera *K, cc_corr *pts,
+                       cc_camera *pose)
+{
+	double w[3], ang = tu_uniform(r, 15, 45) * 3.14159265358979 / 180;
+	double c[3] = { 135, 90, 0 }, a = tu_uniform(r, 0, 6.2831853);
+
+	*pose = *K;
+	w[0] = ang * cos(a), w[1] = ang * sin(a), w[2] = tu_uniform(r, -0.5, 0.5);
+	cc_rodrigues(w, pose->R);
+	for (int i = 0; i < 3; i++)
+		pose->t[i] = (i == 2 ? tu_uniform(r, 500, 800)
+		                     : tu_uniform(r, -60, 60)) -
+		             (pose->R[i][0] * c[0] + pose->R[i][1] * c[1] +
+		              pose->R[i][2] * c[2]);
+	for (int j = 0; j < NB; j++) {
+		double P[3] = { 30.0 * (j % GX), 30.0 * (j / GX), 0 }, p[2];
+		ck_assert_int_eq(cc_project(pose, P, p), CC_OK);
+		pts[j].X = P[0], pts[j].Y = P[1], pts[j].Z = P[2];
+		pts[j].x = p[0], pts[j].y = p[1];
+	}
+}
+
+/*
+ * mrcal's figure of a joint calibration's camera-frame point X: carried
+ * into each view's frame by the true pose, back by the fitted one,
+ * averaged, projected by the fitted intrinsics.
+ */
+static void joint_pixel(const cc_calib *c, const cc_view_result *vr,
+                        const cc_camera *truth, int nv, const double X[3],
+                        double q[2])
+{
+	double Y[3] = { 0, 0, 0 };
+	cc_camera cam = c->cam;
+
+	for (int v = 0; v < nv; v++) {
+		double P[3];
+		for (int i = 0; i < 3; i++)
+			P[i] = truth[v].R[0][i] * (X[0] - truth[v].t[0]) +
+			       truth[v].R[1][i] * (X[1] - truth[v].t[1]) +
+			       truth[v].R[2][i] * (X[2] - truth[v].t[2]);
+		for (int i = 0; i < 3; i++)
+			Y[i] += ((vr[v].cam.R[i][0] * P[0] + vr[v].cam.R[i][1] * P[1] + vr[v].cam.R[i][2] * P[2]) + vr[v].cam.t[i]) / nv;
+	}
+	memset(cam.R, 0, sizeof cam.R);
+	memset(cam.t, 0, sizeof cam.t);
+	cam.R[0][0] = cam.R[1][1] = cam.R[2][2] = 1;
+	ck_assert_int_eq(cc_project(&cam, Y, q), CC_OK);
+}
+
+/* Six board views, 0.3 px, brown k1 k2, zero skew: camera-frame points. */
+START_TEST(test_monte_carlo_joint)
+{
+	enum { V = 6, D = 600 };
+	static cc_corr clean[V][NB], pts[V][NB];
+	cc_camera K, truth[V];
+	cc_view_data vd[V];
+	cc_view_result vr[V];
+	cc_calib_opts o = cc_calib_default_opts();
+	double X[NPIX][3];
+	mc_acc acc;
+	tu_rng r;
+
+	memset(&K, 0, sizeof K);
+	memset(&acc, 0, sizeof acc);
+	K.in.alpha = 800, K.in.beta = 804, K.in.theta_deg = 90;
+	K.in.x0 = 322, K.in.y0 = 238;
+	K.dist.model = CC_DIST_BROWN, K.dist.nrad = 2;
+	K.dist.k[0] = -0.2, K.dist.k[1] = 0.05;
+	tu_seed(&r, 2027);
+	for (int v = 0; v < V; v++) {
+		board_view(&r, &K, clean[v], &truth[v]);
+		vd[v].pts = pts[v], vd[v].n = NB;
+	}
+	for (int k = 0; k < NPIX; k++)
+		mc_point(&K, mc_pix[k], 650, X[k]);
+	cc_calib_opts_dist(&o, CC_DIST_BROWN);
+	o.fix = CC_FIX_SKEW;
+	for (int d = 0; d < D; d++) {
+		cc_calib c, l;
+		for (int v = 0; v < V; v++)
+			for (int j = 0; j < NB; j++) {
+				pts[v][j] = clean[v][j];
+				pts[v][j].x += 0.3 * tu_gauss(&r);
+				pts[v][j].y += 0.3 * tu_gauss(&r);
+			}
+		ck_assert_int_eq(cc_calibrate_joint(vd, V, &o, &c, vr, NULL), CC_OK);
+		lens_only(&c, &l);
+		for (int k = 0; k < NPIX; k++) {
+			double q[2], p[2], S[3], Sl[3];
+			joint_pixel(&c, vr, truth, V, X[k], q);
+			ck_assert_int_eq(cc_project_cov(&c, X[k], 1, p, S, NULL), CC_OK);
+			ck_assert_int_eq(cc_project_cov(&l, X[k], 1, p, Sl, NULL),
+			                 CC_OK);
+			mc_add(&acc, k, q, S, Sl);
+		}
+		acc.n++;
+	}
+	mc_report("joint, 6 board views, camera-frame points at 650 mm", &acc);
+}
+END_TEST
+
 static Suite *cov_suite(void)
 {
 	Suite *s = suite_create("cov");
@@ -284,6 +533,9 @@ static Suite *cov_suite(void)
 	tcase_add_test(t, test_unit_aspect);
 	tcase_add_test(t, test_joint_block);
 	tcase_add_test(t, test_round_trip);
+	tcase_add_test(t, test_monte_carlo_single);
+	tcase_add_test(t, test_monte_carlo_joint);
+	tcase_set_timeout(t, 120);
 	suite_add_tcase(s, t);
 	return s;
 }

@@ -63,11 +63,14 @@ typedef struct {
 	"  --nan                   nan nan for a point that cannot be projected\n" \
 	"  --camera-frame          the points are in the camera's frame (so they\n" \
 	"                          are for a file without a pose: OpenCV, ROS)\n" \
-	"  --view N                through view N's pose (or the view so named)\n"
+	"  --view N                through view N's pose (or the view so named)\n" \
+	"  --sigma                 each pixel's 1-sigma too: x y sx sy rho, from\n" \
+	"                          the camcal file's covariance (first order)\n"
 #define CMD_BOARD_USAGE \
 	"       camcal board COLSxROWS --square S\n"
 #define CMD_PROJECT_USAGE \
-	"       camcal project [--nan] [--camera-frame | --view N] CAMERA [FILE]\n"
+	"       camcal project [--nan] [--sigma] [--camera-frame | --view N] CAMERA\n" \
+	"                      [FILE]\n"
 #define CMD_DECOMPOSE_USAGE \
 	"       camcal decompose [-o FILE] [FILE]\n"
 #define CMD_CONVERT_USAGE \

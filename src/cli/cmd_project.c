@@ -1,6 +1,8 @@
 /*
  * cmd_project.c - `camcal project`: 3D points through a camera file, a
  * streaming filter: a line out for each line in, in constant memory.
+ * With --sigma each pixel is followed by its first-order 1-sigma ellipse
+ * (design §4.12): sx sy rho.
  */
 #include <errno.h>
 #include <getopt.h>
@@ -11,13 +13,14 @@
 #include "cli.h"
 #include "cmd.h"
 
-enum { O_NAN = 256, O_CFRAME, O_VIEW };
+enum { O_NAN = 256, O_CFRAME, O_VIEW, O_SIGMA };
 
 static const struct option longopts[] = {
 	{ "help", no_argument, NULL, 'h' },
 	{ "nan", no_argument, NULL, O_NAN },
 	{ "camera-frame", no_argument, NULL, O_CFRAME },
 	{ "view", required_argument, NULL, O_VIEW },
+	{ "sigma", no_argument, NULL, O_SIGMA },
 	{ NULL, 0, NULL, 0 }
 };
 
@@ -30,14 +33,41 @@ typedef struct {
 	const char *view; /* --view N or NAME */
 	int nan;         /* --nan: "nan nan" for a point that cannot be
 	                    projected, and go on */
+	int sigma;       /* --sigma: x y sx sy rho */
+	int cov_frame;   /* --sigma through a view's or no pose: the points
+	                    go to cc_project_cov in the camera frame */
 	unsigned long long unprojected; /* an endless stream passes 2^31 */
 } project_ctx;
+
+/*
+ * The pixel of v and its 1-sigma ellipse: sd = (sx, sy, rho).  Through a
+ * view's pose or none the point is first carried to the camera frame,
+ * where the covariance's pose rows (the frame's shift) apply (design
+ * §4.12).
+ */
+static cc_status sigma_of(const project_ctx *pc, const double *v,
+                          double p[2], double sd[3])
+{
+	double X[3], S[3];
+	cc_status s;
+
+	for (int i = 0; i < 3; i++)
+		X[i] = pc->cam.R[i][0] * v[0] + pc->cam.R[i][1] * v[1] +
+		       pc->cam.R[i][2] * v[2] + pc->cam.t[i];
+	s = pc->cov_frame ? cc_project_cov(pc->c, X, 1, p, S, NULL)
+	                  : cc_project_cov(pc->c, v, 0, p, S, NULL);
+	if (s != CC_OK)
+		return s;
+	sd[0] = sqrt(S[0]), sd[1] = sqrt(S[2]);
+	sd[2] = sd[0] > 0 && sd[1] > 0 ? S[1] / (sd[0] * sd[1]) : 0;
+	return CC_OK;
+}
 
 static cc_status project_row(const double *v, int k, long line, void *ctx,
                              cc_error *err)
 {
 	project_ctx *pc = ctx;
-	double p[2];
+	double p[2], sd[3] = { 0, 0, 0 };
 	int ok = 1;
 
 	if (k != 3 && k != 5) /* X Y Z, or the calibration's X Y Z x y */
@@ -46,6 +76,8 @@ static cc_status project_row(const double *v, int k, long line, void *ctx,
 		                "y, the pixels ignored)", k);
 	if (pc->c->affine)
 		cc_affine_project(&pc->c->aff, v, p);
+	else if (pc->sigma)
+		ok = sigma_of(pc, v, p, sd) == CC_OK;
 	else
 		ok = cc_project(&pc->cam, v, p) == CC_OK;
 	/* a point on the camera plane projects to infinity */
@@ -58,7 +90,10 @@ static cc_status project_row(const double *v, int k, long line, void *ctx,
 		                "goes on)");
 	if (!ok) {
 		pc->unprojected++;
-		printf("nan nan\n");
+		printf(pc->sigma ? "nan nan nan nan nan\n" : "nan nan\n");
+	} else if (pc->sigma) {
+		printf("%.17g %.17g %.17g %.17g %.17g\n", p[0], p[1], sd[0], sd[1],
+		       sd[2]);
 	} else {
 		printf("%.17g %.17g\n", p[0], p[1]);
 	}
@@ -97,13 +132,40 @@ static int choose_pose(project_ctx *pc, const char *name)
 		}
 		memcpy(pc->cam.R, c->views[k - 1].cam.R, sizeof pc->cam.R);
 		memcpy(pc->cam.t, c->views[k - 1].cam.t, sizeof pc->cam.t);
+		pc->cov_frame = 1;
 	} else if (pc->cframe || (!c->has_pose && !c->affine)) {
 		memset(pc->cam.R, 0, sizeof pc->cam.R);
 		memset(pc->cam.t, 0, sizeof pc->cam.t);
 		for (int i = 0; i < 3; i++)
 			pc->cam.R[i][i] = 1;
+		pc->cov_frame = 1;
 	}
 	return -1;
+}
+
+/*
+ * --sigma needs the covariance: a camcal file from a nonlinear fit.  -1
+ * to go on, else an exit status after a message.
+ */
+static int check_sigma(const project_ctx *pc, const char *name,
+                       cc_format fmt)
+{
+	const cc_calib *c = pc->c;
+
+	if (!pc->sigma || c->cov.n > 0)
+		return -1;
+	if (fmt != CC_FMT_CAMCAL)
+		cli_msg("%s: --sigma needs the covariance of the calibration, "
+		        "which %s files cannot hold: use the camcal file "
+		        "calibrate wrote", name, fmt == CC_FMT_ROS ? "ROS"
+		                                                   : "OpenCV");
+	else if (c->affine)
+		cli_msg("%s: --sigma: an affine camera has no covariance", name);
+	else
+		cli_msg("%s: --sigma: the file has no covariance (a linear "
+		        "fit, parameters the data do not determine, or a "
+		        "camera converted from OpenCV or ROS)", name);
+	return EXIT_FAIL;
 }
 
 /* The options and operands: CAMERA [FILE]; -1 to go on, else a status. */
@@ -122,6 +184,8 @@ static int parse(int argc, char **argv, project_ctx *pc, const char **cam,
 			pc->cframe = 1;
 		else if (c == O_VIEW)
 			pc->view = optarg;
+		else if (c == O_SIGMA)
+			pc->sigma = 1;
 		else
 			return cmd_usage_error(CMD_PROJECT_USAGE);
 	}
@@ -140,6 +204,7 @@ int cmd_project(int argc, char **argv)
 {
 	const char *campath = NULL, *in = NULL;
 	project_ctx pc;
+	cc_format fmt = CC_FMT_CAMCAL;
 	cc_error err;
 	cc_status s;
 	FILE *f;
@@ -148,9 +213,10 @@ int cmd_project(int argc, char **argv)
 	memset(&pc, 0, sizeof pc);
 	if ((rc = parse(argc, argv, &pc, &campath, &in)) >= 0)
 		return rc;
-	if ((pc.c = cli_load_camera(campath, NULL)) == NULL)
+	if ((pc.c = cli_load_camera(campath, &fmt)) == NULL)
 		return EXIT_FAIL;
-	if ((rc = choose_pose(&pc, cli_display_name(campath))) >= 0) {
+	if ((rc = choose_pose(&pc, cli_display_name(campath))) >= 0 ||
+	    (rc = check_sigma(&pc, cli_display_name(campath), fmt)) >= 0) {
 		cli_free_camera((cc_calib *)pc.c);
 		return rc;
 	}
