@@ -118,12 +118,14 @@ LIB_SRC = src/lib/status.c src/lib/points.c src/lib/text.c src/lib/corr.c \
 FMT_SRC = src/format/format.c src/format/emit.c src/format/reader.c \
           src/format/camcal_yaml.c src/format/camcal_views.c src/format/camcal_cov.c \
           src/format/opencv_yaml.c \
-          src/format/ros_yaml.c src/format/camfile.c src/format/svg.c
+          src/format/ros_yaml.c src/format/camfile.c src/format/svg.c \
+          src/format/svg_map.c
 CLI_SRC = src/cli/main.c src/cli/cli.c src/cli/output.c \
           src/cli/cmd_calibrate.c src/cli/calibrate_out.c \
           src/cli/calibrate_run.c src/cli/views.c src/cli/cmd_project.c \
           src/cli/cmd_board.c \
-          src/cli/cmd_decompose.c src/cli/cmd_convert.c src/cli/cmd_info.c
+          src/cli/cmd_decompose.c src/cli/cmd_convert.c src/cli/cmd_info.c \
+          src/cli/imagemap.c
 
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/%.o) $(FMT_SRC:src/%.c=$(B)/%.o)
 CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)

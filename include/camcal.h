@@ -894,4 +894,17 @@ cc_status cc_svg_write(FILE *f, const cc_camera *cam, const cc_corr *pts,
 cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
                              const cc_view_data *d, int nviews, cc_error *err);
 
+/*
+ * A figure over the image as a heat map (`info --sigma-map`, `diff`):
+ * val holds n x n values (n >= 2) at the pixels (i w / (n - 1),
+ * j h / (n - 1)), row j after row, non-finite (drawn grey) where there is
+ * none; a logarithmic colour scale with its bar labelled unit; the
+ * observed pixels of pts (may be NULL) on top.  cam gives the image size,
+ * which is needed (CC_ERR_INVAL without), and whether it is mirrored.
+ */
+cc_status cc_svg_write_map(FILE *f, const cc_camera *cam, int n,
+                           const double *val, const cc_corr *pts,
+                           size_t npts, const char *title, const char *unit,
+                           cc_error *err);
+
 #endif

@@ -1389,6 +1389,48 @@ if [ "$rc" -eq 0 ] && awk 'NR == FNR { c = $3 + $4; next } FNR == 1 { a = $3 + $
     END { exit !(c > 0 && c < 0.3 && a > 0 && b > 5 * a) }' "$T/sg.j1" "$T/out"
 then ok "$N"; else fail "$N" "$(what) $(cat "$T/sg.j1") | $(tr '\n' '|' <"$T/out")"; fi
 
+# info --sigma-map: the 1-sigma over the image, a table and a heat map.
+run info --sigma-map --grid 9 --image-size 768x576 --plot "$T/sm.svg" --points "$SAMPLE" "$T/sg.yaml"
+N="info --sigma-map: a 9 x 9 table, two comment lines, the smallest sigma inside the rig's image, the largest at a corner"
+if [ "$rc" -eq 0 ] && [ "$(grep -vc '^#' "$T/out")" -eq 81 ] && [ "$(grep -c '^#' "$T/out")" -eq 2 ] &&
+   awk '!/^#/ { if (NF != 6 || !($3 > 0)) bad = 1
+	if (min == "" || $3 < min) { min = $3; mu = $1; mv = $2 }
+	if (max == "" || $3 > max) { max = $3; xu = $1; xv = $2 } }
+	END { exit !(!bad && mu > 150 && mu < 650 && mv > 100 && mv < 500 &&
+	    (xu == 0 || xu == 768) && (xv == 0 || xv == 576) && max > 10 * min) }' "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(sed -n 3p "$T/out")"; fi
+N="info --sigma-map --plot: an SVG with the map's cells and the 507 points"
+if [ "$rc" -eq 0 ] && head -c 100 "$T/sm.svg" | grep -q '<?xml' && tail -n 1 "$T/sm.svg" | grep -q '</svg>' &&
+   [ "$(grep -c '<circle' "$T/sm.svg")" -eq 507 ] && [ "$(grep -c '<rect x=.*fill="#' "$T/sm.svg")" -ge 81 ]
+then ok "$N"; else fail "$N" "$(what)"; fi
+run info --sigma-map --grid 9 --image-size 768x576 --depth 2000 "$T/sg.yaml"
+cp "$T/out" "$T/sm.far"
+run info --sigma-map --grid 9 --image-size 768x576 "$T/sg.yaml"
+N="info --sigma-map: the centre is best determined near the points' depth, worse at twice it"
+if awk 'NR == FNR { if (!/^#/ && $1 == 384 && $2 == 288) far = $3; next }
+	!/^#/ && $1 == 384 && $2 == 288 { near = $3 } END { exit !(near > 0 && far > near) }' "$T/sm.far" "$T/out"
+then ok "$N"; else fail "$N" "$(grep '^384 288' "$T/out" "$T/sm.far" | tr '\n' '|')"; fi
+run info --sigma-map "$T/sg.yaml"
+expect_err "info --sigma-map without the image size: an error naming --image-size" 1 'image-size'
+run info --sigma-map --image-size 768x576 "$T/sg.cv.yaml"
+expect_err "info --sigma-map of an OpenCV file: no covariance" 1 'covariance'
+run info --grid 9 "$T/sg.yaml"
+expect_err "info --grid without --sigma-map: usage error" 2 'sigma-map'
+run info --sigma-map --grid 1 "$T/sg.yaml"
+expect_err "info --sigma-map --grid 1: usage error" 2 'grid'
+run info --sigma-map --depth -3 "$T/sg.yaml"
+expect_err "info --sigma-map --depth -3: usage error" 2 'depth'
+cp "$T/sg.yaml" "$T/sm.keep.yaml"
+run info --sigma-map --image-size 768x576 --plot "$T/sm.keep.yaml" "$T/sm.keep.yaml"
+N="info --sigma-map --plot CAMERA: refused, the camera file untouched"
+if [ "$rc" -eq 2 ] && cmp -s "$T/sg.yaml" "$T/sm.keep.yaml"; then ok "$N"; else fail "$N" "$(what)"; fi
+printf 'not a camera\n' >"$T/sm.bad.yaml"
+echo keep >"$T/sm.old.svg"
+run info --sigma-map --image-size 768x576 --plot "$T/sm.old.svg" "$T/sm.bad.yaml"
+N="info --sigma-map of a bad camera file: the old plot kept, no temporary left"
+if [ "$rc" -eq 1 ] && [ "$(cat "$T/sm.old.svg")" = keep ] && [ -z "$(find "$T" -name '.sm.old.svg.*')" ]
+then ok "$N"; else fail "$N" "$(what)"; fi
+
 # ---------------------------------------------------------------------------
 [ "$SKIPN" -gt 0 ] && echo "# $SKIPN skipped"
 echo "$PASS passed, $FAILN failed"

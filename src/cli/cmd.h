@@ -76,7 +76,19 @@ typedef struct {
 #define CMD_CONVERT_USAGE \
 	"       camcal convert --format camcal|opencv|ros [-o FILE] CAMERA\n"
 #define CMD_INFO_USAGE \
-	"       camcal info [--sensor WxH] [--image-size WxH] CAMERA\n"
+	"       camcal info [--sensor WxH] [--image-size WxH] CAMERA\n" \
+	"       camcal info --sigma-map [--grid N] [--depth Z] [--plot FILE]\n" \
+	"                   [--points FILE] [--image-size WxH] CAMERA\n"
+#define CMD_INFO_OPTIONS \
+	"options:\n" \
+	"  --sensor WxH            the sensor in mm: focal length in mm, pixel size\n" \
+	"  --image-size WxH        the image size, for files without it\n" \
+	"  --sigma-map             the 1-sigma of the projection over the image, a\n" \
+	"                          table: u v sigma sx sy rho (first order)\n" \
+	"  --grid N                N x N nodes, corners included (16; 2-200)\n" \
+	"  --depth Z               of the camera-frame points (the world origin's)\n" \
+	"  --plot FILE             the map as an SVG heat map\n" \
+	"  --points FILE           calibration points drawn on it (repeatable)\n"
 
 int cmd_calibrate(int argc, char **argv);
 int cmd_project(int argc, char **argv);

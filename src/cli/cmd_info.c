@@ -10,17 +10,35 @@
 #include "cli.h"
 #include "cmd.h"
 #include "output.h"
+#include "imagemap.h"
 
 #define PI 3.14159265358979323846
 
-enum { O_SENSOR = 256, O_SIZE };
+enum { O_SENSOR = 256, O_SIZE, O_MAP, O_GRID, O_DEPTH, O_PLOT, O_POINTS };
 
 static const struct option info_opts[] = {
 	{ "help", no_argument, NULL, 'h' },
 	{ "sensor", required_argument, NULL, O_SENSOR },
 	{ "image-size", required_argument, NULL, O_SIZE },
+	{ "sigma-map", no_argument, NULL, O_MAP },
+	{ "grid", required_argument, NULL, O_GRID },
+	{ "depth", required_argument, NULL, O_DEPTH },
+	{ "plot", required_argument, NULL, O_PLOT },
+	{ "points", required_argument, NULL, O_POINTS },
 	{ NULL, 0, NULL, 0 }
 };
+
+/* What the options asked for. */
+typedef struct {
+	double sensor[2], size[2];
+	int have_sensor, have_size;
+	int map;              /* --sigma-map */
+	map_opts mo;
+	int have_grid, have_depth;
+	const char *plot;     /* --plot FILE.svg */
+	const char **points;  /* --points FILE, as many as given */
+	int npoints;
+} info_args;
 
 /*
  * The field of view along one axis exactly as OpenCV's
@@ -256,46 +274,198 @@ static void use_size(cc_calib *cal, const double size[2])
 	cam->width = (int)size[0], cam->height = (int)size[1];
 }
 
-int cmd_info(int argc, char **argv)
+/* One option; 0, or a usage status after a message. */
+static int info_option(int c, const char *arg, info_args *ia)
 {
-	double sensor[2], size[2];
-	int c, have_sensor = 0, have_size = 0, rc;
-	cc_format fmt = CC_FMT_CAMCAL;
-	cc_calib *cal;
-	cli_out out;
+	long g;
 
+	switch (c) {
+	case O_SENSOR:
+	case O_SIZE:
+		if (cli_size(arg, c == O_SENSOR ? &ia->sensor[0] : &ia->size[0],
+		             c == O_SENSOR ? &ia->sensor[1] : &ia->size[1],
+		             c == O_SIZE) == 0) {
+			*(c == O_SENSOR ? &ia->have_sensor : &ia->have_size) = 1;
+			return 0;
+		}
+		cli_msg("invalid argument for --%s: '%s' (WxH, %s)",
+		        c == O_SENSOR ? "sensor" : "image-size", arg,
+		        c == O_SENSOR ? "millimetres" : "whole pixels");
+		return EXIT_USAGE;
+	case O_MAP:
+		ia->map = 1;
+		return 0;
+	case O_GRID:
+		if (cli_long(arg, 2, MAP_GRID_MAX, &g) != 0) {
+			cli_msg("invalid argument for --grid: '%s' (2 to %d nodes a "
+			        "side)", arg, MAP_GRID_MAX);
+			return EXIT_USAGE;
+		}
+		ia->mo.grid = (int)g, ia->have_grid = 1;
+		return 0;
+	case O_DEPTH:
+		if (cli_double(arg, &ia->mo.depth) != 0 || !(ia->mo.depth > 0) ||
+		    !isfinite(ia->mo.depth)) {
+			cli_msg("invalid argument for --depth: '%s' (a positive "
+			        "number, world units)", arg);
+			return EXIT_USAGE;
+		}
+		ia->have_depth = 1;
+		return 0;
+	case O_PLOT:
+		ia->plot = arg;
+		return cli_out_check("--plot", arg);
+	case O_POINTS:
+		ia->points[ia->npoints++] = arg;
+		return 0;
+	default:
+		return EXIT_USAGE;
+	}
+}
+
+static int parse_info(int argc, char **argv, info_args *ia)
+{
+	int c, rc;
+
+	memset(ia, 0, sizeof *ia);
+	ia->mo.grid = MAP_GRID;
+	if ((ia->points = calloc((size_t)argc + 1, sizeof *ia->points)) == NULL) {
+		cli_msg("out of memory");
+		return EXIT_FAIL;
+	}
 	optind = 1;
 	while ((c = getopt_long(argc, argv, "h", info_opts, NULL)) != -1) {
 		if (c == 'h')
-			return cmd_help(CMD_INFO_USAGE, NULL);
-		if (c == O_SENSOR &&
-		    cli_size(optarg, &sensor[0], &sensor[1], 0) == 0) {
-			have_sensor = 1;
-			continue;
-		}
-		if (c == O_SIZE && cli_size(optarg, &size[0], &size[1], 1) == 0) {
-			have_size = 1;
-			continue;
-		}
-		if (c == O_SENSOR || c == O_SIZE)
-			cli_msg("invalid argument for --%s: '%s' (WxH, %s)",
-			        c == O_SENSOR ? "sensor" : "image-size", optarg,
-			        c == O_SENSOR ? "millimetres" : "whole pixels");
-		return cmd_usage_error(CMD_INFO_USAGE);
+			return cmd_help(CMD_INFO_USAGE, CMD_INFO_OPTIONS);
+		if (c == '?' || (rc = info_option(c, optarg, ia)) != 0)
+			return cmd_usage_error(CMD_INFO_USAGE);
+	}
+	if (!ia->map && (ia->have_grid || ia->have_depth || ia->plot ||
+	                 ia->npoints > 0)) {
+		cli_msg("--grid, --depth, --plot and --points go with --sigma-map");
+		return EXIT_USAGE;
+	}
+	if (ia->map && ia->have_sensor) {
+		cli_msg("--sensor does not go with --sigma-map");
+		return EXIT_USAGE;
 	}
 	if (argc - optind != 1) {
 		cli_msg("info: one CAMERA file, please");
 		return cmd_usage_error(CMD_INFO_USAGE);
 	}
-	if ((cal = cli_load_camera(argv[optind], &fmt)) == NULL)
-		return EXIT_FAIL;
-	if (have_size)
-		use_size(cal, size);
-	rc = EXIT_FAIL;
-	if (cli_out_open(&out, NULL) == 0) {
-		print_info(out.f, cal, fmt, have_sensor ? sensor : NULL);
-		rc = cli_out_commit(&out) == 0 ? EXIT_OK : EXIT_FAIL;
+	for (int k = 0; ia->plot != NULL && k <= ia->npoints; k++) {
+		const char *in = k < ia->npoints ? ia->points[k] : argv[optind];
+		if (cli_same_file(ia->plot, in)) {
+			cli_msg("--plot %s is an input: refused", ia->plot);
+			return EXIT_USAGE;
+		}
 	}
-	cli_free_camera(cal);
+	return -1;
+}
+
+/* The calibration points to draw on the map, all files together. */
+static int load_points(const info_args *ia, cc_points *pts)
+{
+	cc_error err;
+	cc_status s;
+
+	for (int k = 0; k < ia->npoints; k++) {
+		memset(&err, 0, sizeof err);
+		if ((s = cc_points_load(ia->points[k], pts, &err)) != CC_OK) {
+			cli_error(&err, s, cli_display_name(ia->points[k]));
+			return -1;
+		}
+	}
+	return 0;
+}
+
+/* --sigma-map: the table on out, the picture on plot (may be NULL). */
+static int sigma_map(cc_calib *cal, info_args *ia, const char *name,
+                     FILE *out, FILE *plot)
+{
+	cc_points pts = { 0 };
+	cc_error err;
+	double *val;
+	int rc = EXIT_FAIL;
+
+	if (cal->affine || cal->cov.n <= 0) {
+		cli_msg("%s: --sigma-map needs the covariance of a nonlinear "
+		        "fit, which the file does not hold (OpenCV and ROS files "
+		        "cannot; a linear or affine fit has none)", name);
+		return EXIT_FAIL;
+	}
+	if (cal->cam.width <= 0 || cal->cam.height <= 0) {
+		cli_msg("%s: --sigma-map needs the image size, which the file "
+		        "does not give (--image-size WxH)", name);
+		return EXIT_FAIL;
+	}
+	if (!ia->have_depth)
+		ia->mo.depth = map_default_depth(cal);
+	val = malloc((size_t)ia->mo.grid * (size_t)ia->mo.grid * sizeof *val);
+	if (val == NULL || load_points(ia, &pts) != 0) {
+		if (val == NULL)
+			cli_msg("out of memory");
+		free(val);
+		cc_points_free(&pts);
+		return EXIT_FAIL;
+	}
+	memset(&err, 0, sizeof err);
+	if (map_sigma(cal, &ia->mo, out, val) == 0) {
+		char title[160];
+		snprintf(title, sizeof title, "1\xcf\x83 of the projection (px, "
+		         "major semi-axis) at depth %.6g", ia->mo.depth);
+		rc = EXIT_OK;
+		if (plot != NULL &&
+		    cc_svg_write_map(plot, &cal->cam, ia->mo.grid, val, pts.p,
+		                     pts.n, title, "px", &err) != CC_OK) {
+			cli_error(&err, CC_ERR_IO, ia->plot);
+			rc = EXIT_FAIL;
+		}
+	}
+	free(val);
+	cc_points_free(&pts);
+	return rc;
+}
+
+int cmd_info(int argc, char **argv)
+{
+	info_args ia;
+	cc_format fmt = CC_FMT_CAMCAL;
+	cc_calib *cal = NULL;
+	cli_out out, plot;
+	int rc;
+
+	if ((rc = parse_info(argc, argv, &ia)) >= 0) {
+		free(ia.points);
+		return rc;
+	}
+	rc = EXIT_FAIL;
+	if (ia.plot != NULL && cli_out_open(&plot, ia.plot) != 0) {
+		free(ia.points);
+		return EXIT_FAIL;
+	}
+	if (cli_out_open(&out, NULL) == 0 &&
+	    (cal = cli_load_camera(argv[optind], &fmt)) != NULL) {
+		if (ia.have_size)
+			use_size(cal, ia.size);
+		if (ia.map) {
+			rc = sigma_map(cal, &ia, cli_display_name(argv[optind]), out.f,
+			               ia.plot ? plot.f : NULL);
+		} else {
+			print_info(out.f, cal, fmt, ia.have_sensor ? ia.sensor : NULL);
+			rc = EXIT_OK;
+		}
+	}
+	if (rc == EXIT_OK && ia.plot != NULL && cli_out_commit(&plot) != 0)
+		rc = EXIT_FAIL;
+	else if (rc != EXIT_OK && ia.plot != NULL)
+		cli_out_abort(&plot);
+	if (rc == EXIT_OK)
+		rc = cli_out_commit(&out) == 0 ? EXIT_OK : EXIT_FAIL;
+	else if (cal != NULL || out.f != NULL)
+		cli_out_abort(&out);
+	if (cal != NULL)
+		cli_free_camera(cal);
+	free(ia.points);
 	return rc;
 }

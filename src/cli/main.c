@@ -13,7 +13,7 @@ static const cmd_def commands[] = {
 	{ "project", cmd_project, CMD_PROJECT_USAGE, CMD_PROJECT_OPTIONS },
 	{ "decompose", cmd_decompose, CMD_DECOMPOSE_USAGE, NULL },
 	{ "convert", cmd_convert, CMD_CONVERT_USAGE, NULL },
-	{ "info", cmd_info, CMD_INFO_USAGE, NULL },
+	{ "info", cmd_info, CMD_INFO_USAGE, CMD_INFO_OPTIONS },
 	{ "board", cmd_board, CMD_BOARD_USAGE, NULL },
 };
 enum { NCMD = sizeof commands / sizeof commands[0] };

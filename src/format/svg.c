@@ -12,29 +12,7 @@
 
 #include "internal.h"
 
-#define SVG_W       900.0 /* picture width, user units (= CSS px) */
-#define SVG_LEFT    72.0  /* room for the y tick labels */
-#define SVG_RIGHT   20.0
-#define SVG_TOP     62.0  /* two title lines */
-#define SVG_BOTTOM  78.0  /* x tick labels, axis name, legend */
-#define SVG_MAXPH   900.0 /* tallest plot area, for tall, narrow point sets */
-#define SVG_MAXDRAW 20000 /* points drawn at most: bounds the file size */
-#define SVG_FAR     1e6   /* magnified vectors are cut to this length */
-#define SVG_TARGET  0.025 /* mean magnified residual / frame diagonal */
-
-typedef struct { double x0, y0, x1, y1; } svg_box;
-
-typedef struct {
-	svg_box ext;   /* image-pixel region shown in the plot area */
-	svg_box frame; /* the image, or the points' box when its size is unknown */
-	int known;     /* the image size is known */
-	int flip;      /* pixel y points up (mirrored camera) */
-	double s;      /* output units per image pixel, both axes */
-	double pw, ph; /* plot area size, output units */
-	double H;      /* picture height */
-	int panel;     /* -1: a picture of its own; else its index in a stack */
-	double yoff;   /* a panel's place in the stack */
-} svg_map;
+#include "svg.h"
 
 typedef struct {
 	const unsigned char *kept; /* NULL, or 0 for each rejected point */
@@ -45,12 +23,12 @@ typedef struct {
 	double mag;    /* residual magnification */
 } svg_stats;
 
-static double svg_x(const svg_map *m, double x)
+double cci_svg_x(const svg_map *m, double x)
 {
 	return SVG_LEFT + (x - m->ext.x0) * m->s;
 }
 
-static double svg_y(const svg_map *m, double y)
+double cci_svg_y(const svg_map *m, double y)
 {
 	return SVG_TOP + (m->flip ? m->ext.y1 - y : y - m->ext.y0) * m->s;
 }
@@ -197,7 +175,7 @@ static void svg_regions(const cc_camera *cam, const cc_corr *pts, size_t n,
 }
 
 /* Scale and picture size; CC_ERR_INVAL when coordinates overflow. */
-static cc_status svg_layout(const cc_camera *cam, const cc_corr *pts,
+cc_status cci_svg_layout(const cc_camera *cam, const cc_corr *pts,
                             size_t n, svg_map *m, cc_error *err)
 {
 	double ew, eh;
@@ -271,7 +249,7 @@ static void svg_header(FILE *f, const svg_map *m, const cc_camera *cam,
 }
 
 /* Grey surroundings, the image white: points outside it stand out. */
-static void svg_frame(FILE *f, const svg_map *m)
+void cci_svg_frame(FILE *f, const svg_map *m)
 {
 	const svg_box *b = &m->frame;
 	double ytop = m->flip ? b->y1 : b->y0;
@@ -282,7 +260,7 @@ static void svg_frame(FILE *f, const svg_map *m)
 	if (m->known)
 		fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
 		        "height=\"%.2f\" fill=\"white\" stroke=\"#555\" "
-		        "stroke-width=\"1\"/>\n", svg_x(m, b->x0), svg_y(m, ytop),
+		        "stroke-width=\"1\"/>\n", cci_svg_x(m, b->x0), cci_svg_y(m, ytop),
 		        (b->x1 - b->x0) * m->s, (b->y1 - b->y0) * m->s);
 }
 
@@ -301,14 +279,14 @@ static void svg_ticks(FILE *f, const svg_map *m, int y, double step,
 		if (v == 0)
 			v = 0; /* no "-0" label */
 		if (y) {
-			p = svg_y(m, v);
+			p = cci_svg_y(m, v);
 			fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" "
 			        "y2=\"%.2f\"/><text x=\"%.2f\" y=\"%.2f\" "
 			        "text-anchor=\"end\" stroke=\"none\">%.*f</text>\n",
 			        SVG_LEFT - 5, p, SVG_LEFT, p, SVG_LEFT - 8, p + 4,
 			        decimals, v);
 		} else {
-			p = svg_x(m, v);
+			p = cci_svg_x(m, v);
 			fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" "
 			        "y2=\"%.2f\"/><text x=\"%.2f\" y=\"%.2f\" "
 			        "text-anchor=\"middle\" stroke=\"none\">%.*f</text>\n",
@@ -318,7 +296,7 @@ static void svg_ticks(FILE *f, const svg_map *m, int y, double step,
 }
 
 /* The axis box, ticks about every 80 output units, and the axis names. */
-static void svg_axes(FILE *f, const svg_map *m)
+void cci_svg_axes(FILE *f, const svg_map *m)
 {
 	double step = svg_nice_ceil(80 / m->s);
 	int decimals = step >= 1 ? 0 : (int)ceil(-log10(step) - 1e-9);
@@ -362,8 +340,8 @@ static void svg_vectors(FILE *f, const cc_camera *cam, const cc_corr *pts,
 			        "stroke=\"#d62728\" stroke-width=\"1.2\" d=\"",
 			        m->panel + 1);
 		open = 1;
-		fprintf(f, "M%.2f %.2fl%.2f %.2f\n", svg_x(m, pts[i].x),
-		        svg_y(m, pts[i].y), dx, dy);
+		fprintf(f, "M%.2f %.2fl%.2f %.2f\n", cci_svg_x(m, pts[i].x),
+		        cci_svg_y(m, pts[i].y), dx, dy);
 	}
 	if (open)
 		fprintf(f, "\"/>\n");
@@ -389,7 +367,7 @@ static void svg_points(FILE *f, const cc_camera *cam, const cc_corr *pts,
 		    y > m->ext.y1)
 			continue;
 		fprintf(f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%s\"/>\n",
-		        svg_x(m, x), svg_y(m, y), predicted ? "1.6" : "3.5");
+		        cci_svg_x(m, x), cci_svg_y(m, y), predicted ? "1.6" : "3.5");
 	}
 	fprintf(f, "</g>\n");
 }
@@ -406,7 +384,7 @@ static void svg_rejected(FILE *f, const cc_corr *pts, const svg_map *m,
 		double x, y;
 		if (svg_kept(st, i) || !isfinite(pts[i].x) || !isfinite(pts[i].y))
 			continue;
-		x = svg_x(m, pts[i].x), y = svg_y(m, pts[i].y);
+		x = cci_svg_x(m, pts[i].x), y = cci_svg_y(m, pts[i].y);
 		fprintf(f, "M%.2f %.2fl6 6m0 -6l-6 6\n", x - 3, y - 3);
 	}
 	fprintf(f, "\"/>\n");
@@ -444,8 +422,8 @@ static void svg_draw(FILE *f, const cc_camera *cam, const cc_corr *pts,
 	svg_stats_compute(cam, pts, n, kept, &st);
 	svg_magnification(m, &st);
 	svg_header(f, m, cam, &st);
-	svg_frame(f, m);
-	svg_axes(f, m);
+	cci_svg_frame(f, m);
+	cci_svg_axes(f, m);
 	/* Vectors under the circles, dots on top, as in the chapter's figures. */
 	svg_vectors(f, cam, pts, m, &st);
 	svg_points(f, cam, pts, m, &st, 0);
@@ -464,7 +442,7 @@ cc_status cc_svg_write(FILE *f, const cc_camera *cam, const cc_corr *pts,
 	if (f == NULL || cam == NULL || (pts == NULL && n > 0))
 		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
 		               "cc_svg_write: NULL argument");
-	if ((s = svg_layout(cam, pts, n, &m, err)) != CC_OK)
+	if ((s = cci_svg_layout(cam, pts, n, &m, err)) != CC_OK)
 		return s;
 	m.panel = -1;
 	m.yoff = 0;
@@ -486,7 +464,7 @@ cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
 		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
 		               "cc_svg_write_views: NULL argument");
 	for (int k = 0; k < nviews; k++) {
-		if ((s = svg_layout(&vr[k].cam, d[k].pts, d[k].n, &m, err)) != CC_OK)
+		if ((s = cci_svg_layout(&vr[k].cam, d[k].pts, d[k].n, &m, err)) != CC_OK)
 			return s;
 		H += m.H;
 	}
@@ -496,7 +474,7 @@ cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
 	        SVG_W, H, SVG_W, H);
 	H = 0;
 	for (int k = 0; k < nviews; k++) {
-		svg_layout(&vr[k].cam, d[k].pts, d[k].n, &m, err);
+		cci_svg_layout(&vr[k].cam, d[k].pts, d[k].n, &m, err);
 		m.panel = k;
 		m.yoff = H;
 		svg_draw(f, &vr[k].cam, d[k].pts, d[k].n, vr[k].inliers, &m);
