@@ -114,7 +114,8 @@ LIB_SRC = src/lib/status.c src/lib/points.c src/lib/text.c src/lib/corr.c \
           src/lib/decompose.c src/lib/lm.c src/lib/refine.c \
           src/lib/ransac.c src/lib/reject.c src/lib/affine.c \
           src/lib/planar.c src/lib/fisheye_init.c src/lib/calib.c \
-          src/lib/joint.c src/lib/board.c src/lib/weak.c src/lib/cov.c
+          src/lib/joint.c src/lib/board.c src/lib/weak.c src/lib/cov.c \
+          src/lib/diff.c
 FMT_SRC = src/format/format.c src/format/emit.c src/format/reader.c \
           src/format/camcal_yaml.c src/format/camcal_views.c src/format/camcal_cov.c \
           src/format/opencv_yaml.c \
@@ -125,7 +126,7 @@ CLI_SRC = src/cli/main.c src/cli/cli.c src/cli/output.c \
           src/cli/calibrate_run.c src/cli/views.c src/cli/cmd_project.c \
           src/cli/cmd_board.c \
           src/cli/cmd_decompose.c src/cli/cmd_convert.c src/cli/cmd_info.c \
-          src/cli/imagemap.c
+          src/cli/imagemap.c src/cli/cmd_diff.c
 
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/%.o) $(FMT_SRC:src/%.c=$(B)/%.o)
 CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)

@@ -894,6 +894,30 @@ cc_status cc_svg_write(FILE *f, const cc_camera *cam, const cc_corr *pts,
 cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
                              const cc_view_data *d, int nviews, cc_error *err);
 
+/* The difference of two cameras' projections (cc_camera_diff). */
+typedef struct {
+	double rms, max;   /* pixels, over the nodes compared */
+	double max_at[2];  /* the node of the largest difference */
+	int n, skipped;    /* nodes compared; those without a ray or pixel */
+	double R[3][3];    /* B's camera frame from A's, b = R a (I unfitted) */
+	double w[3];       /* its rotation vector, radians */
+} cc_diff;
+
+/*
+ * How differently cameras a and b project (design §4.13): for each
+ * node (i w / (n - 1), j h / (n - 1)) of an n x n grid over a's image
+ * (a->width, a->height, needed), a's ray of the pixel, turned by R, is
+ * projected through b's intrinsics and distortion (their poses are not
+ * used), and d[j n + i] receives its distance from the node in pixels
+ * (NAN where a has no ray or b no pixel).  With fit, R is the rotation
+ * that best aligns a's rays with b's over the grid (least squares,
+ * Kabsch), which removes the part of the difference that is only the
+ * orientation of the camera frame; without, R = I.  CC_ERR_INVAL for
+ * n < 2 or no image size, CC_ERR_NUMERIC when no node compares.
+ */
+cc_status cc_camera_diff(const cc_camera *a, const cc_camera *b, int n,
+                         int fit, double *d, cc_diff *out, cc_error *err);
+
 /*
  * A figure over the image as a heat map (`info --sigma-map`, `diff`):
  * val holds n x n values (n >= 2) at the pixels (i w / (n - 1),

@@ -1431,6 +1431,57 @@ N="info --sigma-map of a bad camera file: the old plot kept, no temporary left"
 if [ "$rc" -eq 1 ] && [ "$(cat "$T/sm.old.svg")" = keep ] && [ -z "$(find "$T" -name '.sm.old.svg.*')" ]
 then ok "$N"; else fail "$N" "$(what)"; fi
 
+# diff: two cameras' projections over the image.
+# dcam FILE FX FY CX CY K1: a minimal camcal file, no pose, brown k1 k2.
+dcam() {
+	cat >"$1" <<EOF2
+camcal: 1
+model: perspective
+image_size: [640, 480]
+K: [[$2, 0, $4], [0, $3, $5], [0, 0, 1]]
+intrinsics: {alpha: $2, beta: $3, theta_deg: 90, x0: $4, y0: $5}
+distortion: {model: brown, coefficients: [$6, 0.05, 0, 0, 0]}
+EOF2
+}
+dget() { sed -n "s/^$2: //p" "$1" | cut -d' ' -f1; }
+dcam "$T/dA.yaml" 600 600 320 240 -0.2
+dcam "$T/dB.yaml" 600 600 320.5 240 -0.2
+dcam "$T/dC.yaml" 600.6 600.6 320 240 -0.2
+run diff "$T/dA.yaml" "$T/dA.yaml"
+N="diff: a camera against itself differs by nothing (1e-9 px)"
+if [ "$rc" -eq 0 ] && near "$(dget "$T/out" 'max (px)')" 0 1e-9 && grep -q '^pixels compared: 256$' "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(tr '\n' '|' <"$T/out")"; fi
+run diff --no-rotation "$T/dA.yaml" "$T/dB.yaml"
+N="diff --no-rotation: x0 + 0.5 px is 0.5 px everywhere"
+if [ "$rc" -eq 0 ] && near "$(dget "$T/out" 'rms (px)')" 0.5 1e-9 && near "$(dget "$T/out" 'max (px)')" 0.5 1e-9
+then ok "$N"; else fail "$N" "$(what) $(tr '\n' '|' <"$T/out")"; fi
+run diff "$T/dA.yaml" "$T/dB.yaml"
+N="diff: x0 + 0.5 px is mostly a turn of the frame, fitted away (rms below 0.1 px, a rotation of about 0.5/600 rad about y)"
+if [ "$rc" -eq 0 ] && awk -v r="$(dget "$T/out" 'rms (px)')" 'BEGIN { exit !(r > 0 && r < 0.1) }' &&
+   relnear "$(dget "$T/out" 'rotation fitted (deg)')" "$(awk 'BEGIN { print 0.5 / 600 * 45 / atan2(1, 1) }')" 0.05
+then ok "$N"; else fail "$N" "$(what) $(tr '\n' '|' <"$T/out")"; fi
+run diff --grid 9 "$T/dA.yaml" "$T/dC.yaml"
+N="diff: f x 1.001 is no rotation: 0.001 |q - c| at each pixel, its rms over the grid, max 0.4 px at a corner"
+want=$(awk 'BEGIN { for (j = 0; j < 9; j++) for (i = 0; i < 9; i++) {
+	u = 640 * i / 8 - 320; v = 480 * j / 8 - 240; s += (u * u + v * v) * 1e-6 }
+	printf "%.17g", sqrt(s / 81) }')
+if [ "$rc" -eq 0 ] && relnear "$(dget "$T/out" 'rms (px)')" "$want" 1e-6 && relnear "$(dget "$T/out" 'max (px)')" 0.4 1e-6
+then ok "$N"; else fail "$N" "$(what) want $want: $(tr '\n' '|' <"$T/out")"; fi
+run diff --plot "$T/d.svg" "$T/dA.yaml" "$T/dC.yaml"
+N="diff --plot: an SVG map of the difference"
+if [ "$rc" -eq 0 ] && tail -n 1 "$T/d.svg" | grep -q '</svg>' && [ "$(grep -c '<rect x=.*fill="#' "$T/d.svg")" -ge 256 ]
+then ok "$N"; else fail "$N" "$(what)"; fi
+sed 's/640, 480/800, 600/' "$T/dA.yaml" >"$T/dD.yaml"
+run diff "$T/dA.yaml" "$T/dD.yaml"
+expect_err "diff of two image sizes: refused, naming --image-size" 1 'image-size'
+run diff --image-size 800x600 "$T/dA.yaml" "$T/dD.yaml"
+N="diff --image-size: one image for both"
+if [ "$rc" -eq 0 ] && grep -q 'over 800 x 600 px' "$T/out"; then ok "$N"; else fail "$N" "$(what)"; fi
+run diff "$T/dA.yaml"
+expect_err "diff with one camera: usage error" 2 'two CAMERA'
+run diff --plot "$T/dA.yaml" "$T/dA.yaml" "$T/dB.yaml"
+expect_err "diff --plot onto an input: refused" 2 'input'
+
 # ---------------------------------------------------------------------------
 [ "$SKIPN" -gt 0 ] && echo "# $SKIPN skipped"
 echo "$PASS passed, $FAILN failed"

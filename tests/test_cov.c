@@ -354,38 +354,55 @@ static void mc_report(const char *what, const mc_acc *a)
 	}
 }
 
+/* The single-view Monte Carlo's camera and its rig of n points. */
+static void mc_rig(tu_rng *r, cc_camera *truth, cc_corr *clean, int n)
+{
+	double w[3] = { 0.2, -0.3, 0.1 };
+
+	memset(truth, 0, sizeof *truth);
+	truth->in.alpha = 600, truth->in.beta = 606, truth->in.theta_deg = 90;
+	truth->in.x0 = 322, truth->in.y0 = 238;
+	truth->width = 640, truth->height = 480;
+	truth->dist.model = CC_DIST_BROWN, truth->dist.nrad = 2;
+	truth->dist.k[0] = -0.2, truth->dist.k[1] = 0.05;
+	cc_rodrigues(w, truth->R);
+	truth->t[2] = 4;
+	for (int j = 0; j < n; j++) {
+		double Q[3] = { tu_uniform(r, -1.5, 1.5), tu_uniform(r, -1.1, 1.1),
+		                tu_uniform(r, -1, 1) }, p[2];
+		double X[3] = { Q[0], Q[1], Q[2] + 4 }; /* the box, camera axes */
+		for (int i = 0; i < 3; i++) /* P = R^T (X - t) */
+			Q[i] = truth->R[0][i] * X[0] + truth->R[1][i] * X[1] +
+			       truth->R[2][i] * (X[2] - 4);
+		ck_assert_int_eq(cc_project(truth, Q, p), CC_OK);
+		clean[j].X = Q[0], clean[j].Y = Q[1], clean[j].Z = Q[2];
+		clean[j].x = p[0], clean[j].y = p[1];
+	}
+}
+
+static void mc_noisy(tu_rng *r, const cc_corr *clean, cc_corr *pts, int n)
+{
+	for (int j = 0; j < n; j++) {
+		pts[j] = clean[j];
+		pts[j].x += 0.3 * tu_gauss(r);
+		pts[j].y += 0.3 * tu_gauss(r);
+	}
+}
+
 /* One rig, 300 points, 0.3 px, brown k1 k2: world points. */
 START_TEST(test_monte_carlo_single)
 {
 	enum { N = 300, D = 1000 };
 	cc_corr *clean = malloc(N * sizeof *clean), *pts = malloc(N * sizeof *pts);
-	double P[NPIX][3], w[3] = { 0.2, -0.3, 0.1 };
+	double P[NPIX][3];
 	cc_calib_opts o = cc_calib_default_opts();
 	cc_camera truth;
 	mc_acc acc;
 	tu_rng r;
 
-	memset(&truth, 0, sizeof truth);
 	memset(&acc, 0, sizeof acc);
-	truth.in.alpha = 600, truth.in.beta = 606, truth.in.theta_deg = 90;
-	truth.in.x0 = 322, truth.in.y0 = 238;
-	truth.dist.model = CC_DIST_BROWN, truth.dist.nrad = 2;
-	truth.dist.k[0] = -0.2, truth.dist.k[1] = 0.05;
-	cc_rodrigues(w, truth.R);
-	truth.t[2] = 4;
 	tu_seed(&r, 2026);
-	for (int j = 0; j < N; j++) {
-		double Q[3] = { tu_uniform(&r, -1.5, 1.5), tu_uniform(&r, -1.1, 1.1),
-		                tu_uniform(&r, -1, 1) }, X[3], p[2];
-		for (int i = 0; i < 3; i++) /* the box in the camera's axes */
-			X[i] = Q[i] + (i == 2 ? 4 : 0);
-		for (int i = 0; i < 3; i++) /* P = R^T (X - t) */
-			Q[i] = truth.R[0][i] * X[0] + truth.R[1][i] * X[1] +
-			       truth.R[2][i] * (X[2] - 4);
-		ck_assert_int_eq(cc_project(&truth, Q, p), CC_OK);
-		clean[j].X = Q[0], clean[j].Y = Q[1], clean[j].Z = Q[2];
-		clean[j].x = p[0], clean[j].y = p[1];
-	}
+	mc_rig(&r, &truth, clean, N);
 	for (int k = 0; k < NPIX; k++) {
 		double X[3];
 		mc_point(&truth, mc_pix[k], 4, X);
@@ -396,11 +413,7 @@ START_TEST(test_monte_carlo_single)
 	cc_calib_opts_dist(&o, CC_DIST_BROWN);
 	for (int d = 0; d < D; d++) {
 		cc_calib c, l;
-		for (int j = 0; j < N; j++) {
-			pts[j] = clean[j];
-			pts[j].x += 0.3 * tu_gauss(&r);
-			pts[j].y += 0.3 * tu_gauss(&r);
-		}
+		mc_noisy(&r, clean, pts, N);
 		ck_assert_int_eq(cc_calibrate(pts, N, &o, &c, NULL), CC_OK);
 		lens_only(&c, &l);
 		for (int k = 0; k < NPIX; k++) {
@@ -414,6 +427,62 @@ START_TEST(test_monte_carlo_single)
 		acc.n++;
 	}
 	mc_report("single view, world points at depth 4", &acc);
+	free(clean);
+	free(pts);
+}
+END_TEST
+
+/*
+ * cc_camera_diff of two calibrations of one camera from independent
+ * noise against what their sigma predicts: the mean square difference
+ * over a 16 x 16 grid (rays, the rotation fitted away) over 100 pairs,
+ * against the mean of sx^2 + sy^2 of both, far away (the rays'
+ * uncertainty: translation no longer counts).  The fitted rotation takes
+ * out part of what the sigma include (the frame's orientation), so the
+ * ratio is at most 1 and, with 13 parameters of which 3 are that
+ * rotation, not far below.
+ */
+START_TEST(test_diff_vs_sigma)
+{
+	enum { N = 300, PAIRS = 100, G = 16 };
+	cc_corr *clean = malloc(N * sizeof *clean), *pts = malloc(N * sizeof *pts);
+	double dsum = 0, psum = 0, d[G * G];
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_camera truth;
+	tu_rng r;
+
+	tu_seed(&r, 2028);
+	mc_rig(&r, &truth, clean, N);
+	cc_calib_opts_dist(&o, CC_DIST_BROWN);
+	for (int k = 0; k < PAIRS; k++) {
+		cc_calib c[2];
+		cc_diff df;
+		double pred = 0;
+		for (int i = 0; i < 2; i++) {
+			mc_noisy(&r, clean, pts, N);
+			ck_assert_int_eq(cc_calibrate(pts, N, &o, &c[i], NULL), CC_OK);
+			c[i].cam.width = 640, c[i].cam.height = 480;
+		}
+		ck_assert_int_eq(cc_camera_diff(&c[0].cam, &c[1].cam, G, 1, d, &df,
+		                                NULL), CC_OK);
+		ck_assert_int_eq(df.n, G * G);
+		for (int j = 0; j < G * G; j++)
+			for (int i = 0; i < 2; i++) {
+				double X[3], p[2], S[3], pix[2] = { 640.0 * (j % G) / (G - 1),
+				                                    480.0 * (j / G) / (G - 1) };
+				mc_point(&c[i].cam, pix, 1e6, X);
+				ck_assert_int_eq(cc_project_cov(&c[i], X, 1, p, S, NULL),
+				                 CC_OK);
+				pred += (S[0] + S[2]) / (G * G);
+			}
+		dsum += df.rms * df.rms;
+		psum += pred;
+	}
+	printf("diff of two calibrations, %d pairs: rms %.4f px, the sigma "
+	       "predict %.4f px (ratio %.3f)\n", PAIRS, sqrt(dsum / PAIRS),
+	       sqrt(psum / PAIRS), sqrt(dsum / psum));
+	ck_assert_double_lt(sqrt(dsum / psum), 1.05);
+	ck_assert_double_gt(sqrt(dsum / psum), 0.6);
 	free(clean);
 	free(pts);
 }
@@ -535,6 +604,7 @@ static Suite *cov_suite(void)
 	tcase_add_test(t, test_round_trip);
 	tcase_add_test(t, test_monte_carlo_single);
 	tcase_add_test(t, test_monte_carlo_joint);
+	tcase_add_test(t, test_diff_vs_sigma);
 	tcase_set_timeout(t, 120);
 	suite_add_tcase(s, t);
 	return s;

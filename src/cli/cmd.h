@@ -90,7 +90,19 @@ typedef struct {
 	"  --plot FILE             the map as an SVG heat map\n" \
 	"  --points FILE           calibration points drawn on it (repeatable)\n"
 
+#define CMD_DIFF_USAGE \
+	"       camcal diff [--grid N] [--no-rotation] [--image-size WxH]\n" \
+	"                   [--plot FILE] CAM_A CAM_B\n"
+#define CMD_DIFF_OPTIONS \
+	"options:\n" \
+	"  --grid N                N x N pixels compared, corners included (16)\n" \
+	"  --no-rotation           compare the same camera-frame rays, without\n" \
+	"                          fitting the rotation between the frames\n" \
+	"  --image-size WxH        the image, when the files do not give it\n" \
+	"  --plot FILE             the difference over the image as an SVG map\n"
+
 int cmd_calibrate(int argc, char **argv);
+int cmd_diff(int argc, char **argv);
 int cmd_project(int argc, char **argv);
 int cmd_board(int argc, char **argv);
 int cmd_decompose(int argc, char **argv);

@@ -433,7 +433,7 @@ int cmd_info(int argc, char **argv)
 	cc_format fmt = CC_FMT_CAMCAL;
 	cc_calib *cal = NULL;
 	cli_out out, plot;
-	int rc;
+	int rc, opened = 0;
 
 	if ((rc = parse_info(argc, argv, &ia)) >= 0) {
 		free(ia.points);
@@ -444,7 +444,7 @@ int cmd_info(int argc, char **argv)
 		free(ia.points);
 		return EXIT_FAIL;
 	}
-	if (cli_out_open(&out, NULL) == 0 &&
+	if ((opened = cli_out_open(&out, NULL) == 0) &&
 	    (cal = cli_load_camera(argv[optind], &fmt)) != NULL) {
 		if (ia.have_size)
 			use_size(cal, ia.size);
@@ -462,7 +462,7 @@ int cmd_info(int argc, char **argv)
 		cli_out_abort(&plot);
 	if (rc == EXIT_OK)
 		rc = cli_out_commit(&out) == 0 ? EXIT_OK : EXIT_FAIL;
-	else if (cal != NULL || out.f != NULL)
+	else if (opened)
 		cli_out_abort(&out);
 	if (cal != NULL)
 		cli_free_camera(cal);

@@ -14,6 +14,7 @@ static const cmd_def commands[] = {
 	{ "decompose", cmd_decompose, CMD_DECOMPOSE_USAGE, NULL },
 	{ "convert", cmd_convert, CMD_CONVERT_USAGE, NULL },
 	{ "info", cmd_info, CMD_INFO_USAGE, CMD_INFO_OPTIONS },
+	{ "diff", cmd_diff, CMD_DIFF_USAGE, CMD_DIFF_OPTIONS },
 	{ "board", cmd_board, CMD_BOARD_USAGE, NULL },
 };
 enum { NCMD = sizeof commands / sizeof commands[0] };
