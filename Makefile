@@ -126,7 +126,7 @@ CLI_SRC = src/cli/main.c src/cli/cli.c src/cli/output.c \
           src/cli/calibrate_run.c src/cli/views.c src/cli/cmd_project.c \
           src/cli/cmd_board.c \
           src/cli/cmd_decompose.c src/cli/cmd_convert.c src/cli/cmd_info.c \
-          src/cli/imagemap.c src/cli/cmd_diff.c
+          src/cli/imagemap.c src/cli/cmd_diff.c src/cli/report.c
 
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/%.o) $(FMT_SRC:src/%.c=$(B)/%.o)
 CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)

@@ -372,11 +372,19 @@ void cc_rodrigues(const double w[3], double R[3][3]);
 void cc_rotation_log(const double *R, double w[3]);
 
 /* Reprojection errors (design §5) of cam, distortion included. */
+#define CC_NWORST 5 /* the worst points a cc_reproj lists */
+typedef struct {
+	size_t index;    /* in the points given (a view's, for a view) */
+	double err;      /* its error, pixels */
+} cc_worst;
 typedef struct {
 	size_t n;
 	double rms, max; /* pixels */
 	double sse;      /* sum of squared errors, pixels^2 */
 	size_t failed;   /* points that could not be projected */
+	cc_worst worst[CC_NWORST]; /* the largest errors, descending (ties:
+	                    the earlier point first) */
+	int nworst;      /* how many: min(CC_NWORST, points projected) */
 } cc_reproj;
 void cc_reprojection(const cc_camera *cam, const cc_corr *pts, size_t n,
                      cc_reproj *out);

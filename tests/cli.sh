@@ -1482,6 +1482,48 @@ expect_err "diff with one camera: usage error" 2 'two CAMERA'
 run diff --plot "$T/dA.yaml" "$T/dA.yaml" "$T/dB.yaml"
 expect_err "diff --plot onto an input: refused" 2 'input'
 
+# The report: -v and info show the errors, the worst points, the 1-sigma,
+# the conditioning and the warnings together.
+run calibrate -v --residuals "$T/rp.res" -o "$T/rp.yaml" "$SAMPLE"
+top=$(grep -v '^#' "$T/rp.res" | sort -g -k6 | tail -n 5 | awk '{ print $1 }' | sort -n | tr '\n' ' ')
+got=$(sed -n 's/^  worst points: //p' "$T/err" | tr -d ',' | awk '{ for (i = 1; i <= NF; i += 3) print $i }' | sort -n | tr '\n' ' ')
+N="calibrate -v: the five worst points are the --residuals file's five largest errors"
+if [ "$rc" -eq 0 ] && [ -n "$top" ] && [ "$top" = "$got" ]; then ok "$N"; else fail "$N" "'$top' vs '$got'"; fi
+N="calibrate -v: 1-sigma of each parameter, conditioning figures, no warnings"
+if grep -q '^  1-sigma: alpha [0-9.]* px, beta .*kappa2 ' "$T/err" &&
+   grep -q '^  conditioning: DLT condition [0-9.]*, null-space gap' "$T/err" &&
+   grep -q '^  warnings: none$' "$T/err"; then ok "$N"; else fail "$N" "$(tr '\n' '|' <"$T/err")"; fi
+N="camcal file: fit.worst, the first the fit's max_px"
+if [ "$(yget "$T/rp.yaml" fit.max_px)" = "$(sed -n 's/^  worst: \[\[[0-9]*, \([^]]*\)\].*/\1/p' "$T/rp.yaml")" ]
+then ok "$N"; else fail "$N" "$(grep worst "$T/rp.yaml")"; fi
+run info "$T/rp.yaml"
+N="info: the same worst points, 1-sigma, conditioning and warnings as -v"
+if [ "$rc" -eq 0 ] && grep -q "^worst points: $(sed -n 's/^  worst points: //p' "$T/err" 2>/dev/null | head -c 20)" "$T/out" &&
+   grep -q '^1-sigma: alpha' "$T/out" && grep -q '^conditioning: DLT condition' "$T/out" && grep -q '^warnings: none$' "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(tail -n 4 "$T/out" | tr '\n' '|')"; fi
+cat "$SAMPLE" "$SAMPLE" >"$T/rp.twice"
+run calibrate -v "$T/rp.twice"
+N="calibrate -v: a warning (repeated points) is counted in the summary"
+if [ "$rc" -eq 0 ] && grep -q 'warning: .*repeat' "$T/err" && grep -q '^  warnings: 1, above$' "$T/err"
+then ok "$N"; else fail "$N" "$(tr '\n' '|' <"$T/err" | cut -c 1-400)"; fi
+run calibrate --joint --distortion brown --zero-skew -v -o "$T/rp.joint.yaml" "$T/sgv1.txt" "$T/sgv2.txt" "$T/sgv3.txt" "$T/sgv4.txt"
+N="calibrate --joint -v: each view's RMS, max and worst points"
+if [ "$rc" -eq 0 ] && [ "$(grep -c '^  view [1-4] (.*sgv[1-4].txt, planar): 70 points, RMS .* px, max .* px; worst [0-9]* (' "$T/err")" -eq 4 ]
+then ok "$N"; else fail "$N" "$(what) $(grep view "$T/err" | head -n 1)"; fi
+run info "$T/rp.joint.yaml"
+N="info of a joint file: each view's RMS, max and worst points"
+if [ "$rc" -eq 0 ] && [ "$(grep -c '^view [1-4] (.*sgv[1-4].txt, planar): 70 points, RMS .*; worst ' "$T/out")" -eq 4 ]
+then ok "$N"; else fail "$N" "$(what)"; fi
+grep -v '^#' "$SAMPLE" | awk '{ print $1, $2, $3, $4, 576 - $5 }' >"$T/rp.flip"
+run calibrate -o "$T/rp.flip.yaml" "$T/rp.flip"
+run info "$T/rp.flip.yaml"
+N="info: what the file's figures warn of (a mirrored frame), no 'warnings: none'"
+if [ "$rc" -eq 0 ] && grep -q '^warning: the pixel frame is mirrored' "$T/out" && ! grep -q '^warnings: none' "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(tail -n 3 "$T/out" | tr '\n' '|')"; fi
+sed 's/^  worst: \[\[[0-9]*,/  worst: [[100000,/' "$T/rp.yaml" >"$T/rp.bad.yaml"
+run info "$T/rp.bad.yaml"
+expect_err "info: fit.worst with an index past the points: refused, naming the file" 1 'rp.bad.yaml:[0-9]+: .*worst'
+
 # ---------------------------------------------------------------------------
 [ "$SKIPN" -gt 0 ] && echo "# $SKIPN skipped"
 echo "$PASS passed, $FAILN failed"

@@ -48,9 +48,10 @@ int outset_write(outset *s, const options *o, const cc_calib *c,
 int outset_commit(outset *s);
 void outset_abort(outset *s);
 
-/* The -v summary on stderr; files names the views (joint), else NULL. */
+/* The -v summary on stderr; files names the views (joint), else NULL;
+   nwarn warnings were printed just before it. */
 void calibrate_summary(const char *name, const cc_calib *c,
-                       char *const *files);
+                       char *const *files, int nwarn);
 
 /* The runs; each returns an exit status. */
 int calibrate_single(const options *o, const char *path);

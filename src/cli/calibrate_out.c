@@ -9,6 +9,7 @@
 
 #include "calibrate.h"
 #include "cli.h"
+#include "report.h"
 
 int outset_open(outset *s, const options *o, const char *campath)
 {
@@ -155,36 +156,8 @@ static void summary_camera(const cc_calib *c)
 	        O[2]);
 }
 
-/* A view's rejected points, by their index in the view's file. */
-static void rejected_list(const cc_view_result *v)
-{
-	size_t m = 0;
-
-	for (size_t i = 0; v->inliers != NULL && i < v->n; i++)
-		m += !v->inliers[i];
-	if (m == 0)
-		return;
-	fprintf(stderr, "    rejected %zu points:", m);
-	for (size_t i = 0; i < v->n; i++)
-		if (!v->inliers[i])
-			fprintf(stderr, " %zu", i);
-	fputc('\n', stderr);
-}
-
-static void summary_views(const cc_calib *c, char *const *files)
-{
-	for (int k = 0; k < c->nviews; k++) {
-		fprintf(stderr, "  view %d (", k + 1);
-		cli_put_escaped(stderr, files[k]);
-		fprintf(stderr, ", %s): %zu points, RMS %.4f px, max %.4f px\n",
-		        c->views[k].planar ? "planar" : "3D", c->views[k].fit.n,
-		        c->views[k].fit.rms, c->views[k].fit.max);
-		rejected_list(&c->views[k]);
-	}
-}
-
 void calibrate_summary(const char *name, const cc_calib *c,
-                       char *const *files)
+                       char *const *files, int nwarn)
 {
 	if (c->affine) {
 		summary_affine(name, c);
@@ -198,8 +171,11 @@ void calibrate_summary(const char *name, const cc_calib *c,
 		fprintf(stderr, "  linear RMS %.4f px; refined in %d iterations "
 		        "(%s)\n", c->linear.rms, c->lm.iterations,
 		        cc_lm_reason_str(c->lm.reason));
-	fprintf(stderr, "  RMS %.4f px, max %.4f px\n", c->final.rms,
+	fprintf(stderr, "  RMS %.4f px, max %.4f px", c->final.rms,
 	        c->final.max);
+	if (c->nonlinear)
+		fprintf(stderr, ", noise %.4f px a coordinate", c->sigma_hat);
+	fputc('\n', stderr);
 	if (c->inliers != NULL && c->nrejected > 0 && c->nviews == 0) {
 		fprintf(stderr, "  rejected %zu points:", c->nrejected);
 		for (size_t i = 0; i < c->ninput; i++)
@@ -207,6 +183,5 @@ void calibrate_summary(const char *name, const cc_calib *c,
 				fprintf(stderr, " %zu", i);
 		fputc('\n', stderr);
 	}
-	if (files != NULL)
-		summary_views(c, files);
+	cli_report(stderr, c, (const char *const *)files, nwarn, "  ");
 }

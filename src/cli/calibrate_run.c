@@ -15,6 +15,17 @@
 #include "views.h"
 
 /* The kept-point mask reject and RANSAC fill, n bytes (NULL otherwise). */
+
+/* The warnings cli_warnings printed (lines of err->warn). */
+static int warn_count(const cc_error *err)
+{
+	int n = 0;
+
+	for (const char *s = err->warn; *s; s++)
+		n += *s == '\n' || s[1] == '\0';
+	return n;
+}
+
 static unsigned char *kept_mask(const options *o, size_t n, int *fail)
 {
 	unsigned char *m;
@@ -151,7 +162,7 @@ static int run_one(const options *o, const char *path, progress *pr,
 	c->cam.width = o->width;
 	c->cam.height = o->height;
 	if (o->verbose)
-		calibrate_summary(name, c, NULL);
+		calibrate_summary(name, c, NULL, warn_count(&err));
 	return 0;
 }
 
@@ -279,7 +290,7 @@ static int joint_calibrate(const options *o, int nfiles, char **files,
 	if (o->board.cols)
 		check_sides(m);
 	if (o->verbose)
-		calibrate_summary("joint", m->c, m->v.names);
+		calibrate_summary("joint", m->c, m->v.names, warn_count(&err));
 	return 0;
 }
 

@@ -11,6 +11,7 @@
 #include "cmd.h"
 #include "output.h"
 #include "imagemap.h"
+#include "report.h"
 
 #define PI 3.14159265358979323846
 
@@ -260,6 +261,10 @@ static void print_info(FILE *f, const cc_calib *c, cc_format fmt,
 		        c->final.max);
 	if (c->final.n > 0 || c->final.rms > 0)
 		fprintf(f, "fit rms (px): %.15g\n", c->final.rms);
+	if (c->nonlinear)
+		fprintf(f, "fit noise (px a coordinate): %.15g\n", c->sigma_hat);
+	if (c->final.n > 0)
+		cli_report(f, c, NULL, -1, "");
 }
 
 /* --image-size: the size for the figures; a file's own differs: said. */

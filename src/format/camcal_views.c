@@ -6,6 +6,7 @@
  * file is not believed, nor silently rewritten.
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
@@ -65,6 +66,53 @@ static cc_status read_rejected(cci_yr *r, yaml_node_t *m, const char *in,
 }
 
 /* ------------------------------------------------------------------ */
+/* The worst points                                                    */
+
+/*
+ * The optional list under key "worst" of m: at most CC_NWORST pairs
+ * [index, error px], the index below npts (points kept and rejected),
+ * the error not negative.
+ */
+cc_status cci_read_worst(cci_yr *r, yaml_node_t *m, const char *in,
+                         size_t npts, cc_reproj *fit, cc_error *err)
+{
+	yaml_node_t *list;
+	yaml_node_item_t *it;
+	cc_status s;
+
+	fit->nworst = 0;
+	if ((s = cci_rd_get(r, m, in, "worst", YAML_SEQUENCE_NODE, 0, &list,
+	                    err)) || list == NULL)
+		return s;
+	for (it = list->data.sequence.items.start;
+	     it < list->data.sequence.items.top; it++) {
+		yaml_node_t *e = yaml_document_get_node(&r->doc, *it);
+		double v[2];
+		int got = 0;
+		yaml_node_item_t *jt;
+		for (jt = e->type == YAML_SEQUENCE_NODE
+		          ? e->data.sequence.items.start : NULL;
+		     jt != NULL && jt < e->data.sequence.items.top && got < 3; jt++) {
+			const char *t = cci_yr_text(yaml_document_get_node(&r->doc, *jt));
+			char *end;
+			v[got < 2 ? got : 1] = t ? strtod(t, &end) : NAN;
+			if (t == NULL || *end != '\0' || end == t)
+				got = 9;
+			got++;
+		}
+		if (got != 2 || fit->nworst >= CC_NWORST || v[0] != floor(v[0]) ||
+		    v[0] < 0 || v[0] >= (double)npts || !(v[1] >= 0) ||
+		    !isfinite(v[1]))
+			return cci_fail(err, CC_ERR_FORMAT, r->name, cci_rd_line(e),
+			                "'%s.worst' must list at most %d pairs [index "
+			                "below %zu, error >= 0]", in, CC_NWORST, npts);
+		fit->worst[fit->nworst].index = (size_t)v[0];
+		fit->worst[fit->nworst++].err = v[1];
+	}
+	return CC_OK;
+}
+
+/* ------------------------------------------------------------------ */
 /* The robust record of fit                                            */
 
 cc_status cci_read_robust(cci_yr *r, yaml_node_t *fit, cc_calib *c,
@@ -77,7 +125,9 @@ cc_status cci_read_robust(cci_yr *r, yaml_node_t *fit, cc_calib *c,
 
 	if (c->nviews == 0) {
 		if ((s = read_rejected(r, fit, "fit", c->final.n, c, &c->inliers,
-		                       &c->ninput, err)) != CC_OK)
+		                       &c->ninput, err)) != CC_OK ||
+		    (s = cci_read_worst(r, fit, "fit", c->ninput, &c->final,
+		                        err)) != CC_OK)
 			return s;
 		c->nrejected = c->ninput - c->final.n;
 	}
@@ -166,8 +216,10 @@ static cc_status read_view(cci_yr *r, yaml_node_t *m, cc_calib *c,
 	    (s = pixels(r, m, "max_px", &v->fit.max, err)))
 		return s;
 	v->fit.n = (size_t)pts;
-	return read_rejected(r, m, "views", v->fit.n, c, &v->inliers, &v->n,
-	                     err);
+	if ((s = read_rejected(r, m, "views", v->fit.n, c, &v->inliers, &v->n,
+	                       err)) != CC_OK)
+		return s;
+	return cci_read_worst(r, m, "views", v->n, &v->fit, err);
 }
 
 cc_status cci_read_views(cci_yr *r, yaml_node_t *root, cc_calib *c,

@@ -83,6 +83,22 @@ static void put_robust(cci_ye *y, const cc_calib *c)
 	}
 }
 
+/* The worst points of a fit, [index, error] pairs, when there are any. */
+static void put_worst(cci_ye *y, const cc_reproj *f)
+{
+	if (f->nworst <= 0)
+		return;
+	cci_ye_str(y, "worst");
+	cci_ye_seq(y, 1);
+	for (int k = 0; k < f->nworst; k++) {
+		cci_ye_seq(y, 1);
+		cci_ye_int(y, (long)f->worst[k].index);
+		cci_ye_num(y, f->worst[k].err);
+		cci_ye_seq_end(y);
+	}
+	cci_ye_seq_end(y);
+}
+
 /* Joint calibration: each view's pose and errors. */
 static void put_views(cci_ye *y, const cc_calib *c)
 {
@@ -104,6 +120,7 @@ static void put_views(cci_ye *y, const cc_calib *c)
 		cci_ye_str(y, "points"), cci_ye_int(y, (long)v->fit.n);
 		cci_ye_str(y, "rms_px"), cci_ye_num(y, v->fit.rms);
 		cci_ye_str(y, "max_px"), cci_ye_num(y, v->fit.max);
+		put_worst(y, &v->fit);
 		if (v->inliers != NULL) {
 			cci_ye_str(y, "rejected");
 			cci_ye_seq(y, 1);
@@ -134,6 +151,8 @@ static void put_fit(cci_ye *y, const cc_calib *c)
 	cci_ye_str(y, "points"), cci_ye_int(y, (long)c->final.n);
 	cci_ye_str(y, "rms_px"), cci_ye_num(y, c->final.rms);
 	cci_ye_str(y, "max_px"), cci_ye_num(y, c->final.max);
+	if (c->nviews == 0)
+		put_worst(y, &c->final);
 	cci_ye_str(y, "method"), cci_ye_str(y, c->nonlinear ? "nonlinear" : "linear");
 	if (c->nonlinear) {
 		cci_ye_str(y, "iterations"), cci_ye_int(y, c->lm.iterations);

@@ -99,6 +99,10 @@ cc_status cci_rd_rotation(cci_yr *r, long at, const char *what,
 /* fit's robust record: rejected points, loss, RANSAC's samples. */
 cc_status cci_read_robust(cci_yr *r, yaml_node_t *fit, cc_calib *c,
                           cc_error *err);
+/* fit's (or a view's) worst points, [index, error] pairs (npts: the
+   points kept and rejected). */
+cc_status cci_read_worst(cci_yr *r, yaml_node_t *m, const char *in,
+                         size_t npts, cc_reproj *fit, cc_error *err);
 /* The views of a joint calibration, owned by c (cc_calib_free). */
 cc_status cci_read_views(cci_yr *r, yaml_node_t *root, cc_calib *c,
                          cc_error *err);

@@ -9,13 +9,25 @@
 #include "model.h"
 #include "reproj.h"
 
-static void accumulate(cc_reproj *out, double ex, double ey)
+/* Point i's error: the sums, and the list of the worst (squared here). */
+static void accumulate(cc_reproj *out, size_t i, double ex, double ey)
 {
 	double e2 = ex * ex + ey * ey;
+	int k = out->nworst < CC_NWORST ? out->nworst++ : CC_NWORST;
 
 	out->sse += e2;
 	if (e2 > out->max)
 		out->max = e2;
+	/* insertion into the descending list; ties keep the earlier point */
+	while (k > 0 && out->worst[k - 1].err < e2) {
+		if (k < CC_NWORST)
+			out->worst[k] = out->worst[k - 1];
+		k--;
+	}
+	if (k < CC_NWORST) {
+		out->worst[k].index = i;
+		out->worst[k].err = e2;
+	}
 }
 
 static void finish(cc_reproj *out)
@@ -24,6 +36,8 @@ static void finish(cc_reproj *out)
 
 	out->max = sqrt(out->max);
 	out->rms = good > 0 ? sqrt(out->sse / (double)good) : 0;
+	for (int k = 0; k < out->nworst; k++)
+		out->worst[k].err = sqrt(out->worst[k].err);
 }
 
 /*
@@ -47,7 +61,7 @@ void cci_reprojection_masked(const cc_camera *cam, const cc_corr *pts,
 			out->failed++;
 			continue;
 		}
-		accumulate(out, r[0], r[1]);
+		accumulate(out, i, r[0], r[1]);
 	}
 	finish(out);
 }
@@ -84,7 +98,7 @@ void cci_reprojection_M_masked(double M[3][4], const cc_corr *pts, size_t n,
 			out->failed++;
 			continue;
 		}
-		accumulate(out, e, 0);
+		accumulate(out, i, e, 0);
 	}
 	finish(out);
 }
