@@ -162,11 +162,13 @@ cc_status cc_svg_write_map(FILE *f, const cc_camera *cam, int n,
 	put_text(f, title ? title : "");
 	fprintf(f, "</text>\n<text x=\"%.2f\" y=\"44\" font-size=\"13\">"
 	        "image %d &#215; %d px, %d &#215; %d grid, logarithmic scale "
-	        "%.3g to %.3g; %zu calibration point%s</text>\n<defs>"
-	        "<clipPath id=\"plot0\"><rect x=\"%.2f\" y=\"%.2f\" "
-	        "width=\"%.2f\" height=\"%.2f\"/></clipPath></defs>\n",
-	        SVG_LEFT, cam->width, cam->height, n, n, lo, hi, npts,
-	        npts == 1 ? "" : "s", SVG_LEFT, SVG_TOP, m.pw, m.ph);
+	        "%.3g to %.3g", SVG_LEFT, cam->width, cam->height, n, n, lo, hi);
+	if (npts > 0)
+		fprintf(f, "; %zu calibration point%s (dots)", npts,
+		        npts == 1 ? "" : "s");
+	fprintf(f, "</text>\n<defs><clipPath id=\"plot0\"><rect x=\"%.2f\" "
+	        "y=\"%.2f\" width=\"%.2f\" height=\"%.2f\"/></clipPath>"
+	        "</defs>\n", SVG_LEFT, SVG_TOP, m.pw, m.ph);
 	cci_svg_frame(f, &m);
 	cells(f, &m, cam->width, cam->height, n, val, lo, hi);
 	cci_svg_axes(f, &m);
