@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "cov.h"
 #include "testutil.h"
 #include "suite_main.h"
 
@@ -271,6 +272,35 @@ START_TEST(test_round_trip)
 	cc_calib_free(&back);
 	free(buf);
 	free(pts);
+}
+END_TEST
+
+/*
+ * The reader's test and the writer's repair: a 3 x 3 correlation of
+ * rank 2 pushed 1e-6 below positive semidefinite is refused; repaired,
+ * it is accepted and moved by about that much.
+ */
+START_TEST(test_validate_repair)
+{
+	double a[3] = { 1, 2, 3 }, b[3] = { 0.5, -1, 0.2 }, C[9], D[9];
+	int bi, bj;
+	double eig;
+
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			C[3 * i + j] = a[i] * a[j] + b[i] * b[j] - 1e-6 * (i == j) *
+			               (a[i] * a[i] + b[i] * b[i]);
+	ck_assert_int_eq(cci_cov_validate(C, 3, &bi, &bj, &eig), 3);
+	ck_assert_double_lt(eig, -1e-8);
+	memcpy(D, C, sizeof C);
+	D[1] += 1e-3;
+	ck_assert_int_eq(cci_cov_validate(D, 3, &bi, &bj, &eig), 1);
+	ck_assert_int_eq(cci_cov_make_psd(C, 3), 0);
+	ck_assert_int_eq(cci_cov_validate(C, 3, &bi, &bj, &eig), 0);
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			ck_assert_double_lt(fabs(C[3 * i + j] - a[i] * a[j] - b[i] * b[j]),
+			                    1e-5 * 14);
 }
 END_TEST
 
@@ -602,6 +632,7 @@ static Suite *cov_suite(void)
 	tcase_add_test(t, test_unit_aspect);
 	tcase_add_test(t, test_joint_block);
 	tcase_add_test(t, test_round_trip);
+	tcase_add_test(t, test_validate_repair);
 	tcase_add_test(t, test_monte_carlo_single);
 	tcase_add_test(t, test_monte_carlo_joint);
 	tcase_add_test(t, test_diff_vs_sigma);

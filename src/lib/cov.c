@@ -196,3 +196,30 @@ int cci_cov_validate(const double *C, int n, int *bi, int *bj, double *eig)
 	*eig = w[0];
 	return w[0] >= -1e-8 ? 0 : 3;
 }
+
+int cci_cov_make_psd(double *C, int n)
+{
+	double R[CC_P_ALL * CC_P_ALL], w[CC_P_ALL], d[CC_P_ALL];
+	double work[4 * CC_P_ALL * 3];
+
+	if (n < 1 || n > CC_P_ALL)
+		return -1;
+	for (int i = 0; i < n; i++)
+		d[i] = C[i * n + i] > 0 ? sqrt(C[i * n + i]) : 0;
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j < n; j++)
+			R[i + n * j] = d[i] * d[j] > 0 ? C[i * n + j] / (d[i] * d[j])
+			                               : i == j;
+	if (LAPACKE_dsyev_work(LAPACK_COL_MAJOR, 'V', 'U', n, R, n, w, work,
+	                       (int)(sizeof work / sizeof *work)) != 0)
+		return -1;
+	/* D V max(w, 0) V^T D: the nearest correlation-scaled PSD matrix */
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j <= i; j++) {
+			double s = 0;
+			for (int k = 0; k < n; k++)
+				s += R[i + n * k] * (w[k] > 0 ? w[k] : 0) * R[j + n * k];
+			C[i * n + j] = C[j * n + i] = s * d[i] * d[j];
+		}
+	return 0;
+}

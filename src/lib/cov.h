@@ -24,4 +24,12 @@ int cci_cov_arrow_solve(double *H, int nf, int ns, double *B, int nrhs);
  */
 int cci_cov_validate(const double *C, int n, int *bi, int *bj, double *eig);
 
+/*
+ * C (n x n, row-major) with the negative eigenvalues of its correlation
+ * matrix set to 0, for a covariance that rounding left a little below
+ * positive semidefinite (a nearly singular J^T J).  0, or -1 when LAPACK
+ * fails.
+ */
+int cci_cov_make_psd(double *C, int n);
+
 #endif

@@ -434,6 +434,16 @@ static void stored_cov(const problem *pr, const double *p,
 			cv->C[a * nr + b] = cv->C[b * nr + a] = s2 * (s + t) / 2;
 		}
 	cv->n = nr;
+	/* the file's reader refuses what is not a covariance (§4.12):
+	   rounding in a nearly singular problem must not make one */
+	{
+		int bi, bj;
+		double eig;
+		if (cci_cov_validate(cv->C, nr, &bi, &bj, &eig) == 3 &&
+		    (cci_cov_make_psd(cv->C, nr) != 0 ||
+		     cci_cov_validate(cv->C, nr, &bi, &bj, &eig) != 0))
+			cv->n = 0;
+	}
 	free(H);
 }
 
