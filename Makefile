@@ -119,11 +119,12 @@ LIB_SRC = src/lib/status.c src/lib/points.c src/lib/text.c src/lib/corr.c \
 FMT_SRC = src/format/format.c src/format/emit.c src/format/reader.c \
           src/format/camcal_yaml.c src/format/camcal_views.c src/format/camcal_cov.c \
           src/format/opencv_yaml.c \
-          src/format/ros_yaml.c src/format/camfile.c src/format/svg.c \
-          src/format/svg_map.c
+          src/format/ros_yaml.c src/format/kalibr_yaml.c \
+          src/format/camfile.c src/format/svg.c src/format/svg_map.c
 CLI_SRC = src/cli/main.c src/cli/cli.c src/cli/output.c \
           src/cli/cmd_calibrate.c src/cli/calibrate_out.c \
           src/cli/calibrate_run.c src/cli/views.c src/cli/cmd_project.c \
+          src/cli/cmd_unproject.c \
           src/cli/cmd_board.c \
           src/cli/cmd_decompose.c src/cli/cmd_convert.c src/cli/cmd_info.c \
           src/cli/imagemap.c src/cli/cmd_diff.c src/cli/report.c
@@ -133,7 +134,8 @@ CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)
 
 TESTS   = test_io test_dlt test_decompose test_model test_distort test_lm \
           test_calib test_ransac test_weak test_affine test_planar \
-          test_joint test_yaml test_nist test_api test_sizes test_cov
+          test_joint test_warp test_yaml test_nist test_api test_sizes \
+          test_cov
 TEST_BIN = $(TESTS:%=$(B)/tests/%)
 
 # Each layer sees what is below it, and the command line only include/.
@@ -240,7 +242,9 @@ test-run: $(B)/camcal $(B)/libcamcal.a $(TEST_BIN) $(TEST_CAMCAL) \
 	@echo "== tests/cli.sh"; sh tests/cli.sh $(TEST_CAMCAL)
 	@echo "== tests/hostile.sh"; $(HOSTILE_ENV) sh tests/hostile.sh $(TEST_CAMCAL)
 	@echo "== tests/trust.sh"; sh tests/trust.sh $(TEST_CAMCAL)
+	@echo "== tests/paths.sh"; sh tests/paths.sh $(TEST_CAMCAL)
 	@echo "== tests/board.sh"; sh tests/board.sh $(TEST_CAMCAL)
+	@echo "== tests/rays.sh"; sh tests/rays.sh $(TEST_CAMCAL)
 	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh $(TEST_CAMCAL) $(TEST_PROBE)
 	@echo "== tests/install.sh"; if [ "$(INSTALL_TEST)" = no ]; then \
 	    echo "skipped: the install test builds its own (unsanitized) library"; \
@@ -291,6 +295,8 @@ valgrind: deps
 	    sh tests/hostile.sh ./camcal
 	CAMCAL_WRAP="valgrind -q --error-exitcode=99 --leak-check=full" \
 	    sh tests/trust.sh ./camcal
+	CAMCAL_WRAP="valgrind -q --error-exitcode=99 --leak-check=full" \
+	    sh tests/paths.sh ./camcal
 
 camcal.pc: Makefile FORCE
 	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$(LIBDIR)' 'includedir=$(INCDIR)' '' \

@@ -205,5 +205,133 @@ run project --camera-frame joint.yaml cf.txt
 check "project of an OpenCV file (no pose): camera-frame points, as --camera-frame" \
     "$(cmp -s out cv_out.txt; echo $?)" "'$(head -n 1 cv_out.txt)' vs '$(head -n 1 out)'"
 
+# ---------------------------------------------------------------------------
+# Kalibr's camchain.yaml: the layout default, the refusals up front, the
+# round trip, the commands that read it, hand-edited files.
+
+run calibrate --board 9x6 --square 25 --format kalibr -o kb.yaml v1.txt v2.txt v3.txt v4.txt
+check "--format kalibr without --image-size: refused up front, nothing written" \
+    "$([ $rc -eq 2 ] && grep -q 'needs the image size' err && [ ! -e kb.yaml ]; echo $?)" "$(what)"
+run calibrate --board 9x6 --square 25 --format kalibr --image-size 640x480 -o kb.yaml v1.txt v2.txt v3.txt v4.txt
+check "--format kalibr without model options: brown k1 k2 p1 p2, k3 at 0, zero skew, said on stderr" \
+    "$([ $rc -eq 0 ] && grep -q 'brown model (k1 k2 p1 p2, k3 fixed at 0) and zero skew' err; echo $?)" "$(what)"
+kb() { awk -v k="$1" '$1 == k ":" { sub(/^[^:]*: */, ""); print; exit }' kb.yaml; }
+check "--format kalibr: cam0 pinhole radtan, 4 coefficients, resolution [640, 480]" \
+    "$(head -n 1 kb.yaml | grep -qx 'cam0:' && [ "$(kb camera_model)" = pinhole ] && [ "$(kb distortion_model)" = radtan ] &&
+       [ "$(kb distortion_coeffs | tr ',' '\n' | wc -l)" = 4 ] && [ "$(kb resolution)" = '[640, 480]' ]; echo $?)" "$(tr '\n' '|' <kb.yaml)"
+fu=$(kb intrinsics | tr -d '[],' | awk '{ print $1 }')
+fv=$(kb intrinsics | tr -d '[],' | awk '{ print $2 }')
+check "--format kalibr: the noise-free views' fu, fv to 1e-6 px" \
+    "$(near "$fu" 800 1e-6 && near "$fv" 790 1e-6; echo $?)" "fu $fu fv $fv"
+run calibrate --board 9x6 --square 25 --format kalibr --image-size 640x480 --distortion brown --radial 3 --zero-skew -o k3.yaml v1.txt v2.txt v3.txt v4.txt
+check "--format kalibr --radial 3: k3 refused before calibrating, the way out named" \
+    "$([ $rc -eq 2 ] && grep -q 'has k3' err && grep -q -- '--radial 2 --tangential --zero-skew' err && [ ! -e k3.yaml ]; echo $?)" "$(what)"
+run calibrate --board 9x6 --square 25 --format kalibr --image-size 640x480 --distortion rational --zero-skew v1.txt v2.txt v3.txt v4.txt
+check "--format kalibr --distortion rational: refused up front" \
+    "$([ $rc -eq 2 ] && grep -q 'rational model' err && [ ! -s out ]; echo $?)" "$(what)"
+run calibrate --board 9x6 --square 25 --format kalibr --image-size 640x480 --distortion brown --tangential -o ks.yaml v1.txt v2.txt v3.txt v4.txt
+check "--format kalibr --distortion brown without --zero-skew: zero skew, said on stderr" \
+    "$([ $rc -eq 0 ] && grep -q 'format kalibr: calibrating with zero skew' err; echo $?)" "$(what)"
+run calibrate --board 9x6 --square 25 --image-size 640x480 --distortion brown --tangential --zero-skew -o kc.yaml v1.txt v2.txt v3.txt v4.txt
+run convert --format kalibr kc.yaml
+check "convert of the same camcal camera to kalibr: calibrate's kalibr file" "$([ $rc -eq 0 ] && cmp -s out kb.yaml; echo $?)" "$(what)"
+run convert --format camcal kb.yaml
+mv out kb_cc.yaml
+run convert --format kalibr kb_cc.yaml
+check "kalibr -> camcal -> kalibr gives the same bytes" "$([ $rc -eq 0 ] && cmp -s out kb.yaml; echo $?)" "$(what)"
+run info kb.yaml
+check "info reads it: format kalibr, its size, its model" \
+    "$([ $rc -eq 0 ] && grep -qx 'format: kalibr' out && grep -qx 'image size: 640x480' out && grep -qx 'distortion model: brown' out; echo $?)" "$(what)"
+printf '10 20 600\n-50 30 400\n' >cf3.txt
+run project kb.yaml cf3.txt
+mv out kb_p.txt
+run project --camera-frame kc.yaml cf3.txt
+check "project through it: camera-frame points, as the camcal camera's" "$([ $rc -eq 0 ] && cmp -s out kb_p.txt; echo $?)" "$(what)"
+run unproject kb.yaml kb_p.txt
+mv out kb_u.txt
+run unproject kc.yaml kb_p.txt
+check "unproject through it: the camcal camera's rays" "$([ $rc -eq 0 ] && [ -s out ] && cmp -s out kb_u.txt; echo $?)" "$(what)"
+run unproject --world kb.yaml kb_p.txt
+check "unproject --world of a Kalibr file: refused, it has no pose" "$([ $rc -eq 1 ] && grep -q 'pose' err; echo $?)" "$(what)"
+# hand-edited files: sed-command, what the message must say
+while IFS='|' read -r edit needle; do
+	sed "$edit" kb.yaml >ke.yaml
+	run info ke.yaml
+	check "a hand-edited camchain ($edit): refused, '$needle'" \
+	    "$([ $rc -eq 1 ] && grep -q "ke.yaml:[0-9]*: .*$needle" err && [ ! -s out ]; echo $?)" "$(what)"
+done <<'EOF2'
+/intrinsics/d|missing key 'cam0.intrinsics'
+/resolution/d|missing key 'cam0.resolution'
+s/intrinsics: \[\([^,]*\),/intrinsics: [/|'cam0.intrinsics' must be a list of 4
+s/distortion_coeffs: \[/distortion_coeffs: [0.5, /|has 5 numbers: radtan has 4
+s/radtan/fov/|distortion_model 'fov'
+s/radtan/equidistant/;s/distortion_coeffs: \[\([^,]*\),/distortion_coeffs: [/|equidistant has 4
+s/pinhole/omni/|camera_model 'omni'
+s/^cam0:/cam1:/|without 'cam0' (it has 'cam1')
+s/resolution: \[640/resolution: [640.5/|whole numbers
+EOF2
+run calibrate --image-size 768x576 --distortion brown --tangential -o kskew.yaml "$ROOT/data/sample.txt"
+run convert --format kalibr kskew.yaml
+check "convert of a camera with skew to kalibr: refused, nothing written" \
+    "$([ $rc -eq 1 ] && grep -q 'skew' err && [ ! -s out ]; echo $?)" "$(what)"
+
+# ---------------------------------------------------------------------------
+# --board-warp: a board bowed by 0.6 along its rows and -0.3 along its
+# columns (units of the 30-unit squares: 0.02 S and -0.01 S), 8 views with
+# 0.2 px of noise (awk's generator, fixed seeds).
+bowview() { # AX AY KX KY SEED
+	awk -v ax="$1" -v ay="$2" -v kx="$3" -v ky="$4" -v seed="$5" 'BEGIN {
+		srand(seed); pi = atan2(0, -1)
+		cx = cos(ax); sx = sin(ax); cy = cos(ay); sy = sin(ay)
+		for (r = 0; r < 7; r++) for (c = 0; c < 10; c++) {
+			xn = 2 * c / 9 - 1; yn = 2 * r / 6 - 1
+			X = 30 * c - 135; Y = 30 * r - 90
+			Z = kx * (1 - xn * xn) + ky * (1 - yn * yn)
+			y1 = cx * Y - sx * Z; z1 = sx * Y + cx * Z
+			x = cy * X + sy * z1 + 10; y = y1 - 5; z = -sy * X + cy * z1 + 600
+			u1 = rand(); u2 = rand(); g = sqrt(-2 * log(1 - u1))
+			printf "%.17g %.17g\n", 800 * x / z + 330 + 0.2 * g * cos(2 * pi * u2),
+			    790 * y / z + 245 + 0.2 * g * sin(2 * pi * u2)
+		} }'
+}
+i=0
+for a in "0.3 0.1" "-0.2 0.35" "0.1 -0.4" "-0.35 -0.15" "0.4 0.3" "-0.45 0.2" "0.25 -0.45" "-0.1 -0.5"; do
+	i=$((i + 1))
+	bowview $a 0.6 -0.3 $i >bow$i.txt
+	bowview $a 0 0 $i >flat$i.txt
+done
+wopts="--board 10x7 --square 30 --distortion brown --zero-skew"
+run calibrate -v $wopts bow1.txt bow2.txt bow3.txt bow4.txt bow5.txt bow6.txt bow7.txt bow8.txt
+cp out bow_nw.yaml
+rms_nw=$(awk '$1 == "rms_px:" { print $2; exit }' bow_nw.yaml)
+run calibrate -v $wopts --board-warp --residuals bow_res.txt bow1.txt bow2.txt bow3.txt bow4.txt bow5.txt bow6.txt bow7.txt bow8.txt
+cp out bow_w.yaml
+rms_w=$(awk '$1 == "rms_px:" { print $2; exit }' bow_w.yaml)
+wk() { awk -v k="$2" '/^board_warp:/ { w = 1; next } w && /^[^ ]/ { w = 0 } w && $1 == k ":" { print $2; exit }' "$1"; }
+kx=$(wk bow_w.yaml kx); ky=$(wk bow_w.yaml ky); skx=$(wk bow_w.yaml sigma_kx); sky=$(wk bow_w.yaml sigma_ky)
+check "--board-warp: kx, ky within 3 sigma of the bow (0.6, -0.3): $kx +- $skx, $ky +- $sky" \
+    "$([ $rc -eq 0 ] && awk -v a="$kx" -v b="$ky" -v sa="$skx" -v sb="$sky" 'BEGIN {
+        exit !(sa > 0 && sb > 0 && (a - 0.6) ^ 2 <= 9 * sa * sa && (b + 0.3) ^ 2 <= 9 * sb * sb) }'; echo $?)" "$(what)"
+check "--board-warp: the RMS falls, $rms_nw px flat to $rms_w px bowed" \
+    "$(awk -v a="$rms_w" -v b="$rms_nw" 'BEGIN { exit !(a > 0 && a < b) }'; echo $?)" "$rms_w vs $rms_nw"
+check "--board-warp -v: the warp and its sigma on stderr" \
+    "$(grep -q "board warp kx $(printf '%.6g' "$kx") +- " err; echo $?)" "$(grep warp err)"
+check "--board-warp --residuals: the residuals of the bowed board (their RMS is the file's)" \
+    "$(awk -v want="$rms_w" '!/^#/ { s += $7 * $7; n++ } END { d = sqrt(s / n) - want; exit !(n == 560 && d * d < 1e-20) }' bow_res.txt; echo $?)" \
+    "$(awk '!/^#/ { s += $7 * $7; n++ } END { print sqrt(s / n) }' bow_res.txt) vs $rms_w"
+run convert --format camcal bow_w.yaml
+check "a camcal file with board_warp: convert gives the same bytes" "$([ $rc -eq 0 ] && cmp -s out bow_w.yaml; echo $?)" "$(what)"
+fx_of() { kval "$1" 0 0; }
+sfx() { awk '/^uncertainty:/ { u = 1; next } u && /^[^ ]/ { u = 0 } u && $1 == "fx:" { print $2; exit }' "$1"; }
+check "--board-warp: fx within 3 sigma of 800 ($(fx_of bow_w.yaml) +- $(sfx bow_w.yaml); flat fit $(fx_of bow_nw.yaml))" \
+    "$(awk -v f="$(fx_of bow_w.yaml)" -v s="$(sfx bow_w.yaml)" 'BEGIN { exit !((f - 800) ^ 2 <= 9 * s * s) }'; echo $?)" ""
+run calibrate $wopts --board-warp flat1.txt flat2.txt flat3.txt flat4.txt flat5.txt flat6.txt flat7.txt flat8.txt
+cp out flat_w.yaml
+check "--board-warp on a flat board: the warp within 3 sigma of 0 ($(wk flat_w.yaml kx) +- $(wk flat_w.yaml sigma_kx), $(wk flat_w.yaml ky) +- $(wk flat_w.yaml sigma_ky))" \
+    "$([ $rc -eq 0 ] && awk -v a="$(wk flat_w.yaml kx)" -v b="$(wk flat_w.yaml ky)" -v sa="$(wk flat_w.yaml sigma_kx)" -v sb="$(wk flat_w.yaml sigma_ky)" 'BEGIN {
+        exit !(a * a <= 9 * sa * sa && b * b <= 9 * sb * sb) }'; echo $?)" "$(what)"
+run calibrate --board-warp "$ROOT/data/sample.txt"
+check "--board-warp without --board: usage error" "$([ $rc -eq 2 ] && grep -q 'needs --board' err; echo $?)" "$(what)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -1,6 +1,6 @@
 /*
  * test_cov.c - the covariance a calibration keeps and the uncertainty of
- * a projection (design §4.12): the projection's analytic Jacobian
+ * a projection (design §4.13): the projection's analytic Jacobian
  * against central differences for every lens model, the kept
  * covariance against the solver's 1-sigma (single view and joint), the
  * file's round trip.

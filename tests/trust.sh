@@ -118,9 +118,15 @@ check "[5] a link loop: an error, the links stay" \
 # [6] a signal while working leaves no temporary behind
 awk 'BEGIN { srand(7); for (i = 0; i < 1000000; i++)
 	printf "%.4f %.4f %.4f %.3f %.3f\n", rand(), rand(), rand() + 5, rand() * 640, rand() * 480 }' >big.txt
+# A background job of a non-interactive shell starts with SIGINT ignored,
+# and camcal keeps a signal ignored on entry: env resets it to the default.
 for sig in INT TERM HUP; do
 	rm -f sig.yaml sig.res
-	$CAMCAL calibrate --linear -o sig.yaml --residuals sig.res big.txt >/dev/null 2>&1 &
+	# the input stays open a second after the points, so that the signal
+	# comes while camcal works however fast it reads (it takes 0.4 s
+	# for the file alone: a race with the 0.3 s sleep on a fast machine)
+	{ cat big.txt; sleep 1; } | env --default-signal="$sig" $CAMCAL \
+	    calibrate --linear -o sig.yaml --residuals sig.res - >/dev/null 2>&1 &
 	pid=$!
 	sleep 0.3
 	kill -"$sig" "$pid" 2>/dev/null
@@ -130,6 +136,19 @@ for sig in INT TERM HUP; do
 	check "[6] SIG$sig: no temporary left, exit 128+signal" \
 	    "$([ -z "$left" ] && [ $rc -gt 128 ] && [ ! -e sig.yaml ]; echo $?)" "exit $rc, left '$left'"
 done
+
+# ... and one ignored on entry stays ignored (nohup)
+rm -f sig.yaml sig.fifo
+mkfifo sig.fifo
+env --ignore-signal=HUP $CAMCAL calibrate -o sig.yaml sig.fifo >/dev/null 2>&1 &
+pid=$!
+sleep 0.3 # blocked opening the FIFO, its handlers set
+kill -HUP "$pid" 2>/dev/null
+timeout 10 sh -c 'cat "$1" >sig.fifo' sh "$SAMPLE"
+wait "$pid"
+rc=$?
+check "[6] SIGHUP ignored on entry (nohup): the calibration completes" \
+    "$([ $rc -eq 0 ] && cmp -s sig.yaml ref.yaml; echo $?)" "exit $rc"
 
 # [7] nothing is written when the camera cannot be
 cp ref.yaml old.res
@@ -333,6 +352,47 @@ check "[24] the camera centre itself: an error, or finite numbers, never inf or 
 run project cam.yaml pts.txt
 check "[24] project of a 5-column calibration input" "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = "$(grep -c . pts.txt)" ]; echo $?)" "$(what)"
 
+# [24] unproject: the same filter the other way, its hostile lines
+printf '320 240\n330 250\n' >px2.txt
+printf '320 240\n330\n' >px1col.txt
+printf '320 240\n1 2 3\n' >px3col.txt
+printf '320 240\nnan 250\n' >pxnan.txt
+: >pxempty.txt
+run unproject cam.yaml px1col.txt
+check "[24] unproject of a 1-column line: an error naming px1col.txt:2, the line before written" \
+    "$([ $rc -eq 1 ] && grep -q 'px1col.txt:2: 1 columns' err && [ "$(wc -l <out)" = 1 ]; echo $?)" "$(what)"
+run unproject cam.yaml px3col.txt
+check "[24] unproject of a 3-column line (a world point): an error naming px3col.txt:2" \
+    "$([ $rc -eq 1 ] && grep -q 'px3col.txt:2: 3 columns: expected 2' err; echo $?)" "$(what)"
+run unproject cam.yaml pxnan.txt
+check "[24] unproject of a NaN: an error naming pxnan.txt:2" \
+    "$([ $rc -eq 1 ] && grep -q 'pxnan.txt:2:.*NaN' err; echo $?)" "$(what)"
+run unproject --nan cam.yaml pxnan.txt
+check "[24] unproject --nan of a NaN: still an error (bad input, not a pixel without a ray)" \
+    "$([ $rc -eq 1 ] && grep -q 'pxnan.txt:2:' err; echo $?)" "$(what)"
+run unproject cam.yaml pxempty.txt
+check "[24] unproject of an empty file: nothing out, exit 0" "$([ $rc -eq 0 ] && [ ! -s out ] && [ ! -s err ]; echo $?)" "$(what)"
+run unproject nosuch.yaml px2.txt
+check "[24] unproject with a missing camera: an error naming it, nothing out" \
+    "$([ $rc -eq 1 ] && grep -q 'nosuch.yaml' err && [ ! -s out ]; echo $?)" "$(what)"
+run unproject cam.yaml nosuch.txt
+check "[24] unproject of a missing pixel file: an error naming it" "$([ $rc -eq 1 ] && grep -q 'nosuch.txt' err; echo $?)" "$(what)"
+# a fold: brown with k1 = -0.5 (r (1 - r^2 / 2) peaks at 0.544 at
+# r = sqrt(2/3)), a pixel at distorted radius 0.6 has no ray
+# (the fp fit's covariance names kappa1, kappa2: not this camera's, dropped)
+sed 's/^  coefficients: .*/  coefficients: [-0.5, 0, 0, 0, 0]/; s/^  model: fp/  model: brown/' cam.yaml |
+	awk '/^covariance:/ { skip = 1; next } skip && /^ / { next } { skip = 0; print }' >fold.yaml
+awk '/^K:/ { getline; gsub(/[][,]/, " "); split($0, a, " "); f = a[2]; x0 = a[4]
+	getline; gsub(/[][,]/, " "); split($0, b, " "); y0 = b[4]
+	printf "%.17g %.17g\n%.17g %.17g\n%.17g %.17g\n", x0, y0, x0 + 0.6 * f, y0, x0 + 0.1 * f, y0 }' fold.yaml >pxfold.txt
+run unproject fold.yaml pxfold.txt
+check "[24] unproject past the fold: an error naming pxfold.txt:2, the line before written" \
+    "$([ $rc -eq 1 ] && grep -q 'pxfold.txt:2:.*no ray' err && [ "$(wc -l <out)" = 1 ]; echo $?)" "$(what)"
+run unproject --nan fold.yaml pxfold.txt
+check "[24] unproject --nan past the fold: nan nan nan, the rest unprojected, a warning, exit 0" \
+    "$([ $rc -eq 0 ] && [ "$(sed -n 2p out)" = "nan nan nan" ] && [ "$(wc -l <out)" = 3 ] &&
+       grep -q 'warning: 1 pixels have no ray' err; echo $?)" "$(what)"
+
 # ---------------------------------------------------------------------------
 # Camera files: the round trip, and files that must not be believed.
 
@@ -387,7 +447,7 @@ check "[13] a 200-byte ROS camera_name: convert gives the same file" "$([ $rc -e
 run calibrate --distortion brown --zero-skew --image-size 768x576 --format ros --camera-name "$name$name" "$SAMPLE"
 check "[13] a 400-byte --camera-name: usage error" "$([ $rc -eq 2 ]; echo $?)" "$(what)"
 
-# The covariance (design §4.12): kept by convert, refused when edited into
+# The covariance (design §4.13): kept by convert, refused when edited into
 # something that is not a covariance of this camera.
 run convert --format camcal good.yaml
 check "covariance: convert camcal -> camcal gives the same file" \

@@ -98,17 +98,16 @@ int outset_write(outset *s, const options *o, const cc_calib *c,
 
 int outset_commit(outset *s)
 {
-	/* the files first, standard output last */
-	int bad = (s->has_res && cli_out_commit(&s->res) != 0);
+	cli_out *v[3];
+	int n = 0;
 
-	s->has_res = 0;
-	if (!bad && s->has_plot)
-		bad = cli_out_commit(&s->plot) != 0;
-	s->has_plot = 0;
-	if (!bad)
-		return cli_out_commit(&s->cam);
-	outset_abort(s);
-	return -1;
+	if (s->has_res)
+		v[n++] = &s->res;
+	if (s->has_plot)
+		v[n++] = &s->plot;
+	v[n++] = &s->cam;
+	s->has_res = s->has_plot = 0;
+	return cli_out_commit_all(v, n);
 }
 
 void outset_abort(outset *s)
@@ -176,6 +175,10 @@ void calibrate_summary(const char *name, const cc_calib *c,
 	if (c->nonlinear)
 		fprintf(stderr, ", noise %.4f px a coordinate", c->sigma_hat);
 	fputc('\n', stderr);
+	if (c->warp)
+		fprintf(stderr, "  board warp kx %.6g +- %.2g, ky %.6g +- %.2g "
+		        "(at the centre, world units)\n", c->warp_k[0],
+		        c->warp_sigma[0], c->warp_k[1], c->warp_sigma[1]);
 	if (c->inliers != NULL && c->nrejected > 0 && c->nviews == 0) {
 		fprintf(stderr, "  rejected %zu points:", c->nrejected);
 		for (size_t i = 0; i < c->ninput; i++)

@@ -23,11 +23,11 @@ typedef struct {
 	"                        [--fix LIST]\n" \
 	"                        [--zero-skew] [--unit-aspect] [--fix-center]\n" \
 	"                        [--max-iter N] [--xtol X] [--ftol X] [--gtol X]\n" \
-	"                        [--format camcal|opencv|ros] [--image-size WxH]\n" \
+	"                        [--format camcal|opencv|ros|kalibr] [--image-size WxH]\n" \
 	"                        [--camera-name NAME] [--residuals FILE] [--plot FILE]\n" \
 	"                        [--reject K] [--loss huber|cauchy] [--loss-scale PX]\n" \
 	"                        [--ransac] [--seed N] [--ransac-threshold PX]\n" \
-	"                        [--board COLSxROWS --square S]\n" \
+	"                        [--board COLSxROWS --square S [--board-warp]]\n" \
 	"                        [-o FILE | -O DIR] [FILE ...]\n"
 #define CMD_CALIBRATE_OPTIONS \
 	"options (camcal(1) says more):\n" \
@@ -46,8 +46,8 @@ typedef struct {
 	"                          beta, keep the principal point\n" \
 	"  --max-iter N, --xtol X, --ftol X, --gtol X   the solver's limits\n" \
 	"                          (200, 1e-10, 1e-14, 1e-12)\n" \
-	"  --format camcal|opencv|ros   the camera file's layout (camcal)\n" \
-	"  --image-size WxH        recorded; ROS needs it\n" \
+	"  --format camcal|opencv|ros|kalibr   the camera file's layout (camcal)\n" \
+	"  --image-size WxH        recorded; ROS and Kalibr need it\n" \
 	"  --camera-name NAME      ROS camera_name\n" \
 	"  --residuals FILE        a line per point: index, observed, predicted, error\n" \
 	"  --plot FILE             an SVG of the residuals\n" \
@@ -56,6 +56,7 @@ typedef struct {
 	"  --ransac, --seed N, --ransac-threshold PX   RANSAC first (1, 2 px)\n" \
 	"  --board COLSxROWS --square S   the FILEs list a board's corners, as\n" \
 	"                          detectors write them (x y, or corners.vnl)\n" \
+	"  --board-warp            refine the board's bow (kx, ky) with the camera\n" \
 	"  -o FILE                 the camera file (standard output)\n" \
 	"  -O DIR                  a batch: DIR/NAME.yaml per FILE, a table on stdout\n"
 #define CMD_PROJECT_OPTIONS \
@@ -66,6 +67,17 @@ typedef struct {
 	"  --view N                through view N's pose (or the view so named)\n" \
 	"  --sigma                 each pixel's 1-sigma too: x y sx sy rho, from\n" \
 	"                          the camcal file's covariance (first order)\n"
+#define CMD_UNPROJECT_USAGE \
+	"       camcal unproject [--nan] [--normalized | --undistort |\n" \
+	"                        --world [--view N]] CAMERA [FILE]\n"
+#define CMD_UNPROJECT_OPTIONS \
+	"options (the default: the unit ray x y z in the camera frame):\n" \
+	"  --nan                   nan for a pixel without a ray\n" \
+	"  --normalized            the ideal normalised point x/z y/z\n" \
+	"  --undistort             the undistorted pixel under the same K\n" \
+	"  --world                 the ray in the world: centre, then direction\n" \
+	"  --view N                --world through view N's pose (or the view\n" \
+	"                          so named)\n"
 #define CMD_BOARD_USAGE \
 	"       camcal board COLSxROWS --square S\n"
 #define CMD_PROJECT_USAGE \
@@ -74,7 +86,7 @@ typedef struct {
 #define CMD_DECOMPOSE_USAGE \
 	"       camcal decompose [-o FILE] [FILE]\n"
 #define CMD_CONVERT_USAGE \
-	"       camcal convert --format camcal|opencv|ros [-o FILE] CAMERA\n"
+	"       camcal convert --format camcal|opencv|ros|kalibr [-o FILE] CAMERA\n"
 #define CMD_INFO_USAGE \
 	"       camcal info [--sensor WxH] [--image-size WxH] CAMERA\n" \
 	"       camcal info --sigma-map [--grid N] [--depth Z] [--plot FILE]\n" \
@@ -104,6 +116,7 @@ typedef struct {
 int cmd_calibrate(int argc, char **argv);
 int cmd_diff(int argc, char **argv);
 int cmd_project(int argc, char **argv);
+int cmd_unproject(int argc, char **argv);
 int cmd_board(int argc, char **argv);
 int cmd_decompose(int argc, char **argv);
 int cmd_convert(int argc, char **argv);

@@ -23,7 +23,8 @@ enum {
 	O_LINEAR = O_FIRST, O_NONORM, O_DIST, O_RADIAL, O_TANG, O_ZSKEW,
 	O_UASP, O_FIXC, O_MAXIT, O_XTOL, O_FTOL, O_GTOL, O_FORMAT, O_SIZE,
 	O_NAME, O_RESID, O_PLOT, O_MODEL, O_JOINT, O_REJECT, O_LOSS, O_LSCALE,
-	O_RANSAC, O_SEED, O_RTHR, O_BOARD, O_SQUARE, O_PRISM, O_TILT, O_FIXD
+	O_RANSAC, O_SEED, O_RTHR, O_BOARD, O_SQUARE, O_PRISM, O_TILT, O_FIXD,
+	O_WARP
 };
 
 #define GIVEN(o, opt) (((o)->given >> ((opt) - O_FIRST)) & 1ul)
@@ -63,6 +64,7 @@ static const struct option longopts[] = {
 	{ "ransac-threshold", required_argument, NULL, O_RTHR },
 	{ "board", required_argument, NULL, O_BOARD },
 	{ "square", required_argument, NULL, O_SQUARE },
+	{ "board-warp", no_argument, NULL, O_WARP },
 	{ NULL, 0, NULL, 0 }
 };
 
@@ -192,7 +194,8 @@ static int option(options *o, int c, const char *arg)
 	case 'O': o->outdir = arg; return 0;
 	case O_FORMAT:
 		if (cc_format_parse(arg, &o->format) != CC_OK)
-			return bad_arg("--format", arg, "camcal, opencv or ros");
+			return bad_arg("--format", arg,
+			               "camcal, opencv, ros or kalibr");
 		return 0;
 	case O_SIZE:
 		if (cli_size(arg, &w, &h, 1) != 0)
@@ -211,6 +214,7 @@ static int option(options *o, int c, const char *arg)
 		return 0;
 	case O_SQUARE:
 		return positive("--square", arg, 1e-12, 1e12, &o->board.square);
+	case O_WARP: return 0; /* the extent once the board is known */
 	case O_RESID: o->residuals = arg; return 0;
 	case O_PLOT: o->plot = arg; return 0;
 	}
@@ -270,6 +274,10 @@ static int inapplicable(const options *o)
 		opt = O_NAME, why = "only the ROS layout has a camera name";
 	else if (GIVEN(o, O_SQUARE) && !GIVEN(o, O_BOARD))
 		opt = O_SQUARE, why = "it needs --board";
+	else if (GIVEN(o, O_WARP) && !GIVEN(o, O_BOARD))
+		opt = O_WARP, why = "it needs --board (the warp is the board's)";
+	else if (GIVEN(o, O_WARP) && !o->co.nonlinear)
+		opt = O_WARP, why = "--linear has no refinement";
 	if (opt == 0)
 		return 0;
 	snprintf(msg, sizeof msg, "--%s does not apply: %s", option_name(opt),
@@ -293,9 +301,15 @@ static void layout_defaults(options *o)
 		o->dist = CC_DIST_BROWN;
 	if (skew)
 		o->co.fix |= CC_FIX_SKEW;
-	cli_msg("--format %s: calibrating with %s%s%s (what the layout holds)",
-	        cc_format_name(o->format), dist ? "the brown model" : "",
-	        dist && skew ? " and " : "", skew ? "zero skew" : "");
+	/* Kalibr's radtan: k1 k2 r1 r2 (brown's default --radial 2 leaves
+	   k3 at 0), the tangential pair freed */
+	if (dist && o->format == CC_FMT_KALIBR)
+		o->tangential = 1;
+	cli_msg("--format %s: calibrating with %s%s%s%s (what the layout "
+	        "holds)", cc_format_name(o->format), dist ? "the brown model"
+	        : "", dist && o->format == CC_FMT_KALIBR ? " (k1 k2 p1 p2, k3 "
+	        "fixed at 0)" : "", dist && skew ? " and " : "",
+	        skew ? "zero skew" : "");
 }
 
 /*
@@ -374,8 +388,8 @@ static int policy(const options *o, int nviews)
 
 	memset(&err, 0, sizeof err);
 	if (!o->co.nonlinear && !o->co.affine && o->format != CC_FMT_CAMCAL)
-		return usage_error("a linear camera has skew, which the OpenCV "
-		                   "and ROS layouts cannot hold: calibrate "
+		return usage_error("a linear camera has skew, which the OpenCV, "
+		                   "ROS and Kalibr layouts cannot hold: calibrate "
 		                   "without --linear, with --distortion brown "
 		                   "--zero-skew");
 	if (cc_calib_check(&o->co, nviews, &err) != CC_OK ||
@@ -395,32 +409,39 @@ static int policy(const options *o, int nviews)
 /* The output paths: not empty, not an input, not each other. */
 static int paths(const options *o, int nin, char **in)
 {
-	const char *outs[3] = { o->output, o->residuals, o->plot };
 	static const char *const names[3] = { "-o", "--residuals", "--plot" };
+	const char *outs[3] = { o->output, o->residuals, o->plot };
+	const char *const stdin_only[1] = { "-" };
 	int rc;
 
-	for (int i = 0; i < 3; i++) {
-		if ((rc = cli_out_check(names[i], outs[i])) != 0)
-			return rc;
-		for (int j = 0; outs[i] && strcmp(outs[i], "-") && j < nin; j++)
-			if (cli_same_file(outs[i], in[j])) {
-				cli_msg("%s %s is the input %s: it would be "
-				        "replaced", names[i], outs[i], in[j]);
-				return EXIT_USAGE;
-			}
-		for (int j = 0; outs[i] && j < i; j++)
-			if (outs[j] && cli_same_file(outs[i], outs[j])) {
-				cli_msg("%s and %s name the same file, %s",
-				        names[j], names[i], outs[i]);
-				return EXIT_USAGE;
-			}
-	}
+	if (outs[0] == NULL && o->outdir == NULL)
+		outs[0] = "-"; /* the camera goes to standard output */
+	if ((rc = cli_out_paths(outs, names, 3,
+	                        nin > 0 ? (const char *const *)in : stdin_only,
+	                        nin > 0 ? nin : 1)) != 0)
+		return rc;
 	return cli_out_check("-O", o->outdir);
 }
 
 static int cmp_str(const void *a, const void *b)
 {
 	return strcmp(*(char *const *)a, *(char *const *)b);
+}
+
+/* The batch's outputs against its inputs and each other. */
+static int batch_targets(char **names, int nfiles, char **files)
+{
+	const char **opt = malloc((size_t)nfiles * sizeof *opt);
+	int rc;
+
+	if (opt == NULL)
+		return cli_msg("out of memory"), EXIT_FAIL;
+	for (int i = 0; i < nfiles; i++)
+		opt[i] = "-O";
+	rc = cli_out_paths((const char *const *)names, opt, nfiles,
+	                   (const char *const *)files, nfiles);
+	free(opt);
+	return rc;
 }
 
 /* -O: a directory; one output per input, none of them an input. */
@@ -437,11 +458,6 @@ static int batch_paths(const options *o, int nfiles, char **files)
 			rc = usage_error("-O takes files, not standard input");
 		else if ((names[i] = batch_path(o->outdir, files[i])) == NULL)
 			rc = EXIT_FAIL;
-		for (int j = 0; rc == 0 && j < nfiles; j++)
-			if (cli_same_file(names[i], files[j])) {
-				cli_msg("-O would replace the input %s", files[j]);
-				rc = EXIT_USAGE;
-			}
 	}
 	if (rc == 0) {
 		qsort(names, (size_t)nfiles, sizeof *names, cmp_str);
@@ -452,6 +468,8 @@ static int batch_paths(const options *o, int nfiles, char **files)
 				rc = EXIT_USAGE;
 			}
 	}
+	if (rc == 0) /* each target, resolved: links in DIR included */
+		rc = batch_targets(names, nfiles, files);
 	for (int i = 0; i < nfiles; i++)
 		free(names[i]);
 	free(names);
@@ -482,6 +500,10 @@ static int dispatch(options *o, int argc, char **argv)
 		                   "batch, --joint for views of one camera)");
 	if ((rc = inapplicable(o)) != 0)
 		return rc;
+	if (GIVEN(o, O_WARP)) { /* design §4.12: the corners' extent */
+		o->co.warp_extent[0] = (o->board.cols - 1) * o->board.square;
+		o->co.warp_extent[1] = (o->board.rows - 1) * o->board.square;
+	}
 	layout_defaults(o);
 	if ((rc = resolve_distortion(o)) ||
 	    (rc = policy(o, o->joint ? argc : 0)) ||

@@ -1,7 +1,7 @@
 /*
  * cmd_diff.c - `camcal diff`: how differently two cameras project, over
  * a grid of the image, after the rotation between their frames is fitted
- * away (design §4.13).
+ * away (design §4.14).
  */
 #include <getopt.h>
 #include <math.h>
@@ -65,11 +65,12 @@ static int parse_diff(int argc, char **argv, diff_args *da)
 		cli_msg("diff: two CAMERA files, please");
 		return cmd_usage_error(CMD_DIFF_USAGE);
 	}
-	for (int k = 0; da->plot != NULL && k < 2; k++)
-		if (cli_same_file(da->plot, argv[optind + k])) {
-			cli_msg("--plot %s is an input: refused", da->plot);
+	if (da->plot != NULL) {
+		const char *outs[1] = { da->plot }, *names[1] = { "--plot" };
+		if (cli_out_paths(outs, names, 1,
+		                  (const char *const *)argv + optind, 2))
 			return EXIT_USAGE;
-		}
+	}
 	return -1;
 }
 

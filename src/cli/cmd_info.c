@@ -358,12 +358,11 @@ static int parse_info(int argc, char **argv, info_args *ia)
 		cli_msg("info: one CAMERA file, please");
 		return cmd_usage_error(CMD_INFO_USAGE);
 	}
-	for (int k = 0; ia->plot != NULL && k <= ia->npoints; k++) {
-		const char *in = k < ia->npoints ? ia->points[k] : argv[optind];
-		if (cli_same_file(ia->plot, in)) {
-			cli_msg("--plot %s is an input: refused", ia->plot);
+	ia->points[ia->npoints] = argv[optind]; /* the inputs, all of them */
+	if (ia->plot != NULL) {
+		const char *outs[1] = { ia->plot }, *names[1] = { "--plot" };
+		if (cli_out_paths(outs, names, 1, ia->points, ia->npoints + 1))
 			return EXIT_USAGE;
-		}
 	}
 	return -1;
 }

@@ -2,7 +2,7 @@
  * cmd_project.c - `camcal project`: 3D points through a camera file, a
  * streaming filter: a line out for each line in, in constant memory.
  * With --sigma each pixel is followed by its first-order 1-sigma ellipse
- * (design §4.12): sx sy rho.
+ * (design §4.13): sx sy rho.
  */
 #include <errno.h>
 #include <getopt.h>
@@ -43,7 +43,7 @@ typedef struct {
  * The pixel of v and its 1-sigma ellipse: sd = (sx, sy, rho).  Through a
  * view's pose or none the point is first carried to the camera frame,
  * where the covariance's pose rows (the frame's shift) apply (design
- * §4.12).
+ * §4.13).
  */
 static cc_status sigma_of(const project_ctx *pc, const double *v,
                           double p[2], double sd[3])

@@ -1,6 +1,6 @@
 /*
  * imagemap.c - figures over an image grid for the command line: the
- * 1-sigma map of `info --sigma-map` (design §4.12).  The grid's nodes are
+ * 1-sigma map of `info --sigma-map` (design §4.13).  The grid's nodes are
  * (i w / (n - 1), j h / (n - 1)), corners and edges included.
  */
 #include <math.h>
@@ -54,7 +54,7 @@ int map_sigma(const cc_calib *c, const map_opts *mo, FILE *table,
 	int n = mo->grid;
 
 	fprintf(table, "# 1-sigma of the projection in pixels (first order, "
-	        "design 4.12): camera-frame points at depth %.17g, a %d x %d "
+	        "design 4.13): camera-frame points at depth %.17g, a %d x %d "
 	        "grid over %d x %d px\n# u v sigma sx sy rho (sigma: the "
 	        "ellipse's major semi-axis)\n", mo->depth, n, n, cam->width,
 	        cam->height);

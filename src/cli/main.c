@@ -5,12 +5,15 @@
 #include <string.h>
 
 #include "cli.h"
+#include "output.h"
 #include "cmd.h"
 
 static const cmd_def commands[] = {
 	{ "calibrate", cmd_calibrate, CMD_CALIBRATE_USAGE,
 	  CMD_CALIBRATE_OPTIONS },
 	{ "project", cmd_project, CMD_PROJECT_USAGE, CMD_PROJECT_OPTIONS },
+	{ "unproject", cmd_unproject, CMD_UNPROJECT_USAGE,
+	  CMD_UNPROJECT_OPTIONS },
 	{ "decompose", cmd_decompose, CMD_DECOMPOSE_USAGE, NULL },
 	{ "convert", cmd_convert, CMD_CONVERT_USAGE, NULL },
 	{ "info", cmd_info, CMD_INFO_USAGE, CMD_INFO_OPTIONS },
@@ -40,6 +43,7 @@ static int help(int argc, char **argv)
 {
 	const cmd_def *c;
 
+	cli_std_guard();
 	if (argc < 2) {
 		usage_all(stdout);
 		return cmd_flush();
@@ -57,6 +61,7 @@ int main(int argc, char **argv)
 {
 	const cmd_def *c;
 
+	cli_std_guard();
 	if (argc < 2) {
 		usage_all(stderr);
 		return EXIT_USAGE;

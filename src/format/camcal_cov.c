@@ -1,6 +1,6 @@
 /*
  * camcal_cov.c - the covariance of a camcal file (camcal(5),
- * design §4.12): written as the parameters' names and the matrix, read
+ * design §4.13): written as the parameters' names and the matrix, read
  * back only when the names are those of the camera's model, in order,
  * and the matrix is a covariance (symmetric, positive semidefinite), so
  * that a hand-edited file never gives a silently wrong 1-sigma.

@@ -114,13 +114,17 @@ cc_status cci_check_rvec(cci_yr *r, yaml_node_t *m, const char *in,
 cc_status cci_check_derived(cci_yr *r, yaml_node_t *root, const cc_calib *c,
                             cc_error *err);
 
-/* The covariance of design §4.12, checked against the camera's model
+/* The covariance of design §4.13, checked against the camera's model
    and pose, into c->cov (camcal_cov.c); absent: c->cov untouched. */
 cc_status cci_read_covariance(cci_yr *r, yaml_node_t *root, cc_calib *c,
                               cc_error *err);
 
 /* The key of an OpenCV camera matrix (tagged !!opencv-matrix), or NULL. */
 const char *cci_opencv_K_key(cci_yr *r, yaml_node_t *root);
+
+/* The first key camN (N digits) of root whose value is a mapping: a
+   Kalibr camchain (kalibr_yaml.c); NULL when there is none. */
+const char *cci_kalibr_cam_key(cci_yr *r, yaml_node_t *root);
 
 /* The readers of each layout, on the loaded root mapping. */
 cc_status cci_read_camcal(cci_yr *r, yaml_node_t *root, cc_calib *c,
@@ -129,5 +133,7 @@ cc_status cci_read_opencv(cci_yr *r, yaml_node_t *root, cc_calib *c,
                           cc_error *err);
 cc_status cci_read_ros(cci_yr *r, yaml_node_t *root, cc_calib *c,
                        cc_error *err);
+cc_status cci_read_kalibr(cci_yr *r, yaml_node_t *root, cc_calib *c,
+                          cc_error *err);
 
 #endif

@@ -1,5 +1,5 @@
 /*
- * cov.c - the covariance a calibration keeps (design §4.12): the names of
+ * cov.c - the covariance a calibration keeps (design §4.13): the names of
  * its parameters, the arrow-structured solve that forms it from J^T J,
  * and the first-order uncertainty of a projected pixel.
  */

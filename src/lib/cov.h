@@ -1,5 +1,5 @@
 /*
- * cov.h - the covariance a calibration keeps (design §4.12).  Internal:
+ * cov.h - the covariance a calibration keeps (design §4.13).  Internal:
  * the refinement forms it, cc_project_cov uses it (cov.c).
  */
 #ifndef CCI_COV_H
@@ -17,7 +17,7 @@
 int cci_cov_arrow_solve(double *H, int nf, int ns, double *B, int nrhs);
 
 /*
- * Whether C (n x n, row-major) can be a covariance (design §4.12): 0;
+ * Whether C (n x n, row-major) can be a covariance (design §4.13): 0;
  * 1 not symmetric at (*bi, *bj); 2 a negative or non-finite diagonal at
  * *bi; 3 not positive semidefinite, *eig the smallest eigenvalue of the
  * correlation matrix; -1 a size out of range.

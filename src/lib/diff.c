@@ -1,6 +1,6 @@
 /*
  * diff.c - the difference of two cameras' projections over the image
- * (design §4.13): each node's ray through camera A, turned by the
+ * (design §4.14): each node's ray through camera A, turned by the
  * rotation that best aligns A's rays with B's, projected through B.
  */
 #include <math.h>

@@ -76,7 +76,7 @@ int cci_fp_undistort_radius(const double kappa[3], double r_ideal,
  * fp projects a new point by solving lambda(r_d^2) r_d = |n| (design
  * §3.3); the refinement does not use this (its lambda comes from the
  * observed pixel, model.c).  The Jacobians are those of the projection
- * (design §4.12): xd = q n with q = r_d / |n|, and by the implicit
+ * (design §4.13): xd = q n with q = r_d / |n|, and by the implicit
  * function g(r_d) = r_d lambda(r_d^2) - |n| = 0, d r_d / d|n| = 1 / g',
  * d r_d / d kappa_j = -r_d^(2j+1) / g' (j = 1..3).
  */

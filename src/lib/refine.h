@@ -20,9 +20,11 @@ typedef struct {
 	double sigma[CC_P_COUNT]; /* 1 sigma; < 0 for fixed parameters */
 	double sigma_fy;
 	double sigma_hat;         /* per-coordinate, pixels */
-	cc_covariance cov;        /* what the camera file keeps (§4.12) */
+	cc_covariance cov;        /* what the camera file keeps (§4.13) */
 	int nfree;
 	size_t used;              /* points used, over all views */
+	double warp[2];           /* the board's warp (o->warp_extent set) */
+	double warp_sigma[2];     /* its 1 sigma; < 0 unknown */
 } cci_refine_result;
 
 /*
