@@ -394,8 +394,8 @@ static int sigma_map(cc_calib *cal, info_args *ia, const char *name,
 
 	if (cal->affine || cal->cov.n <= 0) {
 		cli_msg("%s: --sigma-map needs the covariance of a nonlinear "
-		        "fit, which the file does not hold (OpenCV and ROS files "
-		        "cannot; a linear or affine fit has none)", name);
+		        "fit, which the file does not hold (OpenCV, ROS and Kalibr "
+		        "files cannot; a linear or affine fit has none)", name);
 		return EXIT_FAIL;
 	}
 	if (cal->cam.width <= 0 || cal->cam.height <= 0) {

@@ -158,13 +158,13 @@ static int check_sigma(const project_ctx *pc, const char *name,
 		cli_msg("%s: --sigma needs the covariance of the calibration, "
 		        "which %s files cannot hold: use the camcal file "
 		        "calibrate wrote", name, fmt == CC_FMT_ROS ? "ROS"
-		                                                   : "OpenCV");
+		        : fmt == CC_FMT_OPENCV ? "OpenCV" : "Kalibr");
 	else if (c->affine)
 		cli_msg("%s: --sigma: an affine camera has no covariance", name);
 	else
 		cli_msg("%s: --sigma: the file has no covariance (a linear "
 		        "fit, parameters the data do not determine, or a "
-		        "camera converted from OpenCV or ROS)", name);
+		        "camera converted from another layout)", name);
 	return EXIT_FAIL;
 }
 
