@@ -96,7 +96,8 @@ cc_status cci_read_worst(cci_yr *r, yaml_node_t *m, const char *in,
 			const char *t = cci_yr_text(yaml_document_get_node(&r->doc, *jt));
 			char *end;
 			v[got < 2 ? got : 1] = t ? strtod(t, &end) : NAN;
-			if (t == NULL || *end != '\0' || end == t)
+			if (t == NULL || *end != '\0' || end == t ||
+			    strpbrk(t, "xXpPnNiI") != NULL) /* no hex, nan, inf */
 				got = 9;
 			got++;
 		}
