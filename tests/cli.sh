@@ -1523,6 +1523,9 @@ then ok "$N"; else fail "$N" "$(what) $(tail -n 3 "$T/out" | tr '\n' '|')"; fi
 sed 's/^  worst: \[\[[0-9]*,/  worst: [[100000,/' "$T/rp.yaml" >"$T/rp.bad.yaml"
 run info "$T/rp.bad.yaml"
 expect_err "info: fit.worst with an index past the points: refused, naming the file" 1 'rp.bad.yaml:[0-9]+: .*worst'
+sed 's/^  worst: \[\[[0-9]*,/  worst: [[0x10,/' "$T/rp.yaml" >"$T/rp.hex.yaml"
+run info "$T/rp.hex.yaml"
+expect_err "info: fit.worst with a hexadecimal index: refused" 1 'rp.hex.yaml:[0-9]+: .*worst'
 
 # ---------------------------------------------------------------------------
 [ "$SKIPN" -gt 0 ] && echo "# $SKIPN skipped"
