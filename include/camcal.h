@@ -397,11 +397,19 @@ void cc_rodrigues(const double w[3], double R[3][3]);
 void cc_rotation_log(const double *R, double w[3]);
 
 /* Reprojection errors (design §5) of cam, distortion included. */
+#define CC_NWORST 5 /* the worst points a cc_reproj lists */
+typedef struct {
+	size_t index;    /* in the points given (a view's, for a view) */
+	double err;      /* its error, pixels */
+} cc_worst;
 typedef struct {
 	size_t n;
 	double rms, max; /* pixels */
 	double sse;      /* sum of squared errors, pixels^2 */
 	size_t failed;   /* points that could not be projected */
+	cc_worst worst[CC_NWORST]; /* the largest errors, descending (ties:
+	                    the earlier point first) */
+	int nworst;      /* how many: min(CC_NWORST, points projected) */
 } cc_reproj;
 void cc_reprojection(const cc_camera *cam, const cc_corr *pts, size_t n,
                      cc_reproj *out);
@@ -654,6 +662,34 @@ enum {
 };
 
 /*
+ * The covariance of a calibration's free parameters (design §4.13), in
+ * the parameters camcal(5)'s `covariance` names: the intrinsics
+ * (alpha, beta, theta in radians, x0, y0: CC_P_ALPHA..CC_P_Y0), the
+ * distortion slots (CC_P_D0 + j) and, when the camera has a pose, a
+ * perturbation of it: R' = exp([r]x) R (r = CC_P_RX..CC_P_RZ, radians)
+ * and t' = t + dt (CC_P_TX..CC_P_TZ, world units).  For a joint
+ * calibration the pose rows are not view 1's own but the mean shift of
+ * the views' frames that the projection uncertainty needs (design
+ * §4.13).  Fixed parameters have no row; with unit aspect alpha and beta
+ * both have one, their rows equal up to sign.
+ */
+enum { CC_P_RX = CC_P_COUNT, CC_P_RY, CC_P_RZ, CC_P_TX, CC_P_TY, CC_P_TZ,
+       CC_P_ALL };
+typedef struct {
+	int n;              /* rows, 0 when there is no covariance */
+	int idx[CC_P_ALL];  /* the parameter of each row, ascending */
+	double C[CC_P_ALL * CC_P_ALL]; /* n x n, row-major, symmetric */
+} cc_covariance;
+
+/*
+ * The name of parameter i (CC_P_*, CC_P_RX..CC_P_TZ) of a camera with
+ * distortion model m, as camcal(5) writes it: "alpha", "beta",
+ * "theta_rad", "x0", "y0", the coefficient names, "rx".."tz"; NULL for a
+ * slot the model does not have.
+ */
+const char *cc_param_name(cc_dist_model m, int i);
+
+/*
  * A calibration result.  Which fields hold what:
  *   always:       cam.width, cam.height (the caller's), final, ninput,
  *                 camera_name;
@@ -662,7 +698,7 @@ enum {
  *                 file without R, t); dlt, diag, linear (the linear
  *                 estimate; dlt.sv[0] == 0 when there was none, as in a
  *                 file from OpenCV or ROS);
- *     nonlinear:  lm, sigma, sigma_fy, sigma_hat, nfree;
+ *     nonlinear:  lm, sigma, sigma_fy, sigma_hat, cov, nfree;
  *     robust:     nrejected, inliers (reject / RANSAC), ransac_iterations,
  *                 loss, loss_scale;
  *     joint:      nviews, views, view_names (cc_calibrate_joint); cam
@@ -687,6 +723,7 @@ typedef struct {
 	double sigma[CC_P_COUNT]; /* 1 sigma (theta in radians); < 0: fixed */
 	double sigma_fy;       /* 1 sigma of K[1][1] = beta / sin(theta) */
 	double sigma_hat;      /* sqrt(SSE / (2n - p)) in pixels */
+	cc_covariance cov;     /* of the free parameters; cov.n = 0: none */
 	int nfree;             /* free parameters p */
 	int has_pose;          /* R, t are known (not for files without) */
 	size_t nrejected;      /* points dropped by reject / ransac */
@@ -715,6 +752,20 @@ typedef struct {
  * a no-op.  Cannot fail.
  */
 void cc_calib_free(cc_calib *c);
+
+/*
+ * The pixel p of point P and its first-order covariance S (Sxx, Sxy,
+ * Syy, pixels^2) from c->cov (design §4.13): P is a world point of
+ * c->cam's pose, or with camera_frame a point of the camera frame.  With
+ * pose rows in c->cov the pose's share (a joint calibration's: the
+ * shift of the reference frame) is included; without, only the lens's.
+ * J (may be NULL) receives d p / d(parameter of row k) in J[0][k],
+ * J[1][k].  CC_ERR_INVAL when c has no covariance, CC_ERR_NUMERIC
+ * where cc_project fails.
+ */
+cc_status cc_project_cov(const cc_calib *c, const double P[3],
+                         int camera_frame, double p[2], double S[3],
+                         double J[2][CC_P_ALL]);
 
 /* Defaults: normalised DLT, nonlinear with fp, 2 radial terms. */
 cc_calib_opts cc_calib_default_opts(void);
@@ -908,5 +959,42 @@ cc_status cc_svg_write_affine(FILE *f, const cc_affine *a, int width,
 /* The same for a joint calibration: one panel per view, stacked. */
 cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
                              const cc_view_data *d, int nviews, cc_error *err);
+
+/* The difference of two cameras' projections (cc_camera_diff). */
+typedef struct {
+	double rms, max;   /* pixels, over the nodes compared */
+	double max_at[2];  /* the node of the largest difference */
+	int n, skipped;    /* nodes compared; those without a ray or pixel */
+	double R[3][3];    /* B's camera frame from A's, b = R a (I unfitted) */
+	double w[3];       /* its rotation vector, radians */
+} cc_diff;
+
+/*
+ * How differently cameras a and b project (design §4.14): for each
+ * node (i w / (n - 1), j h / (n - 1)) of an n x n grid over a's image
+ * (a->width, a->height, needed), a's ray of the pixel, turned by R, is
+ * projected through b's intrinsics and distortion (their poses are not
+ * used), and d[j n + i] receives its distance from the node in pixels
+ * (NAN where a has no ray or b no pixel).  With fit, R is the rotation
+ * that best aligns a's rays with b's over the grid (least squares,
+ * Kabsch), which removes the part of the difference that is only the
+ * orientation of the camera frame; without, R = I.  CC_ERR_INVAL for
+ * n < 2 or no image size, CC_ERR_NUMERIC when no node compares.
+ */
+cc_status cc_camera_diff(const cc_camera *a, const cc_camera *b, int n,
+                         int fit, double *d, cc_diff *out, cc_error *err);
+
+/*
+ * A figure over the image as a heat map (`info --sigma-map`, `diff`):
+ * val holds n x n values (n >= 2) at the pixels (i w / (n - 1),
+ * j h / (n - 1)), row j after row, non-finite (drawn grey) where there is
+ * none; a logarithmic colour scale with its bar labelled unit; the
+ * observed pixels of pts (may be NULL) on top.  cam gives the image size,
+ * which is needed (CC_ERR_INVAL without), and whether it is mirrored.
+ */
+cc_status cc_svg_write_map(FILE *f, const cc_camera *cam, int n,
+                           const double *val, const cc_corr *pts,
+                           size_t npts, const char *title, const char *unit,
+                           cc_error *err);
 
 #endif

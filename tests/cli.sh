@@ -1344,6 +1344,190 @@ if [ "$rc" -eq 0 ] && between "$(sed -n 's/^diagonal fov (deg): //p' "$T/out")" 
 else fail "$N" "$(what) $(grep fov "$T/out")"; fi
 
 # ---------------------------------------------------------------------------
+# project --sigma: each pixel's 1-sigma ellipse from the kept covariance.
+grep -v '^#' "$SAMPLE" | awk 'NR % 50 == 1 { print $1, $2, $3 }' >"$T/sg.pts"
+run calibrate -o "$T/sg.yaml" "$SAMPLE"
+run project "$T/sg.yaml" "$T/sg.pts"
+cp "$T/out" "$T/sg.plain"
+run project --sigma "$T/sg.yaml" "$T/sg.pts"
+N="project --sigma: x y sx sy rho, the pixel as without it, sigma > 0, |rho| <= 1"
+if [ "$rc" -eq 0 ] && [ ! -s "$T/err" ] &&
+   [ "$(wc -l <"$T/out")" -eq "$(wc -l <"$T/sg.pts")" ] &&
+   awk '{ print $1, $2 }' "$T/out" | cmp -s - "$T/sg.plain" &&
+   awk 'NF != 5 || !($3 > 0) || !($4 > 0) || $5 > 1 || $5 < -1 { bad = 1 } END { exit bad }' "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(firstline "$T/out")"; fi
+N="project --sigma: 1-sigma below the fit's sigma_px at the calibration points (507 points, 13 parameters)"
+if awk -v s="$(yget "$T/sg.yaml" fit.sigma_px)" '!($3 < s && $4 < s) { bad = 1 } END { exit bad }' "$T/out"
+then ok "$N"; else fail "$N" "$(firstline "$T/out")"; fi
+printf '0 0 -1\n' >"$T/sg.behind"
+run project --sigma --nan --camera-frame "$T/sg.yaml" "$T/sg.behind"
+N="project --sigma --nan: nan for all five columns"
+if [ "$rc" -eq 0 ] && [ "$(cat "$T/out")" = "nan nan nan nan nan" ]; then ok "$N"
+else fail "$N" "$(what) $(firstline "$T/out")"; fi
+run calibrate --distortion brown --zero-skew --format opencv -o "$T/sg.cv.yaml" "$SAMPLE"
+run project --sigma "$T/sg.cv.yaml" "$T/sg.pts"
+expect_err "project --sigma of an OpenCV file: refused, the layout holds no covariance" 1 'OpenCV files cannot hold'
+run convert --format camcal "$T/sg.cv.yaml"
+cp "$T/out" "$T/sg.cv2.yaml"
+run project --sigma --camera-frame "$T/sg.cv2.yaml" "$T/sg.pts"
+expect_err "project --sigma of a camcal file converted from OpenCV: refused" 1 'no covariance'
+run calibrate --linear -o "$T/sg.lin.yaml" "$SAMPLE"
+run project --sigma "$T/sg.lin.yaml" "$T/sg.pts"
+expect_err "project --sigma of a linear fit: refused, no covariance" 1 'no covariance'
+# noisy boards: the joint figure at a board point and far beyond the boards
+for v in 1 2 3 4; do
+	awk -v s=$v 'BEGIN { srand(s) } { printf "%s %s %s %.6f %.6f\n", $1, $2, $3,
+	    $4 + 0.3 * sqrt(12) * (rand() - 0.5), $5 + 0.3 * sqrt(12) * (rand() - 0.5) }' \
+	    "$T/v$v.txt" >"$T/sgv$v.txt"
+done
+run calibrate --joint --distortion brown --zero-skew -o "$T/sg.joint.yaml" "$T/sgv1.txt" "$T/sgv2.txt" "$T/sgv3.txt" "$T/sgv4.txt"
+printf '135 90 0\n' | { runin /dev/stdin project --sigma --view 2 "$T/sg.joint.yaml" -; cp "$T/out" "$T/sg.j1"; }
+printf '0 0 600\n3000 2000 1000\n' >"$T/sg.cf"
+run project --sigma --camera-frame "$T/sg.joint.yaml" "$T/sg.cf"
+N="project --sigma of a joint file: a board centre (--view 2) well determined, a ray far off the boards much less"
+if [ "$rc" -eq 0 ] && awk 'NR == FNR { c = $3 + $4; next } FNR == 1 { a = $3 + $4 } FNR == 2 { b = $3 + $4 }
+    END { exit !(c > 0 && c < 0.3 && a > 0 && b > 5 * a) }' "$T/sg.j1" "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(cat "$T/sg.j1") | $(tr '\n' '|' <"$T/out")"; fi
+
+# info --sigma-map: the 1-sigma over the image, a table and a heat map.
+run info --sigma-map --grid 9 --image-size 768x576 --plot "$T/sm.svg" --points "$SAMPLE" "$T/sg.yaml"
+N="info --sigma-map: a 9 x 9 table, two comment lines, the smallest sigma inside the rig's image, the largest at a corner"
+if [ "$rc" -eq 0 ] && [ "$(grep -vc '^#' "$T/out")" -eq 81 ] && [ "$(grep -c '^#' "$T/out")" -eq 2 ] &&
+   awk '!/^#/ { if (NF != 6 || !($3 > 0)) bad = 1
+	if (min == "" || $3 < min) { min = $3; mu = $1; mv = $2 }
+	if (max == "" || $3 > max) { max = $3; xu = $1; xv = $2 } }
+	END { exit !(!bad && mu > 150 && mu < 650 && mv > 100 && mv < 500 &&
+	    (xu == 0 || xu == 768) && (xv == 0 || xv == 576) && max > 10 * min) }' "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(sed -n 3p "$T/out")"; fi
+N="info --sigma-map --plot: an SVG with the map's cells and the 507 points"
+if [ "$rc" -eq 0 ] && head -c 100 "$T/sm.svg" | grep -q '<?xml' && tail -n 1 "$T/sm.svg" | grep -q '</svg>' &&
+   [ "$(grep -c '<circle' "$T/sm.svg")" -eq 507 ] && [ "$(grep -c '<rect x=.*fill="#' "$T/sm.svg")" -ge 81 ]
+then ok "$N"; else fail "$N" "$(what)"; fi
+run info --sigma-map --grid 9 --image-size 768x576 --depth 2000 "$T/sg.yaml"
+cp "$T/out" "$T/sm.far"
+run info --sigma-map --grid 9 --image-size 768x576 "$T/sg.yaml"
+N="info --sigma-map: the centre is best determined near the points' depth, worse at twice it"
+if awk 'NR == FNR { if (!/^#/ && $1 == 384 && $2 == 288) far = $3; next }
+	!/^#/ && $1 == 384 && $2 == 288 { near = $3 } END { exit !(near > 0 && far > near) }' "$T/sm.far" "$T/out"
+then ok "$N"; else fail "$N" "$(grep '^384 288' "$T/out" "$T/sm.far" | tr '\n' '|')"; fi
+run info --sigma-map "$T/sg.yaml"
+expect_err "info --sigma-map without the image size: an error naming --image-size" 1 'image-size'
+run info --sigma-map --image-size 768x576 "$T/sg.cv.yaml"
+expect_err "info --sigma-map of an OpenCV file: no covariance" 1 'covariance'
+run info --grid 9 "$T/sg.yaml"
+expect_err "info --grid without --sigma-map: usage error" 2 'sigma-map'
+run info --sigma-map --grid 1 "$T/sg.yaml"
+expect_err "info --sigma-map --grid 1: usage error" 2 'grid'
+run info --sigma-map --depth -3 "$T/sg.yaml"
+expect_err "info --sigma-map --depth -3: usage error" 2 'depth'
+cp "$T/sg.yaml" "$T/sm.keep.yaml"
+run info --sigma-map --image-size 768x576 --plot "$T/sm.keep.yaml" "$T/sm.keep.yaml"
+N="info --sigma-map --plot CAMERA: refused, the camera file untouched"
+if [ "$rc" -eq 2 ] && cmp -s "$T/sg.yaml" "$T/sm.keep.yaml"; then ok "$N"; else fail "$N" "$(what)"; fi
+printf 'not a camera\n' >"$T/sm.bad.yaml"
+echo keep >"$T/sm.old.svg"
+run info --sigma-map --image-size 768x576 --plot "$T/sm.old.svg" "$T/sm.bad.yaml"
+N="info --sigma-map of a bad camera file: the old plot kept, no temporary left"
+if [ "$rc" -eq 1 ] && [ "$(cat "$T/sm.old.svg")" = keep ] && [ -z "$(find "$T" -name '.sm.old.svg.*')" ]
+then ok "$N"; else fail "$N" "$(what)"; fi
+
+# diff: two cameras' projections over the image.
+# dcam FILE FX FY CX CY K1: a minimal camcal file, no pose, brown k1 k2.
+dcam() {
+	cat >"$1" <<EOF2
+camcal: 1
+model: perspective
+image_size: [640, 480]
+K: [[$2, 0, $4], [0, $3, $5], [0, 0, 1]]
+intrinsics: {alpha: $2, beta: $3, theta_deg: 90, x0: $4, y0: $5}
+distortion: {model: brown, coefficients: [$6, 0.05, 0, 0, 0]}
+EOF2
+}
+dget() { sed -n "s/^$2: //p" "$1" | cut -d' ' -f1; }
+dcam "$T/dA.yaml" 600 600 320 240 -0.2
+dcam "$T/dB.yaml" 600 600 320.5 240 -0.2
+dcam "$T/dC.yaml" 600.6 600.6 320 240 -0.2
+run diff "$T/dA.yaml" "$T/dA.yaml"
+N="diff: a camera against itself differs by nothing (1e-9 px)"
+if [ "$rc" -eq 0 ] && near "$(dget "$T/out" 'max (px)')" 0 1e-9 && grep -q '^pixels compared: 256$' "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(tr '\n' '|' <"$T/out")"; fi
+run diff --no-rotation "$T/dA.yaml" "$T/dB.yaml"
+N="diff --no-rotation: x0 + 0.5 px is 0.5 px everywhere"
+if [ "$rc" -eq 0 ] && near "$(dget "$T/out" 'rms (px)')" 0.5 1e-9 && near "$(dget "$T/out" 'max (px)')" 0.5 1e-9
+then ok "$N"; else fail "$N" "$(what) $(tr '\n' '|' <"$T/out")"; fi
+run diff "$T/dA.yaml" "$T/dB.yaml"
+N="diff: x0 + 0.5 px is mostly a turn of the frame, fitted away (rms below 0.1 px, a rotation of about 0.5/600 rad about y)"
+if [ "$rc" -eq 0 ] && awk -v r="$(dget "$T/out" 'rms (px)')" 'BEGIN { exit !(r > 0 && r < 0.1) }' &&
+   relnear "$(dget "$T/out" 'rotation fitted (deg)')" "$(awk 'BEGIN { print 0.5 / 600 * 45 / atan2(1, 1) }')" 0.05
+then ok "$N"; else fail "$N" "$(what) $(tr '\n' '|' <"$T/out")"; fi
+run diff --grid 9 "$T/dA.yaml" "$T/dC.yaml"
+N="diff: f x 1.001 is no rotation: 0.001 |q - c| at each pixel, its rms over the grid, max 0.4 px at a corner"
+want=$(awk 'BEGIN { for (j = 0; j < 9; j++) for (i = 0; i < 9; i++) {
+	u = 640 * i / 8 - 320; v = 480 * j / 8 - 240; s += (u * u + v * v) * 1e-6 }
+	printf "%.17g", sqrt(s / 81) }')
+if [ "$rc" -eq 0 ] && relnear "$(dget "$T/out" 'rms (px)')" "$want" 1e-6 && relnear "$(dget "$T/out" 'max (px)')" 0.4 1e-6
+then ok "$N"; else fail "$N" "$(what) want $want: $(tr '\n' '|' <"$T/out")"; fi
+run diff --plot "$T/d.svg" "$T/dA.yaml" "$T/dC.yaml"
+N="diff --plot: an SVG map of the difference"
+if [ "$rc" -eq 0 ] && tail -n 1 "$T/d.svg" | grep -q '</svg>' && [ "$(grep -c '<rect x=.*fill="#' "$T/d.svg")" -ge 256 ]
+then ok "$N"; else fail "$N" "$(what)"; fi
+sed 's/640, 480/800, 600/' "$T/dA.yaml" >"$T/dD.yaml"
+run diff "$T/dA.yaml" "$T/dD.yaml"
+expect_err "diff of two image sizes: refused, naming --image-size" 1 'image-size'
+run diff --image-size 800x600 "$T/dA.yaml" "$T/dD.yaml"
+N="diff --image-size: one image for both"
+if [ "$rc" -eq 0 ] && grep -q 'over 800 x 600 px' "$T/out"; then ok "$N"; else fail "$N" "$(what)"; fi
+run diff "$T/dA.yaml"
+expect_err "diff with one camera: usage error" 2 'two CAMERA'
+run diff --plot "$T/dA.yaml" "$T/dA.yaml" "$T/dB.yaml"
+expect_err "diff --plot onto an input: refused" 2 'input'
+
+# The report: -v and info show the errors, the worst points, the 1-sigma,
+# the conditioning and the warnings together.
+run calibrate -v --residuals "$T/rp.res" -o "$T/rp.yaml" "$SAMPLE"
+top=$(grep -v '^#' "$T/rp.res" | sort -g -k6 | tail -n 5 | awk '{ print $1 }' | sort -n | tr '\n' ' ')
+got=$(sed -n 's/^  worst points: //p' "$T/err" | tr -d ',' | awk '{ for (i = 1; i <= NF; i += 3) print $i }' | sort -n | tr '\n' ' ')
+N="calibrate -v: the five worst points are the --residuals file's five largest errors"
+if [ "$rc" -eq 0 ] && [ -n "$top" ] && [ "$top" = "$got" ]; then ok "$N"; else fail "$N" "'$top' vs '$got'"; fi
+N="calibrate -v: 1-sigma of each parameter, conditioning figures, no warnings"
+if grep -q '^  1-sigma: alpha [0-9.]* px, beta .*kappa2 ' "$T/err" &&
+   grep -q '^  conditioning: DLT condition [0-9.]*, null-space gap' "$T/err" &&
+   grep -q '^  warnings: none$' "$T/err"; then ok "$N"; else fail "$N" "$(tr '\n' '|' <"$T/err")"; fi
+N="camcal file: fit.worst, the first the fit's max_px"
+if [ "$(yget "$T/rp.yaml" fit.max_px)" = "$(sed -n 's/^  worst: \[\[[0-9]*, \([^]]*\)\].*/\1/p' "$T/rp.yaml")" ]
+then ok "$N"; else fail "$N" "$(grep worst "$T/rp.yaml")"; fi
+run info "$T/rp.yaml"
+N="info: the same worst points, 1-sigma, conditioning and warnings as -v"
+if [ "$rc" -eq 0 ] && grep -q "^worst points: $(sed -n 's/^  worst points: //p' "$T/err" 2>/dev/null | head -c 20)" "$T/out" &&
+   grep -q '^1-sigma: alpha' "$T/out" && grep -q '^conditioning: DLT condition' "$T/out" && grep -q '^warnings: none$' "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(tail -n 4 "$T/out" | tr '\n' '|')"; fi
+cat "$SAMPLE" "$SAMPLE" >"$T/rp.twice"
+run calibrate -v "$T/rp.twice"
+N="calibrate -v: a warning (repeated points) is counted in the summary"
+if [ "$rc" -eq 0 ] && grep -q 'warning: .*repeat' "$T/err" && grep -q '^  warnings: 1, above$' "$T/err"
+then ok "$N"; else fail "$N" "$(tr '\n' '|' <"$T/err" | cut -c 1-400)"; fi
+run calibrate --joint --distortion brown --zero-skew -v -o "$T/rp.joint.yaml" "$T/sgv1.txt" "$T/sgv2.txt" "$T/sgv3.txt" "$T/sgv4.txt"
+N="calibrate --joint -v: each view's RMS, max and worst points"
+if [ "$rc" -eq 0 ] && [ "$(grep -c '^  view [1-4] (.*sgv[1-4].txt, planar): 70 points, RMS .* px, max .* px; worst [0-9]* (' "$T/err")" -eq 4 ]
+then ok "$N"; else fail "$N" "$(what) $(grep view "$T/err" | head -n 1)"; fi
+run info "$T/rp.joint.yaml"
+N="info of a joint file: each view's RMS, max and worst points"
+if [ "$rc" -eq 0 ] && [ "$(grep -c '^view [1-4] (.*sgv[1-4].txt, planar): 70 points, RMS .*; worst ' "$T/out")" -eq 4 ]
+then ok "$N"; else fail "$N" "$(what)"; fi
+grep -v '^#' "$SAMPLE" | awk '{ print $1, $2, $3, $4, 576 - $5 }' >"$T/rp.flip"
+run calibrate -o "$T/rp.flip.yaml" "$T/rp.flip"
+run info "$T/rp.flip.yaml"
+N="info: what the file's figures warn of (a mirrored frame), no 'warnings: none'"
+if [ "$rc" -eq 0 ] && grep -q '^warning: the pixel frame is mirrored' "$T/out" && ! grep -q '^warnings: none' "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(tail -n 3 "$T/out" | tr '\n' '|')"; fi
+sed 's/^  worst: \[\[[0-9]*,/  worst: [[100000,/' "$T/rp.yaml" >"$T/rp.bad.yaml"
+run info "$T/rp.bad.yaml"
+expect_err "info: fit.worst with an index past the points: refused, naming the file" 1 'rp.bad.yaml:[0-9]+: .*worst'
+sed 's/^  worst: \[\[[0-9]*,/  worst: [[0x10,/' "$T/rp.yaml" >"$T/rp.hex.yaml"
+run info "$T/rp.hex.yaml"
+expect_err "info: fit.worst with a hexadecimal index: refused" 1 'rp.hex.yaml:[0-9]+: .*worst'
+
+# ---------------------------------------------------------------------------
 [ "$SKIPN" -gt 0 ] && echo "# $SKIPN skipped"
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -15,6 +15,17 @@
 #include "views.h"
 
 /* The kept-point mask reject and RANSAC fill, n bytes (NULL otherwise). */
+
+/* The warnings cli_warnings printed (lines of err->warn). */
+static int warn_count(const cc_error *err)
+{
+	int n = 0;
+
+	for (const char *s = err->warn; *s; s++)
+		n += *s == '\n' || s[1] == '\0';
+	return n;
+}
+
 static unsigned char *kept_mask(const options *o, size_t n, int *fail)
 {
 	unsigned char *m;
@@ -153,7 +164,7 @@ static int run_one(const options *o, const char *path, progress *pr,
 	c->cam.width = o->width;
 	c->cam.height = o->height;
 	if (o->verbose)
-		calibrate_summary(name, c, NULL);
+		calibrate_summary(name, c, NULL, warn_count(&err));
 	return 0;
 }
 
@@ -312,7 +323,7 @@ static int joint_calibrate(const options *o, int nfiles, char **files,
 		cc_board_warp(m->c->warp_extent, m->c->warp_k, m->v.pts[k].p,
 		              m->v.pts[k].n);
 	if (o->verbose)
-		calibrate_summary("joint", m->c, m->v.names);
+		calibrate_summary("joint", m->c, m->v.names, warn_count(&err));
 	return 0;
 }
 

@@ -64,7 +64,9 @@ typedef struct {
 	"  --nan                   nan nan for a point that cannot be projected\n" \
 	"  --camera-frame          the points are in the camera's frame (so they\n" \
 	"                          are for a file without a pose: OpenCV, ROS)\n" \
-	"  --view N                through view N's pose (or the view so named)\n"
+	"  --view N                through view N's pose (or the view so named)\n" \
+	"  --sigma                 each pixel's 1-sigma too: x y sx sy rho, from\n" \
+	"                          the camcal file's covariance (first order)\n"
 #define CMD_UNPROJECT_USAGE \
 	"       camcal unproject [--nan] [--normalized | --undistort |\n" \
 	"                        --world [--view N]] CAMERA [FILE]\n"
@@ -79,16 +81,41 @@ typedef struct {
 #define CMD_BOARD_USAGE \
 	"       camcal board COLSxROWS --square S\n"
 #define CMD_PROJECT_USAGE \
-	"       camcal project [--nan] [--camera-frame | --view N] CAMERA [FILE]\n"
+	"       camcal project [--nan] [--sigma] [--camera-frame | --view N] CAMERA\n" \
+	"                      [FILE]\n"
 #define CMD_DECOMPOSE_USAGE \
 	"       camcal decompose [-o FILE] [FILE]\n"
 #define CMD_CONVERT_USAGE \
 	"       camcal convert --format camcal|opencv|ros|kalibr [--image-size WxH]\n" \
 	"                      [-o FILE] CAMERA\n"
 #define CMD_INFO_USAGE \
-	"       camcal info [--sensor WxH] [--image-size WxH] CAMERA\n"
+	"       camcal info [--sensor WxH] [--image-size WxH] CAMERA\n" \
+	"       camcal info --sigma-map [--grid N] [--depth Z] [--plot FILE]\n" \
+	"                   [--points FILE] [--image-size WxH] CAMERA\n"
+#define CMD_INFO_OPTIONS \
+	"options:\n" \
+	"  --sensor WxH            the sensor in mm: focal length in mm, pixel size\n" \
+	"  --image-size WxH        the image size, for files without it\n" \
+	"  --sigma-map             the 1-sigma of the projection over the image, a\n" \
+	"                          table: u v sigma sx sy rho (first order)\n" \
+	"  --grid N                N x N nodes, corners included (16; 2-200)\n" \
+	"  --depth Z               of the camera-frame points (the world origin's)\n" \
+	"  --plot FILE             the map as an SVG heat map\n" \
+	"  --points FILE           calibration points drawn on it (repeatable)\n"
+
+#define CMD_DIFF_USAGE \
+	"       camcal diff [--grid N] [--no-rotation] [--image-size WxH]\n" \
+	"                   [--plot FILE] CAM_A CAM_B\n"
+#define CMD_DIFF_OPTIONS \
+	"options:\n" \
+	"  --grid N                N x N pixels compared, corners included (16)\n" \
+	"  --no-rotation           compare the same camera-frame rays, without\n" \
+	"                          fitting the rotation between the frames\n" \
+	"  --image-size WxH        the image, when the files do not give it\n" \
+	"  --plot FILE             the difference over the image as an SVG map\n"
 
 int cmd_calibrate(int argc, char **argv);
+int cmd_diff(int argc, char **argv);
 int cmd_project(int argc, char **argv);
 int cmd_unproject(int argc, char **argv);
 int cmd_board(int argc, char **argv);

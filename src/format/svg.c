@@ -12,17 +12,7 @@
 
 #include "internal.h"
 
-#define SVG_W       900.0 /* picture width, user units (= CSS px) */
-#define SVG_LEFT    72.0  /* room for the y tick labels */
-#define SVG_RIGHT   20.0
-#define SVG_TOP     62.0  /* two title lines */
-#define SVG_BOTTOM  78.0  /* x tick labels, axis name, legend */
-#define SVG_MAXPH   900.0 /* tallest plot area, for tall, narrow point sets */
-#define SVG_MAXDRAW 20000 /* points drawn at most: bounds the file size */
-#define SVG_FAR     1e6   /* magnified vectors are cut to this length */
-#define SVG_TARGET  0.025 /* mean magnified residual / frame diagonal */
-
-typedef struct { double x0, y0, x1, y1; } svg_box;
+#include "svg.h"
 
 /* What predicts the pixels: a camera, or an affine camera (aff set). */
 typedef struct {
@@ -32,17 +22,6 @@ typedef struct {
 	int mirrored;          /* pixel y points up */
 } svg_src;
 
-typedef struct {
-	svg_box ext;   /* image-pixel region shown in the plot area */
-	svg_box frame; /* the image, or the points' box when its size is unknown */
-	int known;     /* the image size is known */
-	int flip;      /* pixel y points up (mirrored camera) */
-	double s;      /* output units per image pixel, both axes */
-	double pw, ph; /* plot area size, output units */
-	double H;      /* picture height */
-	int panel;     /* -1: a picture of its own; else its index in a stack */
-	double yoff;   /* a panel's place in the stack */
-} svg_map;
 
 typedef struct {
 	const unsigned char *kept; /* NULL, or 0 for each rejected point */
@@ -54,12 +33,12 @@ typedef struct {
 	double mag;    /* residual magnification */
 } svg_stats;
 
-static double svg_x(const svg_map *m, double x)
+double cci_svg_x(const svg_map *m, double x)
 {
 	return SVG_LEFT + (x - m->ext.x0) * m->s;
 }
 
-static double svg_y(const svg_map *m, double y)
+double cci_svg_y(const svg_map *m, double y)
 {
 	return SVG_TOP + (m->flip ? m->ext.y1 - y : y - m->ext.y0) * m->s;
 }
@@ -305,7 +284,7 @@ static void svg_header(FILE *f, const svg_map *m, const svg_src *src,
 }
 
 /* Grey surroundings, the image white: points outside it stand out. */
-static void svg_frame(FILE *f, const svg_map *m)
+void cci_svg_frame(FILE *f, const svg_map *m)
 {
 	const svg_box *b = &m->frame;
 	double ytop = m->flip ? b->y1 : b->y0;
@@ -316,7 +295,7 @@ static void svg_frame(FILE *f, const svg_map *m)
 	if (m->known)
 		fprintf(f, "<rect x=\"%.2f\" y=\"%.2f\" width=\"%.2f\" "
 		        "height=\"%.2f\" fill=\"white\" stroke=\"#555\" "
-		        "stroke-width=\"1\"/>\n", svg_x(m, b->x0), svg_y(m, ytop),
+		        "stroke-width=\"1\"/>\n", cci_svg_x(m, b->x0), cci_svg_y(m, ytop),
 		        (b->x1 - b->x0) * m->s, (b->y1 - b->y0) * m->s);
 }
 
@@ -335,14 +314,14 @@ static void svg_ticks(FILE *f, const svg_map *m, int y, double step,
 		if (v == 0)
 			v = 0; /* no "-0" label */
 		if (y) {
-			p = svg_y(m, v);
+			p = cci_svg_y(m, v);
 			fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" "
 			        "y2=\"%.2f\"/><text x=\"%.2f\" y=\"%.2f\" "
 			        "text-anchor=\"end\" stroke=\"none\">%.*f</text>\n",
 			        SVG_LEFT - 5, p, SVG_LEFT, p, SVG_LEFT - 8, p + 4,
 			        decimals, v);
 		} else {
-			p = svg_x(m, v);
+			p = cci_svg_x(m, v);
 			fprintf(f, "<line x1=\"%.2f\" y1=\"%.2f\" x2=\"%.2f\" "
 			        "y2=\"%.2f\"/><text x=\"%.2f\" y=\"%.2f\" "
 			        "text-anchor=\"middle\" stroke=\"none\">%.*f</text>\n",
@@ -352,7 +331,7 @@ static void svg_ticks(FILE *f, const svg_map *m, int y, double step,
 }
 
 /* The axis box, ticks about every 80 output units, and the axis names. */
-static void svg_axes(FILE *f, const svg_map *m)
+void cci_svg_axes(FILE *f, const svg_map *m)
 {
 	double step = svg_nice_ceil(80 / m->s);
 	int decimals = step >= 1 ? 0 : (int)ceil(-log10(step) - 1e-9);
@@ -396,8 +375,8 @@ static void svg_vectors(FILE *f, const svg_src *src, const cc_corr *pts,
 			        "stroke=\"#d62728\" stroke-width=\"1.2\" d=\"",
 			        m->panel + 1);
 		open = 1;
-		fprintf(f, "M%.2f %.2fl%.2f %.2f\n", svg_x(m, pts[i].x),
-		        svg_y(m, pts[i].y), dx, dy);
+		fprintf(f, "M%.2f %.2fl%.2f %.2f\n", cci_svg_x(m, pts[i].x),
+		        cci_svg_y(m, pts[i].y), dx, dy);
 	}
 	if (open)
 		fprintf(f, "\"/>\n");
@@ -423,7 +402,7 @@ static void svg_points(FILE *f, const svg_src *src, const cc_corr *pts,
 		    y > m->ext.y1)
 			continue;
 		fprintf(f, "<circle cx=\"%.2f\" cy=\"%.2f\" r=\"%s\"/>\n",
-		        svg_x(m, x), svg_y(m, y), predicted ? "1.6" : "3.5");
+		        cci_svg_x(m, x), cci_svg_y(m, y), predicted ? "1.6" : "3.5");
 	}
 	fprintf(f, "</g>\n");
 }
@@ -451,8 +430,8 @@ static void svg_rejected(FILE *f, const cc_corr *pts, const svg_map *m,
 			x = fmin(fmax(x, m->ext.x0), m->ext.x1);
 			y = fmin(fmax(y, m->ext.y0), m->ext.y1);
 		}
-		fprintf(f, "M%.2f %.2fl6 6m0 -6l-6 6\n", svg_x(m, x) - 3,
-		        svg_y(m, y) - 3);
+		fprintf(f, "M%.2f %.2fl6 6m0 -6l-6 6\n", cci_svg_x(m, x) - 3,
+		        cci_svg_y(m, y) - 3);
 	}
 	fprintf(f, "\"/>\n");
 	if (!edge)
@@ -465,7 +444,7 @@ static void svg_rejected(FILE *f, const cc_corr *pts, const svg_map *m,
 		x = fmin(fmax(x, m->ext.x0), m->ext.x1);
 		y = fmin(fmax(y, m->ext.y0), m->ext.y1);
 		fprintf(f, "<circle class=\"outside\" cx=\"%.2f\" cy=\"%.2f\" "
-		        "r=\"6\"/>\n", svg_x(m, x), svg_y(m, y));
+		        "r=\"6\"/>\n", cci_svg_x(m, x), cci_svg_y(m, y));
 	}
 	fprintf(f, "</g>\n");
 }
@@ -505,8 +484,8 @@ static void svg_draw(FILE *f, const svg_src *src, const cc_corr *pts,
 		              !isnan(pts[i].y) && svg_outside(m, pts[i].x, pts[i].y);
 	svg_magnification(m, &st);
 	svg_header(f, m, src, &st);
-	svg_frame(f, m);
-	svg_axes(f, m);
+	cci_svg_frame(f, m);
+	cci_svg_axes(f, m);
 	/* Vectors under the circles, dots on top, as in the chapter's figures. */
 	svg_vectors(f, src, pts, m, &st);
 	svg_points(f, src, pts, m, &st, 0);
@@ -600,4 +579,13 @@ cc_status cc_svg_write_views(FILE *f, const cc_view_result *vr,
 		return cci_fail(err, CC_ERR_IO, NULL, 0,
 		               "writing the SVG plot failed");
 	return CC_OK;
+}
+
+/* svg_map.c's layout: a camera's image and points, none rejected. */
+cc_status cci_svg_layout(const cc_camera *cam, const cc_corr *pts,
+                         size_t n, svg_map *m, cc_error *err)
+{
+	svg_src src = svg_camera(cam);
+
+	return svg_layout(&src, pts, n, NULL, m, err);
 }

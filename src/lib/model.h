@@ -73,6 +73,16 @@ void cci_model_set_pose(cci_model_view *v, const double pose[CC_NPOSE],
 int cci_model_residual_v(const cci_model_view *v, const cc_corr *c,
                          double r[2], double J[2][CC_NVIEW]);
 /*
+ * The projection p of camera-frame point Xc through cam's intrinsics and
+ * distortion (cc_project without the pose), and its Jacobian: columns
+ * [0, CC_NI) by (alpha, beta, theta in radians, x0, y0), the next CC_ND
+ * by the distortion slots (0 past the model's), the last 3 by Xc
+ * (design §4.13).  0, or -1 outside the model's domain.
+ */
+enum { CCI_NJP = CC_NI + CC_ND + 3 };
+int cci_project_jac(const cc_camera *cam, const double Xc[3], double p[2],
+                    double J[2][CCI_NJP]);
+/*
  * A board's warp (design §4.12): board point (X, Y, 0) of a board whose
  * corners span [0, extent[0]] x [0, extent[1]] moves to Z = k[0] b[0] +
  * k[1] b[1] with b = (1 - xn^2, 1 - yn^2), xn = 2 X / extent[0] - 1,
