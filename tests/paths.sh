@@ -100,7 +100,36 @@ check "[P2] stdout closed: exit 1, --residuals kept" \
 W calibrate --residuals r.txt -o /dev/fd/7 "$SAMPLE" >out 2>err
 rc=$?
 check "[P2] -o /dev/fd/7, not open: usage error before the work" \
-    "$([ $rc -eq 2 ] && [ "$(cat r.txt)" = OLD ] && grep -q 'not an open descriptor' err; echo $?)" "$(what)"
+    "$([ $rc -eq 2 ] && [ "$(cat r.txt)" = OLD ] && grep -q 'not a descriptor open for writing' err; echo $?)" "$(what)"
+
+# [A4] /dev/stdin as an output is descriptor 0, like /dev/fd/0; a
+# descriptor open only for reading is refused before the work
+cat "$SAMPLE" | W calibrate -o /dev/stdin >out 2>err
+rc=$?
+check "[A4] -o /dev/stdin with the points on stdin: refused" \
+    "$([ $rc -eq 2 ]; echo $?)" "$(what)"
+echo hello >other.txt
+W calibrate -o /dev/stdin "$SAMPLE" <other.txt >out 2>err
+rc=$?
+check "[A4] -o /dev/stdin, stdin a file read-only: refused, the file kept" \
+    "$([ $rc -eq 2 ] && [ "$(cat other.txt)" = hello ]; echo $?)" "$(what)"
+W calibrate -o /dev/fd/8 "$SAMPLE" 8<other.txt >out 2>err
+rc=$?
+check "[A4] -o /dev/fd/8 open for reading: usage error before the work" \
+    "$([ $rc -eq 2 ] && grep -q 'open for writing' err; echo $?)" "$(what)"
+W calibrate -o /dev/fd/8 "$SAMPLE" 8>fd8.yaml >out 2>err
+rc=$?
+check "[A4] -o /dev/fd/8 open for writing: the camera written through it" \
+    "$([ $rc -eq 0 ] && cmp -s fd8.yaml ref.yaml; echo $?)" "$(what)"
+
+# [A6] the camera and the pixels both standard input, by any name
+W calibrate -o c6.yaml "$SAMPLE" >out 2>err
+for cmd in project unproject; do
+	cat c6.yaml | W $cmd /dev/stdin >out 2>err
+	rc=$?
+	check "[A6] $cmd /dev/stdin with the pixels on stdin too: usage error" \
+	    "$([ $rc -eq 2 ]; echo $?)" "$(what)"
+done
 
 # [P5] an over-long name is refused up front, not after the work
 long=$(awk 'BEGIN { while (length(s) < 256) s = s "c"; print s }')

@@ -200,7 +200,7 @@ static int parse(int argc, char **argv, unproject_ctx *uc, const char **cam,
 		return cmd_usage_error(CMD_UNPROJECT_USAGE);
 	*cam = argv[optind];
 	*in = argc - optind == 2 ? argv[optind + 1] : "-";
-	if (strcmp(*cam, "-") == 0 && strcmp(*in, "-") == 0) {
+	if (cli_is_stdin(*cam) && cli_is_stdin(*in)) {
 		cli_msg("the camera and the pixels cannot both be standard input");
 		return EXIT_USAGE;
 	}

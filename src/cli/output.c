@@ -148,6 +148,8 @@ static int named_fd(const char *path)
 	static const char *const prefix[] = { "/dev/fd/", "/proc/self/fd/" };
 	long n;
 
+	if (strcmp(path, "/dev/stdin") == 0)
+		return 0;
 	if (strcmp(path, "/dev/stdout") == 0)
 		return 1;
 	if (strcmp(path, "/dev/stderr") == 0)
@@ -268,9 +270,14 @@ static int ident_of(const char *path, int out, ident *d)
 	else if (out && (d->fd = named_fd(path)) < 0)
 		d->fd = same_as_std(path);
 	if (d->fd >= 0) {
+		int fl = fcntl(d->fd, F_GETFL);
 		d->known = fstat(d->fd, &d->st) == 0;
 		if (!out)
 			d->fd = -1; /* inputs compare by their files */
+		else if (strcmp(path, "-") != 0 &&
+		         (fl == -1 || (fl & O_ACCMODE) == O_RDONLY))
+			return -1; /* not open, or not for writing (a closed
+			              stdout is a write error, as in any tool) */
 		return out && !d->known ? -1 : 0;
 	}
 	if (!out) {
@@ -350,7 +357,7 @@ int cli_out_paths(const char *const *outs, const char *const *names,
 		if ((rc = cli_out_check(names[i], outs[i])) == 0 &&
 		    ident_of(outs[i], 1, &o[i]) != 0) {
 			cli_msg("%s %s: %s", names[i], outs[i],
-			        "not an open descriptor");
+			        "not a descriptor open for writing");
 			rc = EXIT_USAGE;
 		}
 	}
