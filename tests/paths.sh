@@ -131,6 +131,26 @@ for cmd in project unproject; do
 	    "$([ $rc -eq 2 ]; echo $?)" "$(what)"
 done
 
+# [A13] the filters and board under a file-size limit: a write error, exit 1
+yes '1 2 3' | head -2000 >p3.txt
+(ulimit -f 1; W project ref.yaml p3.txt >fx1.txt 2>err)
+rc=$?
+check "[A13] project under ulimit -f: exit 1, a write error" "$([ $rc -eq 1 ]; echo $?)" "$(what)"
+(ulimit -f 1; W board 100x100 --square 1 >fx2.txt 2>err)
+rc=$?
+check "[A13] board under ulimit -f: exit 1" "$([ $rc -eq 1 ]; echo $?)" "$(what)"
+
+# [A16] a filter whose standard output is its input file
+yes '400 300' | head -20000 >px.txt
+timeout 10 "$CAMCAL" unproject ref.yaml px.txt >>px.txt 2>err
+rc=$?
+check "[A16] unproject ... px.txt >> px.txt: refused, not an endless loop" \
+    "$([ $rc -eq 2 ] && [ "$(wc -l <px.txt)" -eq 20000 ]; echo $?)" "$(what)"
+yes '0 0 0' | head -20000 >p0.txt
+timeout 10 "$CAMCAL" project ref.yaml <p0.txt >>p0.txt 2>err
+rc=$?
+check "[A16] project ref.yaml < p0.txt >> p0.txt: refused" "$([ $rc -eq 2 ]; echo $?)" "$(what)"
+
 # [P5] an over-long name is refused up front, not after the work
 long=$(awk 'BEGIN { while (length(s) < 256) s = s "c"; print s }')
 W calibrate -o "$long" "$SAMPLE" >out 2>err
@@ -246,7 +266,7 @@ else
 fi
 
 # [P31] names a YAML 1.1 reader would take for null, a boolean or a number
-for name in yes Off null '~' 007 0x1F 12:30 .inf; do
+for name in yes Off null '~' 007 0x1F 12:30 .inf '<<' =; do
 	W calibrate --format ros --image-size 768x576 --camera-name "$name" \
 	    -o n.yaml "$SAMPLE" >out 2>err
 	W convert --format ros n.yaml >out 2>err
@@ -291,6 +311,27 @@ for cmd in project unproject; do
 	check "[P27] $cmd from a pipe: the answer before the writer is done" \
 	    "$([ -n "$line" ]; echo $?)" "got '$line'"
 done
+
+# [A14] another user's file in a sticky directory cannot be renamed over:
+# refused before the work, not a write error after it
+if [ "$(id -u)" -eq 0 ] && command -v setpriv >/dev/null 2>&1 &&
+   (cd ro && setpriv --reuid=65534 --regid=65534 --clear-groups "$CAMCAL" --version) >/dev/null 2>&1; then
+	mkdir st
+	chmod 1777 st
+	echo old >st/shared.yaml
+	chmod 666 st/shared.yaml
+	{ sleep 3; cat "$SAMPLE"; } | setpriv --reuid=65534 --regid=65534 --clear-groups \
+	    "$CAMCAL" calibrate -o st/shared.yaml >out 2>err &
+	pid=$!
+	sleep 1
+	early=$(kill -0 $pid 2>/dev/null && echo running || echo done)
+	wait $pid
+	rc=$?
+	check "[A14] another user's file in a sticky directory: refused at once" \
+	    "$([ $rc -eq 1 ] && [ $early = done ] && grep -q sticky err && [ "$(cat st/shared.yaml)" = old ]; echo $?)" "$(what), $early"
+else
+	ok "[A14] skipped: needs root, setpriv and a reachable binary"
+fi
 
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -12,6 +12,7 @@
 
 #include "cli.h"
 #include "cmd.h"
+#include "output.h"
 
 enum { O_NAN = 256, O_CFRAME, O_VIEW, O_SIGMA };
 
@@ -226,6 +227,14 @@ static int parse(int argc, char **argv, project_ctx *pc, const char **cam,
 	if (cli_is_stdin(*cam) && cli_is_stdin(*in)) {
 		cli_msg("the camera and the points cannot both be standard input");
 		return EXIT_USAGE;
+	}
+	{
+		const char *const names[1] = { "standard output" };
+		const char *const outs[1] = { "-" };
+		const char *const ins[2] = { *cam, *in };
+		int rc = cli_out_paths(outs, names, 1, ins, 2);
+		if (rc != 0)
+			return rc;
 	}
 	return -1;
 }

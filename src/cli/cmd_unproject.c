@@ -11,6 +11,7 @@
 
 #include "cli.h"
 #include "cmd.h"
+#include "output.h"
 
 enum { O_NAN = 256, O_NORM, O_UNDIST, O_WORLD, O_VIEW };
 
@@ -203,6 +204,14 @@ static int parse(int argc, char **argv, unproject_ctx *uc, const char **cam,
 	if (cli_is_stdin(*cam) && cli_is_stdin(*in)) {
 		cli_msg("the camera and the pixels cannot both be standard input");
 		return EXIT_USAGE;
+	}
+	{
+		const char *const names[1] = { "standard output" };
+		const char *const outs[1] = { "-" };
+		const char *const ins[2] = { *cam, *in };
+		int rc = cli_out_paths(outs, names, 1, ins, 2);
+		if (rc != 0)
+			return rc;
 	}
 	return -1;
 }

@@ -43,7 +43,6 @@ static int help(int argc, char **argv)
 {
 	const cmd_def *c;
 
-	cli_std_guard();
 	if (argc < 2) {
 		usage_all(stdout);
 		return cmd_flush();
@@ -62,6 +61,7 @@ int main(int argc, char **argv)
 	const cmd_def *c;
 
 	cli_std_guard();
+	cli_out_signals(); /* SIGXFSZ too: a filter's write then fails */
 	if (argc < 2) {
 		usage_all(stderr);
 		return EXIT_USAGE;

@@ -437,6 +437,25 @@ static int open_held(cli_out *o, int fd)
 	return 0;
 }
 
+/* rename(2) over st, another user's file in a sticky directory, fails
+   with EPERM: found before the work, not at the commit. */
+static int sticky_other(const char *path, const struct stat *st)
+{
+	const char *slash = strrchr(path, '/');
+	char *dir = slash ? strndup(path, (size_t)(slash - path) + 1)
+	                  : strdup(".");
+	struct stat ds;
+	uid_t me = geteuid();
+	int bad;
+
+	if (dir == NULL)
+		return 0;
+	bad = me != 0 && stat(dir, &ds) == 0 && (ds.st_mode & S_ISVTX) &&
+	      st->st_uid != me && ds.st_uid != me;
+	free(dir);
+	return bad;
+}
+
 int cli_out_open(cli_out *o, const char *path)
 {
 	struct stat st;
@@ -476,6 +495,12 @@ int cli_out_open(cli_out *o, const char *path)
 		   a shell's > would not */
 		if (access(o->path, W_OK) != 0 && errno == EACCES) {
 			cli_msg("%s: %s", path, strerror(EACCES));
+			cli_out_abort(o);
+			return -1;
+		}
+		if (sticky_other(o->path, &st)) {
+			cli_msg("%s: another user's file in a sticky directory "
+			        "(as /tmp): only its owner may replace it", path);
 			cli_out_abort(o);
 			return -1;
 		}

@@ -80,14 +80,15 @@ static void scalar(cci_ye *y, const char *s, yaml_scalar_style_t style)
 
 /*
  * A string that a YAML 1.1 reader (PyYAML, ROS's tools) would take for
- * null, a boolean or a number unless it is quoted: "", ~, null, yes, no,
- * on, off, y, n, true, false in any case, and anything that starts like a
- * number (007, 0x1F, 1_000, 12:30, .5, .inf).
+ * null, a boolean, a number or a merge key unless it is quoted: "", ~,
+ * null, yes, no, on, off, y, n, true, false in any case, << and =, and
+ * anything that starts like a number (007, 0x1F, 1_000, 12:30, .5, .inf).
  */
 static int looks_typed(const char *s)
 {
 	static const char *const words[] = {
-		"~", "null", "yes", "no", "on", "off", "y", "n", "true", "false"
+		"~", "null", "yes", "no", "on", "off", "y", "n", "true", "false",
+		"<<", "=" /* YAML 1.1's merge and value keys */
 	};
 	const char *d = s + (s[0] == '+' || s[0] == '-');
 
