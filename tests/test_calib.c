@@ -673,6 +673,93 @@ START_TEST(test_fisheye_planar_refused)
 END_TEST
 
 /*
+ * The fisheye start does not depend on the world frame: the same rig with
+ * its world rotated and its origin moved 1e2, 1e3 or 1e6 extents away
+ * gives the camera of the rig's own frame.  Fisheye data at 160 degrees
+ * and brown (pinhole) data, both with 0.3 px of noise.  The start used to
+ * undo the points' normalisation before taking the pose, and the left
+ * block's departure from a rotation, times the offset, went into t:
+ * 1e2 gave fx 73 for 800 (rms 168 px) on the brown rig, exit 0.
+ */
+START_TEST(test_fisheye_world_origin)
+{
+	static const double off[] = { 1e2, 1e3, 1e6 };
+	tu_rng r;
+	cc_camera cam;
+	cc_corr p[300], q[300];
+	cc_calib *c0 = malloc(sizeof *c0), *c = malloc(sizeof *c);
+	cc_calib_opts o = lens_opts(CC_DIST_FISHEYE, 0);
+	double Rw[3][3], d = off[_i % 3];
+	cc_error err;
+
+	tu_seed(&r, 1250 + (unsigned)_i);
+	if (_i < 3) {
+		tu_fisheye_camera(&r, &cam);
+		ck_assert_int_eq(tu_fisheye_points(&r, &cam, 160, 300, 0.3, p), 0);
+	} else {
+		brown_camera(&r, &cam);
+		ck_assert_int_eq(tu_points(&r, &cam, 1, 300, 0.3, p), 0);
+	}
+	tu_rotation(&r, Rw);
+	for (int i = 0; i < 300; i++) {
+		double P[3] = { p[i].X, p[i].Y, p[i].Z };
+		q[i] = p[i];
+		double w[3];
+		for (int a = 0; a < 3; a++)
+			w[a] = Rw[a][0] * P[0] + Rw[a][1] * P[1] + Rw[a][2] * P[2];
+		q[i].X = w[0] + d, q[i].Y = w[1] + 2 * d, q[i].Z = w[2] - d;
+	}
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, 300, &o, c0, &err) == CC_OK, "%s", err.msg);
+	ck_assert_msg(cc_calibrate(q, 300, &o, c, &err) == CC_OK, "%s", err.msg);
+	ck_assert_msg(rel(c->final.rms, c0->final.rms) < 1e-6, "rms %.17g vs "
+	              "%.17g", c->final.rms, c0->final.rms);
+	assert_intrinsics(&c->cam, &c0->cam, 1e-6);
+	for (int j = 0; j < 4; j++)
+		ck_assert_double_eq_tol(c->cam.dist.k[j], c0->cam.dist.k[j], 1e-6);
+	free(c0), free(c);
+}
+END_TEST
+
+/*
+ * A fisheye rig seen in a mirrored pixel frame (image y measured
+ * upwards): the start tries both signs of beta, so the exact data come
+ * back exactly, with beta < 0, mirrored set and the warning.  It used to
+ * start from beta > 0 only: fx 1048 for 300, rms 78 px, exit 0.
+ */
+START_TEST(test_fisheye_mirrored)
+{
+	tu_rng r;
+	cc_camera cam, mir;
+	cc_corr p[300];
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = lens_opts(CC_DIST_FISHEYE, 0);
+	cc_error err;
+
+	tu_seed(&r, 1260 + (unsigned)_i);
+	tu_fisheye_camera(&r, &cam);
+	ck_assert_int_eq(tu_fisheye_points(&r, &cam, _i ? 190 : 140, 300, 0, p),
+	                 0);
+	mir = cam;
+	mir.in.beta = -cam.in.beta;
+	mir.in.y0 = 1024 - cam.in.y0;
+	mir.mirrored = 1;
+	for (int i = 0; i < 300; i++)
+		p[i].y = 1024 - p[i].y;
+	o.fix = 0;
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, 300, &o, c, &err) == CC_OK, "%s", err.msg);
+	ck_assert_msg(c->final.rms < 1e-8, "rms %.3g", c->final.rms);
+	ck_assert(c->cam.mirrored && c->cam.in.beta < 0);
+	ck_assert_ptr_nonnull(strstr(err.warn, "mirrored"));
+	assert_intrinsics(&c->cam, &mir, 1e-8);
+	for (int j = 0; j < 4; j++)
+		ck_assert_double_eq_tol(c->cam.dist.k[j], cam.dist.k[j], 1e-8);
+	free(c);
+}
+END_TEST
+
+/*
  * Monte Carlo of every free coefficient: one camera and rig, 150 noise
  * draws; the spread of each estimate matches its mean reported sigma
  * within 20% (a 150-sample standard deviation scatters by about 6%).
@@ -773,6 +860,8 @@ static Suite *calib_suite(void)
 	tcase_add_loop_test(t, test_exact_opencv_models, 0, 10);
 	tcase_add_loop_test(t, test_fisheye_rig, 0, 6);
 	tcase_add_test(t, test_fisheye_planar_refused);
+	tcase_add_loop_test(t, test_fisheye_world_origin, 0, 6);
+	tcase_add_loop_test(t, test_fisheye_mirrored, 0, 2);
 	tcase_add_loop_test(t, test_monte_carlo_lens, 0, 3);
 	tcase_set_timeout(t, 60);
 	suite_add_tcase(s, t);

@@ -55,6 +55,7 @@ typedef struct {
 	int nv;
 	double m[2], s2;  /* Hartley normalisation of all the pixels */
 	double c[2];      /* principal point tried */
+	double my;        /* +1, or -1 for a mirrored pixel frame (y up) */
 } fset;
 
 static int used(const cci_view *v, size_t i)
@@ -203,7 +204,7 @@ static int principal_point(fset *fs)
 /* The unit ray of pixel p under the equidistant model with f and c. */
 static void ray(const fset *fs, double f, const cc_corr *p, double d[3])
 {
-	double u = (p->x - fs->c[0]) / f, v = (p->y - fs->c[1]) / f;
+	double u = (p->x - fs->c[0]) / f, v = fs->my * (p->y - fs->c[1]) / f;
 	double th = hypot(u, v), s = th > 0 ? sin(th) / th : 1;
 
 	d[0] = s * u, d[1] = s * v, d[2] = cos(th);
@@ -235,32 +236,27 @@ static int ray_rows(cci_reducer *r, const double d[3], const double *q,
 	return 0;
 }
 
-/* M (3 x nq, on normalised q) back to world coordinates: G = M N. */
-static void denormalise(const fview *fv, double M[3][4], double G[3][4])
-{
-	int nq = fv->nq;
-
-	for (int i = 0; i < 3; i++) {
-		double off = M[i][nq - 1];
-		for (int j = 0; j < nq - 1; j++) {
-			G[i][j] = fv->s * M[i][j];
-			off -= fv->s * M[i][j] * fv->c[j];
-		}
-		G[i][nq - 1] = off;
-	}
-}
-
-/* R, t from G = lambda (R t) (3D) or lambda (r1 r2 t) (plane frame). */
-static int pose_of(fview *fv, double G[3][4])
+/*
+ * R, t from the normalised M = mu (R / s | R c + t) (3D) or
+ * mu (r1 / s  r2 / s | r1 c0 + r2 c1 + t) (plane frame), q = s (P - c).
+ * R is the rotation nearest to the left block, and t follows from the
+ * last column with that R: t = m / (lam s) - R c.  Undoing the
+ * normalisation first (G = M N, then t = G_last / lam) would leave the
+ * left block's departure from a rotation, times c, in t: with the world
+ * origin far from the points (|c| >> the points' extent) it swamps the
+ * pose (design §3.10).
+ */
+static int pose_of(fview *fv, double M[3][4])
 {
 	double Q[3][3], R[3][3], t[3], lam = 0;
+	int nq = fv->nq, np = nq - 1;
 
 	for (int i = 0; i < 3; i++)
 		for (int j = 0; j < 3; j++)
-			Q[i][j] = G[i][j];
+			Q[i][j] = j < np ? M[i][j] : 0;
 	if (fv->planar) {
-		double h1[3] = { G[0][0], G[1][0], G[2][0] };
-		double h2[3] = { G[0][1], G[1][1], G[2][1] }, h3[3];
+		double h1[3] = { M[0][0], M[1][0], M[2][0] };
+		double h2[3] = { M[0][1], M[1][1], M[2][1] }, h3[3];
 		lam = (sqrt(cci_dot3(h1, h1)) + sqrt(cci_dot3(h2, h2))) / 2;
 		cci_cross3(h1, h2, h3);
 		for (int i = 0; i < 3; i++)
@@ -272,10 +268,13 @@ static int pose_of(fview *fv, double G[3][4])
 		for (int i = 0; i < 3; i++)
 			for (int j = 0; j < 3; j++)
 				lam += R[i][j] * Q[i][j] / 3;
-	if (!(lam > 0) || !isfinite(lam))
+	if (!(lam > 0) || !isfinite(lam) || !(fv->s > 0))
 		return -1;
-	for (int i = 0; i < 3; i++)
-		t[i] = G[i][fv->nq - 1] / lam;
+	for (int i = 0; i < 3; i++) {
+		t[i] = M[i][np] / (lam * fv->s);
+		for (int j = 0; j < np; j++)
+			t[i] -= R[i][j] * fv->c[j];
+	}
 	if (fv->planar)
 		cci_planar_pose_world(R, t, fv->T, fv->R, fv->t);
 	else
@@ -287,7 +286,7 @@ static int pose_of(fview *fv, double G[3][4])
 static int view_pose(const fset *fs, double f, fview *fv)
 {
 	cci_reducer r;
-	double sv[12], Vt[144], q[4], d[3], M[3][4], G[3][4];
+	double sv[12], Vt[144], q[4], d[3], M[3][4];
 	int nq = fv->nq, nc = 3 * nq, vote = 0;
 
 	cci_red_init(&r, nc);
@@ -319,8 +318,7 @@ static int view_pose(const fset *fs, double f, fview *fv)
 	for (int i = 0; vote < 0 && i < 3; i++)
 		for (int j = 0; j < nq; j++)
 			M[i][j] = -M[i][j];
-	denormalise(fv, M, G);
-	return pose_of(fv, G);
+	return pose_of(fv, M);
 }
 
 /* The equidistant camera of f and c with a view's pose. */
@@ -328,7 +326,8 @@ static void camera_of(const fset *fs, double f, const fview *fv,
                       cc_camera *cam)
 {
 	memset(cam, 0, sizeof *cam);
-	cam->in.alpha = cam->in.beta = f;
+	cam->in.alpha = f, cam->in.beta = fs->my * f;
+	cam->mirrored = fs->my < 0;
 	cam->in.theta_deg = 90;
 	cam->in.x0 = fs->c[0], cam->in.y0 = fs->c[1];
 	cam->dist.model = CC_DIST_FISHEYE;
@@ -363,28 +362,41 @@ static double cost(fset *fs, double f, double rmax)
 	return isfinite(sse) ? sse : HUGE_VAL;
 }
 
-/* The focal length for the principal point fs->c: grid, then golden. */
+/*
+ * The focal length for the principal point fs->c: grid, then golden.
+ * A 3D view tells a mirrored pixel frame (y measured upwards) from a
+ * plain one, so the grid runs over both signs of beta there and the
+ * search keeps the better one in fs->my; a plane cannot tell them apart
+ * (planar.h), and planes alone keep my = +1.
+ */
 static double search_f(fset *fs, double *best)
 {
-	double rmax = 0, lo, hi, g[GRID], e[GRID], a, b, x1, x2, f1, f2;
+	double rmax = 0, lo, hi, g[GRID], e[2][GRID], a, b, x1, x2, f1, f2;
 	const double phi = (sqrt(5) - 1) / 2;
-	int ib = 0;
+	int ib = 0, sb = 0, nsign = 1;
 
-	for (int k = 0; k < fs->nv; k++)
+	for (int k = 0; k < fs->nv; k++) {
+		nsign = fs->f[k].planar ? nsign : 2;
 		for (size_t i = 0; i < fs->f[k].v->n; i++)
 			if (used(fs->f[k].v, i))
 				rmax = fmax(rmax, hypot(fs->f[k].v->pts[i].x - fs->c[0],
 				                        fs->f[k].v->pts[i].y - fs->c[1]));
+	}
+	fs->my = 1;
 	if (!(rmax > 0))
 		return *best = HUGE_VAL, 0;
 	/* from theta_max = pi (a 360-degree lens) to 0.05 rad */
 	lo = rmax / CC_PI * (1 + 1e-9), hi = rmax / 0.05;
-	for (int i = 0; i < GRID; i++) {
-		g[i] = lo * pow(hi / lo, (double)i / (GRID - 1));
-		e[i] = cost(fs, g[i], rmax);
-		if (e[i] < e[ib])
-			ib = i;
+	for (int m = 0; m < nsign; m++) {
+		fs->my = m ? -1 : 1;
+		for (int i = 0; i < GRID; i++) {
+			g[i] = lo * pow(hi / lo, (double)i / (GRID - 1));
+			e[m][i] = cost(fs, g[i], rmax);
+			if (e[m][i] < e[sb][ib])
+				ib = i, sb = m;
+		}
 	}
+	fs->my = sb ? -1 : 1;
 	a = g[ib > 0 ? ib - 1 : 0], b = g[ib < GRID - 1 ? ib + 1 : GRID - 1];
 	x1 = b - phi * (b - a), x2 = a + phi * (b - a);
 	f1 = cost(fs, x1, rmax), f2 = cost(fs, x2, rmax);
@@ -396,15 +408,15 @@ static double search_f(fset *fs, double *best)
 			a = x1, x1 = x2, f1 = f2, x2 = a + phi * (b - a),
 			f2 = cost(fs, x2, rmax);
 	}
-	*best = fmin(fmin(f1, f2), e[ib]);
-	return *best == e[ib] ? g[ib] : f1 < f2 ? x1 : x2;
+	*best = fmin(fmin(f1, f2), e[sb][ib]);
+	return *best == e[sb][ib] ? g[ib] : f1 < f2 ? x1 : x2;
 }
 
 cc_status cci_fisheye_init(cci_view *views, int nviews, int *planar,
                            cc_error *err)
 {
 	fset fs;
-	double cand[2][2], f[2], e[2] = { HUGE_VAL, HUGE_VAL };
+	double cand[2][2], f[2], e[2] = { HUGE_VAL, HUGE_VAL }, my[2] = { 1, 1 };
 	int nc = 0, b;
 	cc_status s = CC_OK;
 
@@ -423,6 +435,7 @@ cc_status cci_fisheye_init(cci_view *views, int nviews, int *planar,
 	for (int i = 0; i < nc; i++) {
 		memcpy(fs.c, cand[i], sizeof fs.c);
 		f[i] = search_f(&fs, &e[i]);
+		my[i] = fs.my;
 	}
 	b = nc == 2 && e[1] < e[0];
 	if (!(e[b] < HUGE_VAL)) {
@@ -432,6 +445,7 @@ cc_status cci_fisheye_init(cci_view *views, int nviews, int *planar,
 		goto out;
 	}
 	memcpy(fs.c, cand[b], sizeof fs.c);
+	fs.my = my[b];
 	for (int k = 0; k < nviews && s == CC_OK; k++) {
 		if (view_pose(&fs, f[b], &fs.f[k]) != 0)
 			s = cci_fail(err, CC_ERR_NUMERIC, NULL, 0,
