@@ -760,6 +760,53 @@ START_TEST(test_fisheye_mirrored)
 END_TEST
 
 /*
+ * A fisheye fit must explain its points (design §3.10), as the DLT's gap
+ * makes the pinhole fits do: random correspondences, and a lens whose
+ * points run 15 degrees past its fold (k1 = -0.3 folds at 60.4 degrees;
+ * the points reach 75), are refused with the figure; a rig with 5 px of
+ * noise is calibrated with a warning.  All three used to give exit 0
+ * without a word (rms 260 px, 23 px).
+ */
+START_TEST(test_fisheye_not_credible)
+{
+	tu_rng r;
+	cc_camera cam;
+	cc_corr p[400];
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = lens_opts(CC_DIST_FISHEYE, 0);
+	cc_status want = _i < 2 ? CC_ERR_DEGENERATE : CC_OK;
+	cc_error err;
+
+	tu_seed(&r, 1270 + (unsigned)_i);
+	for (int i = 0; i < 400; i++) {
+		if (_i == 0) { /* random */
+			p[i].X = tu_uniform(&r, -1, 1), p[i].Y = tu_uniform(&r, -1, 1);
+			p[i].Z = tu_uniform(&r, -1, 1);
+			p[i].x = tu_uniform(&r, 0, 640), p[i].y = tu_uniform(&r, 0, 480);
+		} else if (_i == 1) { /* past the fold, camera frame shifted */
+			double th = sqrt(tu_uniform(&r, 0, 1)) * 75 * 3.14159265358979 /
+			            180, ph = tu_uniform(&r, 0, 2 * 3.14159265358979);
+			double d = tu_uniform(&r, 1, 3), td = th * (1 - 0.3 * th * th);
+			p[i].X = d * sin(th) * cos(ph) + 0.1;
+			p[i].Y = d * sin(th) * sin(ph) + 0.2;
+			p[i].Z = d * cos(th) + 0.3;
+			p[i].x = 640 + 300 * td * cos(ph);
+			p[i].y = 480 + 300 * td * sin(ph);
+		}
+	}
+	if (_i == 2) {
+		tu_fisheye_camera(&r, &cam);
+		ck_assert_int_eq(tu_fisheye_points(&r, &cam, 160, 400, 5, p), 0);
+	}
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, 400, &o, c, &err) == want, "%s", err.msg);
+	ck_assert_ptr_nonnull(strstr(want == CC_OK ? err.warn : err.msg,
+	                             "of the pixels' spread"));
+	free(c);
+}
+END_TEST
+
+/*
  * Monte Carlo of every free coefficient: one camera and rig, 150 noise
  * draws; the spread of each estimate matches its mean reported sigma
  * within 20% (a 150-sample standard deviation scatters by about 6%).
@@ -862,6 +909,7 @@ static Suite *calib_suite(void)
 	tcase_add_test(t, test_fisheye_planar_refused);
 	tcase_add_loop_test(t, test_fisheye_world_origin, 0, 6);
 	tcase_add_loop_test(t, test_fisheye_mirrored, 0, 2);
+	tcase_add_loop_test(t, test_fisheye_not_credible, 0, 3);
 	tcase_add_loop_test(t, test_monte_carlo_lens, 0, 3);
 	tcase_set_timeout(t, 60);
 	suite_add_tcase(s, t);

@@ -391,6 +391,10 @@ static cc_status calibrate_robust(const cc_corr *pts, size_t n,
 	 * point was dropped (design §2.4).
 	 */
 	s = cci_weak_check(s, pts, n, mask, &out->dlt, s == CC_OK, err);
+	if (s == CC_OK && o->dist == CC_DIST_FISHEYE) {
+		cci_view v = { pts, n, mask, &out->cam };
+		s = cci_fisheye_credible(&v, 1, o->loss != CC_LOSS_NONE, err);
+	}
 	for (size_t i = 0; i < n; i++)
 		out->nrejected += !mask[i];
 	out->inliers = o->inliers;
@@ -449,6 +453,11 @@ cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
 	if (!(o->reject > 0 || o->ransac))
 		s = cci_weak_check(s, pts, n, NULL, &out->dlt,
 		                   !o->nonlinear || o->loss == CC_LOSS_NONE, err);
+	if (s == CC_OK && !(o->reject > 0 || o->ransac) &&
+	    o->dist == CC_DIST_FISHEYE) {
+		cci_view v = { pts, n, NULL, &out->cam };
+		s = cci_fisheye_credible(&v, 1, o->loss != CC_LOSS_NONE, err);
+	}
 	out->loss = o->nonlinear ? o->loss : CC_LOSS_NONE;
 	if (out->loss == CC_LOSS_NONE)
 		out->loss_scale = 0;

@@ -32,6 +32,7 @@
 #include "linalg.h"
 #include "model.h"
 #include "planar.h"
+#include "robust.h"
 #include "spread.h"
 
 #define COPLANAR \
@@ -457,4 +458,57 @@ cc_status cci_fisheye_init(cci_view *views, int nviews, int *planar,
 out:
 	free(fs.f);
 	return s;
+}
+
+cc_status cci_fisheye_credible(const cci_view *views, int nviews,
+                               int robust, cc_error *err)
+{
+	double m[2] = { 0, 0 }, d2 = 0, sse = 0, fig, spread, rho, *e = NULL;
+	size_t n = 0, ne = 0;
+
+	for (int k = 0; k < nviews; k++)
+		for (size_t i = 0; i < views[k].n; i++)
+			if (used(&views[k], i)) {
+				m[0] += views[k].pts[i].x, m[1] += views[k].pts[i].y;
+				n++;
+			}
+	if (n == 0)
+		return CC_OK;
+	m[0] /= (double)n, m[1] /= (double)n;
+	if (robust && (e = malloc(n * sizeof *e)) == NULL)
+		return cci_fail(err, CC_ERR_NOMEM, NULL, 0, "out of memory");
+	for (int k = 0; k < nviews; k++)
+		for (size_t i = 0; i < views[k].n; i++) {
+			const cc_corr *p = &views[k].pts[i];
+			double r[2], ei;
+			if (!used(&views[k], i))
+				continue;
+			d2 += (p->x - m[0]) * (p->x - m[0]) +
+			      (p->y - m[1]) * (p->y - m[1]);
+			ei = cc_residual(views[k].cam, p, r) == CC_OK
+			   ? r[0] * r[0] + r[1] * r[1] : HUGE_VAL;
+			sse += ei;
+			if (e != NULL)
+				e[ne++] = sqrt(ei);
+		}
+	fig = e != NULL ? cci_robust_scale(e, ne) : sqrt(sse / (double)n);
+	free(e);
+	spread = sqrt(d2 / (double)n);
+	if (!(spread > 0))
+		return CC_OK;
+	rho = fig / spread;
+	if (!(rho <= CCI_FISHEYE_REFUSE))
+		return cci_fail(err, CC_ERR_DEGENERATE, NULL, 0, "the fisheye fit "
+		                "leaves an RMS error of %.3g px, %.3g of the "
+		                "pixels' spread (%.4g px; more than %g): the "
+		                "points are not the view of one fisheye lens, "
+		                "they run past its fold, or the refinement did "
+		                "not find its minimum",
+		                fig, rho, spread, CCI_FISHEYE_REFUSE);
+	if (rho > CCI_FISHEYE_WARN)
+		cci_warn(err, "the fisheye fit leaves an RMS error of %.3g px, "
+		         "%.3g of the pixels' spread (%.4g px; more than %g): "
+		         "check the correspondences and the lens model", fig,
+		         rho, spread, CCI_FISHEYE_WARN);
+	return CC_OK;
 }

@@ -24,4 +24,18 @@
 cc_status cci_fisheye_init(cci_view *views, int nviews, int *planar,
                            cc_error *err);
 
+/*
+ * Whether a refined fisheye camera explains its points (design §3.10):
+ * the RMS point error of the kept points (robust: 1.2011 x their median
+ * error, the loss having discounted the outliers) against the RMS
+ * distance of their pixels from the pixels' centroid.  Above
+ * CCI_FISHEYE_REFUSE CC_ERR_DEGENERATE with the figure; above
+ * CCI_FISHEYE_WARN a warning.  A fisheye calibration has no DLT whose
+ * null-space gap would refuse data no camera produced; this is its check.
+ */
+#define CCI_FISHEYE_REFUSE 0.05
+#define CCI_FISHEYE_WARN 0.01
+cc_status cci_fisheye_credible(const cci_view *views, int nviews,
+                               int robust, cc_error *err);
+
 #endif

@@ -354,6 +354,8 @@ cc_status cc_calibrate_joint(const cc_view_data *views, int nviews,
 		s = refine_views(v, nviews, mask, total, &oo, &rr, err);
 	if (s == CC_OK)
 		results(v, nviews, o, &rr, out, vres);
+	if (s == CC_OK && o->dist == CC_DIST_FISHEYE)
+		s = cci_fisheye_credible(v, nviews, o->loss != CC_LOSS_NONE, err);
 	for (int k = 0; s == CC_OK && k < nviews; k++) {
 		vres[k].planar = iv[k].planar;
 		cci_warn_repeats(views[k].pts, views[k].n, k + 1, err);
