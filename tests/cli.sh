@@ -1253,6 +1253,17 @@ else fail "$N" "$(what) $(grep coefficients "$T/out")"; fi
 
 run calibrate --fix k9 "$SAMPLE"
 expect_err "--fix k9: exit 2, the model has no such coefficient" 2 'k9'
+# a term the run does not refine: fixing it would change nothing (was exit 0)
+run calibrate --distortion brown --fix k5 "$SAMPLE"
+expect_err "--distortion brown --fix k5: exit 2 (always 0)" 2 'fixing k5 changes nothing'
+run calibrate --distortion brown --fix s1 "$SAMPLE"
+expect_err "--distortion brown --fix s1 without --thin-prism: exit 2" 2 'fixing s1 changes nothing'
+run calibrate --distortion brown --fix tau_x "$SAMPLE"
+expect_err "--distortion brown --fix tau_x without --tilt: exit 2" 2 'fixing tau_x changes nothing'
+run calibrate --distortion brown --radial 1 --fix k2 "$SAMPLE"
+expect_err "--radial 1 --fix k2: exit 2" 2 'fixing k2 changes nothing'
+run calibrate --distortion fp --radial 0 --fix kappa1 "$SAMPLE"
+expect_err "--distortion fp --radial 0 --fix kappa1: exit 2" 2 'fixing kappa1 changes nothing'
 run calibrate --distortion fisheye --tangential "$SAMPLE"
 expect_err "--distortion fisheye --tangential: exit 2" 2 'tangential'
 run calibrate --thin-prism "$SAMPLE"

@@ -152,6 +152,12 @@ START_TEST(option_policy)
 	ck_assert_int_eq(cc_calib_check(&o, 0, &e), CC_ERR_INVAL);
 	o.dist_flags = 0, o.dist_fix = 1u << 4; /* fisheye has no slot 4 */
 	ck_assert_int_eq(cc_calib_check(&o, 0, &e), CC_ERR_INVAL);
+	o.nrad = 2, o.dist_fix = 1u << 2; /* k3 is not refined: fixing it */
+	ck_assert_int_eq(cc_calib_check(&o, 0, &e), CC_ERR_INVAL);
+	ck_assert_ptr_nonnull(strstr(e.msg, "k3 changes nothing"));
+	o.nrad = 3;
+	ck_assert_int_eq(cc_calib_check(&o, 0, &e), CC_OK);
+	o.nrad = 4, o.dist_fix = 0;
 	o.dist_fix = 0, o.nonlinear = 0; /* a fisheye breaks the DLT */
 	ck_assert_int_eq(cc_calib_check(&o, 0, &e), CC_ERR_INVAL);
 	ck_assert_ptr_nonnull(strstr(e.msg, "DLT"));

@@ -89,6 +89,24 @@ static cc_status check_dist(const cc_calib_opts *o, cc_error *err)
 		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
 		                "a fixed distortion term that the %s model does "
 		                "not have", t->name);
+	if (o->dist_fix) {
+		/* fixing a term the run leaves at 0 anyway would change nothing:
+		   a name the user meant for another run (design §3.5) */
+		cc_calib_opts u = *o;
+		unsigned idle;
+		u.dist_fix = 0;
+		idle = o->dist_fix & ~cci_dist_free_slots(&u);
+		for (int j = 0; idle && j < t->nslots; j++)
+			if (idle & (1u << j))
+				return cci_fail(err, CC_ERR_INVAL, NULL, 0,
+				                "fixing %s changes nothing: this %s "
+				                "calibration does not refine it (%s)",
+				                t->names[j], t->name,
+				                t->fixed & (1u << j)
+				                ? "it always stays 0"
+				                : "not among the radial, tangential, "
+				                  "thin-prism or tilt terms asked for");
+	}
 	if (o->dist == CC_DIST_FISHEYE && !o->affine &&
 	    (!o->nonlinear || o->ransac))
 		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
