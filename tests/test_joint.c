@@ -256,6 +256,51 @@ START_TEST(test_rig_two_views)
 }
 END_TEST
 
+/*
+ * Three 3D rigs of one camera, the second's pixels saved with y up: the
+ * views are not of one pixel frame, and the joint calibration refuses
+ * them (the DLTs' handedness differ; a fisheye's fit is not credible).
+ * It used to return fx 1387 for 600 at 13 px with exit 0.
+ */
+START_TEST(test_rig_mirrored_view)
+{
+	cc_corr pts[3][150];
+	cc_view_data d[3];
+	cc_view_result vr[3];
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_camera K;
+	cc_error err;
+	tu_rng r;
+
+	tu_seed(&r, 40 + (unsigned)_i);
+	if (_i == 0) {
+		tu_camera(&r, 0, 1, &K);
+	} else {
+		tu_fisheye_camera(&r, &K);
+		cc_calib_opts_dist(&o, CC_DIST_FISHEYE);
+	}
+	for (int k = 0; k < 3; k++) {
+		if (k > 0)
+			tu_rotation(&r, K.R);
+		if (_i == 0)
+			ck_assert_int_eq(tu_points(&r, &K, 1, 150, 0.2, pts[k]), 0);
+		else
+			ck_assert_int_eq(tu_fisheye_points(&r, &K, 160, 150, 0.2,
+			                                   pts[k]), 0);
+		for (int i = 0; k == 1 && i < 150; i++)
+			pts[k][i].y = 2 * K.in.y0 - pts[k][i].y;
+		d[k].pts = pts[k], d[k].n = 150;
+	}
+	memset(&err, 0, sizeof err);
+	ck_assert_int_eq(cc_calibrate_joint(d, 3, &o, c, vr, &err),
+	                 CC_ERR_DEGENERATE);
+	ck_assert_ptr_nonnull(strstr(err.msg, _i == 0 ? "mirrored against"
+	                                              : "pixels' spread"));
+	free(c);
+}
+END_TEST
+
 /* Mixed: a rig view and two board views. */
 START_TEST(test_mixed)
 {
@@ -531,6 +576,7 @@ static Suite *joint_suite(void)
 	tcase_add_test(t, test_planar_monte_carlo);
 	tcase_add_test(t, test_degenerate_views);
 	tcase_add_test(t, test_rig_two_views);
+	tcase_add_loop_test(t, test_rig_mirrored_view, 0, 2);
 	tcase_add_test(t, test_mixed);
 	tcase_add_test(t, test_repeats_warned);
 	tcase_add_loop_test(t, test_fisheye_views, 0, 6);

@@ -63,6 +63,32 @@ static cc_status init_one(const cc_view_data *v, const cc_calib_opts *o,
 	return s;
 }
 
+/*
+ * The 3D views' DLTs each tell whether their pixel frame is mirrored
+ * (beta < 0, design §2.6); views of one camera share one frame, so a
+ * view mirrored against another is refused by name: a joint fit of both
+ * finds a camera neither has (fx 1387 for 600 at 13 px).  Planar views
+ * cannot tell (§7.3).
+ */
+static cc_status same_handedness(const init_view *iv, int nv, cc_error *err)
+{
+	int first = -1;
+
+	for (int k = 0; k < nv; k++) {
+		if (iv[k].planar)
+			continue;
+		if (first < 0)
+			first = k;
+		else if (iv[k].cam.mirrored != iv[first].cam.mirrored)
+			return cci_fail(err, CC_ERR_DEGENERATE, NULL, 0,
+			                "view %d's pixel frame is mirrored against "
+			                "view %d's (image y measured the other way "
+			                "in one of them): the views are not of one "
+			                "camera", k + 1, first + 1);
+	}
+	return CC_OK;
+}
+
 /* The shared intrinsics: best non-planar view, else Zhang. */
 static cc_status init_intrinsics(init_view *iv, int nv, const cc_calib_opts *o,
                                  cc_intrinsics *in, cc_error *err)
@@ -337,6 +363,8 @@ cc_status cc_calibrate_joint(const cc_view_data *views, int nviews,
 		for (int k = 0; k < nviews && s == CC_OK; k++)
 			if ((s = init_one(&views[k], o, &iv[k], err)) != CC_OK)
 				s = view_error(err, k, s);
+		if (s == CC_OK)
+			s = same_handedness(iv, nviews, err);
 		if (s == CC_OK)
 			s = init_intrinsics(iv, nviews, o, &in, err);
 		if (s == CC_OK)
