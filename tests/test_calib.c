@@ -807,6 +807,44 @@ START_TEST(test_fisheye_not_credible)
 END_TEST
 
 /*
+ * The sigma are warned about where the linearisation cannot hold (design
+ * §4.7), and only there: a brown rig of 300 points is quiet; the rational
+ * model on one rig (the scaled normal matrix's condition ~1e11: at 0.3 px
+ * k1 came 60 sigma from the truth in most draws) and brown on 10 points
+ * (8 degrees of freedom: |z| > 3 in 13 % of draws) are warned about.
+ * Neither was before.
+ */
+START_TEST(test_sigma_warned)
+{
+	static const char *const want[] = { NULL, "nearly dependent",
+	                                    "degrees of freedom" };
+	static const size_t npts[] = { 300, 300, 10 };
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = lens_opts(_i == 1 ? CC_DIST_RATIONAL : CC_DIST_BROWN, 0);
+	cc_error err;
+
+	tu_seed(&r, 1290 + (unsigned)_i);
+	lens_camera(&r, _i == 1 ? CC_DIST_RATIONAL : CC_DIST_BROWN, 0, &cam);
+	p = rig(&r, &cam, npts[_i], 0.3);
+	if (_i == 2)
+		o.nrad = 2, o.tangential = 0;
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, npts[_i], &o, c, &err) == CC_OK, "%s",
+	              err.msg);
+	ck_assert(c->lm.cov_ok);
+	if (want[_i] == NULL)
+		ck_assert_msg(err.warn[0] == '\0', "'%s'", err.warn);
+	else
+		ck_assert_msg(strstr(err.warn, want[_i]) != NULL, "'%s'", err.warn);
+	free(p);
+	free(c);
+}
+END_TEST
+
+/*
  * Monte Carlo of every free coefficient: one camera and rig, 150 noise
  * draws; the spread of each estimate matches its mean reported sigma
  * within 20% (a 150-sample standard deviation scatters by about 6%).
@@ -910,6 +948,7 @@ static Suite *calib_suite(void)
 	tcase_add_loop_test(t, test_fisheye_world_origin, 0, 6);
 	tcase_add_loop_test(t, test_fisheye_mirrored, 0, 2);
 	tcase_add_loop_test(t, test_fisheye_not_credible, 0, 3);
+	tcase_add_loop_test(t, test_sigma_warned, 0, 3);
 	tcase_add_loop_test(t, test_monte_carlo_lens, 0, 3);
 	tcase_set_timeout(t, 60);
 	suite_add_tcase(s, t);

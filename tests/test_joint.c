@@ -301,6 +301,73 @@ START_TEST(test_rig_mirrored_view)
 }
 END_TEST
 
+/*
+ * Three 9 x 6 boards (30 mm) 0.6 m away, each turned 0.02 or _i = 1: 0.1
+ * rad off the fronto-parallel pose about a different axis, brown lens,
+ * 0.2 px.  Nearly parallel boards leave the focal length to
+ * foreshortening: the refinement stopped in a local minimum (fx 4277
+ * for 600, the cost above the truth's), and nothing was said.  Now the
+ * profile test finds the lower minimum (design §4.7): the cost is at most
+ * that of the true cameras; and the set is warned about as nearly
+ * parallel (design §7.5).  At 0.1 rad it is not.
+ */
+START_TEST(test_parallel_boards)
+{
+	enum { N9 = 54 };
+	const double a = _i ? 0.1 : 0.02;
+	const double w[3][3] = { { a, 0, 0 }, { 0, a, 0.5 }, { -a, 0.6 * a, 1 } };
+	const double tt[3][3] = { { 0, 0, 0.6 }, { 0.02, 0, 0.6 },
+	                          { 0, 0.02, 0.6 } };
+	cc_corr p[3][N9];
+	cc_view_data d[3];
+	cc_view_result vr[3];
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_camera K, pose;
+	cc_error err;
+	double sse = 0;
+	tu_rng r;
+
+	memset(&K, 0, sizeof K);
+	K.in.alpha = K.in.beta = 600, K.in.theta_deg = 90;
+	K.in.x0 = 320, K.in.y0 = 240;
+	K.dist.model = CC_DIST_BROWN, K.dist.nrad = 2;
+	K.dist.k[0] = -0.2, K.dist.k[1] = 0.08;
+	tu_seed(&r, 352);
+	for (int v = 0; v < 3; v++) {
+		pose = K;
+		cc_rodrigues(w[v], pose.R);
+		for (int i = 0; i < 3; i++) /* the board's centre at tt */
+			pose.t[i] = tt[v][i] - (pose.R[i][0] * 0.12 +
+			                        pose.R[i][1] * 0.075);
+		for (int j = 0; j < N9; j++) {
+			double P[3] = { 0.03 * (j % 9), 0.03 * (j / 9), 0 }, x[2], e[2];
+			ck_assert_int_eq(cc_project(&pose, P, x), CC_OK);
+			p[v][j].X = P[0], p[v][j].Y = P[1], p[v][j].Z = 0;
+			p[v][j].x = x[0] + 0.2 * tu_gauss(&r);
+			p[v][j].y = x[1] + 0.2 * tu_gauss(&r);
+			ck_assert_int_eq(cc_residual(&pose, &p[v][j], e), CC_OK);
+			sse += e[0] * e[0] + e[1] * e[1];
+		}
+		d[v].pts = p[v], d[v].n = N9;
+	}
+	cc_calib_opts_dist(&o, CC_DIST_BROWN);
+	o.fix = CC_FIX_SKEW;
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate_joint(d, 3, &o, c, vr, &err) == CC_OK, "%s",
+	              err.msg);
+	ck_assert_msg(c->final.rms <= sqrt(sse / (3 * N9)), "rms %.6f above "
+	              "the truth's %.6f (fx %.1f)", c->final.rms,
+	              sqrt(sse / (3 * N9)), c->cam.in.alpha);
+	if (_i == 0)
+		ck_assert_msg(strstr(err.warn, "nearly parallel") != NULL, "'%s'",
+		              err.warn);
+	else
+		ck_assert_msg(err.warn[0] == '\0', "'%s'", err.warn);
+	free(c);
+}
+END_TEST
+
 /* Mixed: a rig view and two board views. */
 START_TEST(test_mixed)
 {
@@ -577,6 +644,7 @@ static Suite *joint_suite(void)
 	tcase_add_test(t, test_degenerate_views);
 	tcase_add_test(t, test_rig_two_views);
 	tcase_add_loop_test(t, test_rig_mirrored_view, 0, 2);
+	tcase_add_loop_test(t, test_parallel_boards, 0, 2);
 	tcase_add_test(t, test_mixed);
 	tcase_add_test(t, test_repeats_warned);
 	tcase_add_loop_test(t, test_fisheye_views, 0, 6);

@@ -89,6 +89,65 @@ static cc_status same_handedness(const init_view *iv, int nv, cc_error *err)
 	return CC_OK;
 }
 
+/*
+ * Planar views only (design §7.5): are the boards nearly parallel?
+ * Parallel planes give Zhang's constraints of one plane, and the focal
+ * length then rests on foreshortening alone.  The angle between two
+ * views' normals (camera frame, from the refined poses) scales with the
+ * fx that the fit found (a longer fx explains the same foreshortening by
+ * larger tilts), so the figure is the largest angle times the boards'
+ * angular extent, their pixels' RMS distance from each view's centroid
+ * over |fx|: the projective difference between the views, which the
+ * estimate does not inflate.  Below CCI_PARALLEL the sigma and the
+ * minimum are not to be trusted (3 boards 2.4 degrees apart, figure
+ * 0.006: fx 1350 +- 300 for 600 in one run of 8, rms z 2.8 unwarned;
+ * 6 degrees, 0.016: honest sigma).
+ */
+#define CCI_PARALLEL 0.01
+enum { CCI_MAX_PARALLEL = 64 };
+static void parallel_check(const cc_view_data *d, const cci_view *v,
+                           int nv, cc_error *err)
+{
+	double n[CCI_MAX_PARALLEL][3], worst = 0, ext = 0, fx;
+	int m = 0;
+
+	for (int k = 0; k < nv; k++) {
+		double T[4][4], th, c[2] = { 0, 0 }, r2 = 0;
+		if (cci_plane_frame(d[k].pts, d[k].n, T, &th, NULL) != CC_OK)
+			return; /* a 3D view fixes the intrinsics */
+		if (m >= CCI_MAX_PARALLEL || d[k].n == 0)
+			continue;
+		for (int i = 0; i < 3; i++)
+			n[m][i] = cci_dot3(v[k].cam->R[i], T[2]);
+		for (size_t i = 0; i < d[k].n; i++)
+			c[0] += d[k].pts[i].x, c[1] += d[k].pts[i].y;
+		c[0] /= (double)d[k].n, c[1] /= (double)d[k].n;
+		for (size_t i = 0; i < d[k].n; i++)
+			r2 += (d[k].pts[i].x - c[0]) * (d[k].pts[i].x - c[0]) +
+			      (d[k].pts[i].y - c[1]) * (d[k].pts[i].y - c[1]);
+		ext += sqrt(r2 / (double)d[k].n);
+		m++;
+	}
+	fx = fabs(v[0].cam->in.alpha);
+	if (m < 2 || !(fx > 0))
+		return;
+	ext /= m * fx;
+	for (int a = 0; a < m; a++)
+		for (int b = a + 1; b < m; b++) {
+			double c[3];
+			cci_cross3(n[a], n[b], c);
+			worst = fmax(worst, atan2(sqrt(cci_dot3(c, c)),
+			                          fabs(cci_dot3(n[a], n[b]))));
+		}
+	if (worst * ext < CCI_PARALLEL)
+		cci_warn(err, "the %d boards are nearly parallel (normals at most "
+		         "%.2g degrees apart over an extent of %.2g rad: %.2g, "
+		         "below %g): the focal length and principal point are "
+		         "poorly determined and their sigma not to be trusted; "
+		         "tilt the target 20-45 degrees in different directions",
+		         m, worst * 180 / CC_PI, ext, worst * ext, CCI_PARALLEL);
+}
+
 /* The shared intrinsics: best non-planar view, else Zhang. */
 static cc_status init_intrinsics(init_view *iv, int nv, const cc_calib_opts *o,
                                  cc_intrinsics *in, cc_error *err)
@@ -384,6 +443,8 @@ cc_status cc_calibrate_joint(const cc_view_data *views, int nviews,
 		results(v, nviews, o, &rr, out, vres);
 	if (s == CC_OK && o->dist == CC_DIST_FISHEYE)
 		s = cci_fisheye_credible(v, nviews, o->loss != CC_LOSS_NONE, err);
+	if (s == CC_OK)
+		parallel_check(views, v, nviews, err);
 	for (int k = 0; s == CC_OK && k < nviews; k++) {
 		vres[k].planar = iv[k].planar;
 		cci_warn_repeats(views[k].pts, views[k].n, k + 1, err);

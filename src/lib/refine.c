@@ -13,6 +13,8 @@
  */
 #include <math.h>
 #include <stdlib.h>
+
+#include <lapacke.h>
 #include <string.h>
 
 #include "internal.h"
@@ -393,14 +395,202 @@ static size_t count_used(const cci_view *views, int nviews)
 	return m;
 }
 
+/* A parameter's name as the camera file's uncertainty writes it. */
+static const char *param_name(cc_dist_model dm, int k)
+{
+	static const char *const in[5] = { "fx", "fy", "skew", "cx", "cy" };
+	const char *d = k >= CC_P_D0 ? cc_dist_coef_name(dm, k - CC_P_D0) : NULL;
+
+	return k < 5 ? in[k] : d != NULL ? d : "a distortion term";
+}
+
+/*
+ * Does the linearised covariance describe the cost at the 1 sigma scale
+ * (design §4.7)?  At a minimum the quadratic model is
+ * S(p + d) = S + d' A d (A = J^T J), and the step that moves free shared
+ * parameter i by d_i while the others follow at least cost is
+ * d = d_i C e_i / C_ii (C = A^-1), for a rise of d_i^2 / C_ii: exactly
+ * s2 at d_i = sigma_i = sqrt(s2 C_ii), s2 = S / (m - n) the solver's
+ * scale.  The cost is measured there on both sides; a ratio far from 1
+ * means the cost is not quadratic over the parameter's 1 sigma interval,
+ * and the sigma printed is not its uncertainty: a flat curved valley
+ * (the rational terms), few points, nearly parallel boards.
+ */
+/*
+ * The profile cost at free shared parameter i = q[i]: the least cost
+ * with it held there and every other parameter free, from q; -1 when the
+ * solver fails.  The point reached goes to q.
+ */
+static double profile(const problem *pr, double *q, int i, size_t m,
+                      const cc_lm_params *lp)
+{
+	problem p2 = *pr;
+	int nf = pr->ns + CC_NPOSE * pr->nviews;
+	double *x = malloc((size_t)nf * sizeof *x), sse = -1;
+	cc_lm_problem pb = { nf - 1, 0, NULL, normal_eq, &p2, 0, 0 };
+	cc_lm_info info;
+
+	if (x == NULL)
+		return -1;
+	for (int k = 0; k < NS; k++) {
+		if (pr->map[k] == i) {
+			p2.map[k] = -1;
+			p2.base[k] = pr->coef[k] * q[i];
+		} else if (pr->map[k] > i) {
+			p2.map[k] = pr->map[k] - 1;
+		}
+	}
+	p2.ns = pr->ns - 1;
+	for (int j = 0, k = 0; j < nf; j++)
+		if (j != i)
+			x[k++] = q[j];
+	pb.m = m > (size_t)1 << 30 ? 1 << 30 : (int)m;
+	if (pr->nviews >= 2 && p2.ns > 0)
+		pb.arrow_shared = p2.ns, pb.arrow_block = CC_NPOSE;
+	if (cc_lm_solve(&pb, x, lp, NULL, NULL, &info) == CC_OK &&
+	    info.reason != CC_LM_BAD_START && info.reason != CC_LM_NUMERIC) {
+		sse = info.sse;
+		for (int j = 0, k = 0; j < nf; j++)
+			if (j != i)
+				q[j] = x[k++];
+	}
+	free(x);
+	return sse;
+}
+
+/* The cost at q (HUGE_VAL when a point leaves the model's domain). */
+static double cost_at(const problem *pr, const double *q)
+{
+	double c = 0, full[NS];
+	cci_model_view sh;
+
+	shared_full(pr, q, full);
+	cci_model_prepare_shared(pr->dm, pr->dflags, full, full + CC_NI, &sh);
+	for (int v = 0; v < pr->nviews; v++)
+		if (view_normal(pr, v, q, &sh, &c, NULL, NULL) != 0)
+			return HUGE_VAL;
+	return isfinite(c) ? c : HUGE_VAL;
+}
+
+/*
+ * Does the linearised covariance describe the cost at the 1 sigma scale
+ * (design §4.7)?  At a minimum the quadratic model is
+ * S(p + d) = S + d' A d (A = J^T J), and the step that moves free shared
+ * parameter i by d_i while the others follow at least cost is
+ * d = d_i C e_i / C_ii (C = A^-1), for a rise of d_i^2 / C_ii: exactly
+ * s2 at d_i = sigma_i = sqrt(s2 C_ii), s2 = S / (m - n) the solver's
+ * scale.  The cost is measured there on both sides.  Where the straight
+ * line leaves a curved valley (a rise beyond CCI_LIN_RATIO s2) the other
+ * parameters are re-minimised with parameter i held (its profile).  The
+ * mean of the two sides' rises over s2 is the figure: 1 for a quadratic
+ * cost (a cubic term moves the sides oppositely), and far from 1 where
+ * sigma is not the parameter's uncertainty.  A profile that ends below S
+ * has found a lower minimum: it goes to lower (when not NULL), and the
+ * caller refines from there.
+ */
+static void linearity(const problem *pr, const double *p, double sse,
+                      size_t m, const cc_lm_params *lp,
+                      cci_refine_result *res, double *lower, int *found)
+{
+	int nf = pr->ns + CC_NPOSE * pr->nviews;
+	size_t nn = (size_t)nf * (size_t)nf;
+	double *A, *g, *x, *q, *dsc, s2, worst = HUGE_VAL, s0, best = sse;
+	double anorm = 0, rc = 0;
+
+	res->lin_ratio = 1;
+	res->lin_param = -1;
+	res->lin_cond = 0;
+	*found = 0;
+	if (pr->ns == 0 || m <= (size_t)nf || nf > 2000)
+		return;
+	s2 = sse / (double)(m - (size_t)nf);
+	A = calloc(nn + 4 * (size_t)nf, sizeof *A);
+	if (A == NULL || !(s2 > 0))
+		goto out;
+	g = A + nn, x = g + nf, q = x + nf, dsc = q + nf;
+	if (normal_eq(p, &s0, A, g, (void *)pr) != 0)
+		goto out;
+	for (int j = 0; j < nf; j++) {
+		double d = A[j + (size_t)nf * j];
+		if (!(d > 0))
+			goto out;
+		dsc[j] = 1 / sqrt(d);
+	}
+	for (int j = 0; j < nf; j++)
+		for (int i = 0; i <= j; i++)
+			A[i + (size_t)nf * j] *= dsc[i] * dsc[j];
+	for (int j = 0; j < nf; j++) {
+		double col = 0;
+		for (int i = 0; i < nf; i++)
+			col += fabs(i <= j ? A[i + (size_t)nf * j]
+			                   : A[j + (size_t)nf * i]);
+		anorm = fmax(anorm, col);
+	}
+	if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', nf, A, nf) != 0 ||
+	    LAPACKE_dpocon(LAPACK_COL_MAJOR, 'U', nf, A, nf, anorm, &rc) != 0)
+		goto out;
+	res->lin_cond = rc > 0 ? 1 / rc : HUGE_VAL;
+	for (int i = 0; i < pr->ns; i++) {
+		double cii, di, mean = 0;
+		memset(x, 0, (size_t)nf * sizeof *x);
+		x[i] = dsc[i];
+		if (LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', nf, 1, A, nf, x,
+		                        nf) != 0)
+			goto out;
+		for (int j = 0; j < nf; j++)
+			x[j] *= dsc[j]; /* x = C e_i */
+		cii = x[i];
+		if (!(cii > 0))
+			goto out;
+		di = CCI_LIN_PROBE * sqrt(s2 * cii);
+		for (int sg = -1; sg <= 1; sg += 2) {
+			double c, ratio;
+			for (int j = 0; j < nf; j++)
+				q[j] = p[j] + sg * di * x[j] / cii;
+			c = cost_at(pr, q);
+			ratio = (c - sse) / (s2 * CCI_LIN_PROBE * CCI_LIN_PROBE);
+			if (!(ratio <= CCI_LIN_RATIO)) {
+				/* the line leaves a curved valley: follow it */
+				double pc = profile(pr, q, i, m, lp);
+				if (pc >= 0)
+					ratio = (pc - sse) /
+					        (s2 * CCI_LIN_PROBE * CCI_LIN_PROBE);
+				if (pc >= 0 && pc < best - 1e-9 * sse && lower) {
+					best = pc;
+					memcpy(lower, q, (size_t)nf * sizeof *q);
+					*found = 1;
+				}
+			}
+			mean += ratio / 2;
+		}
+		if (mean < worst) {
+			worst = mean;
+			res->lin_ratio = mean;
+			for (int k = 0; k < NS; k++)
+				if (pr->map[k] == i)
+					res->lin_param = k;
+		}
+	}
+	free(A);
+	return;
+out:
+	res->lin_ratio = 1;
+	res->lin_param = -1;
+	free(A);
+}
+
+enum { RESTARTS = 4 };
+
 static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
                        cci_refine_result *res, cc_error *err)
 {
 	int nf = pr->ns + CC_NPOSE * pr->nviews;
 	size_t m = 2 * count_used(pr->views, pr->nviews);
-	double *cov = malloc((size_t)nf * (size_t)nf * sizeof *cov);
+	double *cov = malloc((size_t)nf * (size_t)nf * sizeof *cov), *lower;
+	double *cv[2];
 	cc_lm_problem pb = { nf, 0, NULL, normal_eq, pr, 0, 0 };
 	cc_status s;
+	int cur = 0;
 
 	res->nfree = nf;
 	if (cov == NULL)
@@ -416,11 +606,41 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 		pb.arrow_shared = pr->ns;
 		pb.arrow_block = CC_NPOSE;
 	}
-	s = cc_lm_solve(&pb, p, &o->lm, NULL, cov, &res->lm);
+	lower = malloc(((size_t)nf * (size_t)nf + (size_t)nf) * sizeof *lower);
+	if (lower == NULL) {
+		free(cov);
+		return cci_fail(err, CC_ERR_NOMEM, NULL, 0, "out of memory");
+	}
+	cv[0] = cov, cv[1] = lower + nf;
+	/*
+	 * A profile that finds a lower cost than the solver's minimum shows
+	 * the solver stopped in a local one (a flat, curved valley): refine
+	 * again from the lower point, a few times at most, keeping it only
+	 * when it converges lower still.
+	 */
+	s = cc_lm_solve(&pb, p, &o->lm, NULL, cv[0], &res->lm);
+	for (int again = 0; s == CC_OK && res->lm.converged; again++) {
+		cc_lm_info li;
+		int found = 0;
+		linearity(pr, p, res->lm.sse, m, &o->lm, res,
+		          again < RESTARTS ? lower : NULL, &found);
+		if (!found ||
+		    cc_lm_solve(&pb, lower, &o->lm, NULL, cv[1 - cur], &li) !=
+		    CC_OK || !li.converged || !(li.sse < res->lm.sse))
+			break;
+		memcpy(p, lower, (size_t)nf * sizeof *p);
+		li.iterations += res->lm.iterations;
+		li.jacobians += res->lm.jacobians;
+		li.sse0 = res->lm.sse0;
+		res->lm = li;
+		res->restarts++;
+		cur = 1 - cur;
+	}
 	if (s == CC_OK) {
 		collect(pr, p, o);
-		uncertainty(pr, p, cov, res);
+		uncertainty(pr, p, cv[cur], res);
 	}
+	free(lower);
 	free(cov);
 	return s;
 }
@@ -570,5 +790,31 @@ cc_status cci_refine(cci_view *views, int nviews, const cc_calib_opts *o,
 	if (!res->lm.cov_ok)
 		cci_warn(err, "the parameters are not all determined by the data: "
 		        "no uncertainty is reported");
+	else if (2 * res->used < (size_t)res->nfree + CCI_MIN_DOF)
+		cci_warn(err, "the 1-sigma uncertainties are not reliable: %zu "
+		         "points leave %d degrees of freedom (2 x %zu - %d "
+		         "parameters, fewer than %d): the noise estimate alone is "
+		         "uncertain by %.0f%%, and so few points rarely keep the "
+		         "fit linear over its sigma; use more points", res->used,
+		         (int)(2 * res->used) - res->nfree, res->used, res->nfree,
+		         CCI_MIN_DOF,
+		         100 / sqrt(fmax(2.0 * (double)(2 * res->used) -
+		                         2.0 * res->nfree, 1)));
+	else if (res->lin_cond > CCI_COND_WARN)
+		cci_warn(err, "the 1-sigma uncertainties may understate it: the "
+		         "parameters are nearly dependent (the scaled normal "
+		         "matrix has condition %.2g, above %g), so their sigma "
+		         "hold only while the noise keeps the fit where the model "
+		         "is linear, a region this flat valley makes small; fix "
+		         "terms or use more varied data", res->lin_cond,
+		         CCI_COND_WARN);
+	else if (res->lin_param >= 0 && res->lin_ratio < CCI_LIN_LOW)
+		cci_warn(err, "the 1-sigma uncertainties understate it: moving %s "
+		         "by %g sigma (the rest refitted) raises the cost only "
+		         "%.2g times what the linearisation predicts (below %g: "
+		         "its 1-sigma interval is more than 1.4 times as wide): "
+		         "the data leave the parameters poorly determined",
+		         param_name(o->dist, res->lin_param), CCI_LIN_PROBE,
+		         res->lin_ratio, CCI_LIN_LOW);
 	return CC_OK;
 }

@@ -22,7 +22,39 @@ typedef struct {
 	double sigma_hat;         /* per-coordinate, pixels */
 	int nfree;
 	size_t used;              /* points used, over all views */
+	/*
+	 * The linearisation's test (design §4.7): for each free shared
+	 * parameter, the mean over both sides of the cost's rise at +-
+	 * CCI_LIN_PROBE sigma (its profile, the rest refitted) over the rise
+	 * the linearisation predicts.  lin_ratio is the smallest, lin_param
+	 * its CC_P_ index, -1 when not measured.
+	 */
+	double lin_ratio;
+	int lin_param;
+	int restarts;             /* refinements again from a lower point */
+	double lin_cond;          /* condition of the Jacobi-scaled J^T J */
 } cci_refine_result;
+
+/*
+ * The probe, in sigma; a straight step that rises more than CCI_LIN_RATIO
+ * times the prediction is followed by the profile; a mean rise below
+ * CCI_LIN_LOW times it is warned about (the sigma too small by more than
+ * 1 - sqrt(CCI_LIN_LOW)).
+ */
+#define CCI_LIN_PROBE 2.0
+#define CCI_LIN_RATIO 2.0
+#define CCI_LIN_LOW 0.5
+/*
+ * Above this condition of the Jacobi-scaled J^T J the parameters are
+ * nearly dependent (brown on a rig: 3e4-1e5; 10 points: 7e5; brown with
+ * tilt: 4e7; rational on one rig: 1e10-1e12) and the sigma are warned
+ * about.
+ */
+#define CCI_COND_WARN 1e9
+/* Fewer degrees of freedom (2 n - p) than this: the sigma are warned
+   about (10 points, brown: 8, |z| > 3 in 13 % of draws where Student's
+   t gives 1.7 %). */
+#define CCI_MIN_DOF 20
 
 /*
  * Refine from views[0].cam's intrinsics and every view's pose, with the
