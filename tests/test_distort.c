@@ -202,6 +202,49 @@ START_TEST(fisheye_past_90)
 END_TEST
 
 /*
+ * A fisheye point's pixel depends on its ray only: the same ray scaled
+ * from 1e-300 to 1e300 maps to the same distorted point (to 1e-15), its
+ * Jacobian in X scaling as 1 / s (checked against central differences at
+ * each scale).  rho^2 used to overflow past 1e154 (the principal point)
+ * and underflow below 1e-154 (0.76 px off at 1e-160, refused at 1e-170).
+ * A brown map that overflows is refused, not CC_OK with NaN.
+ */
+START_TEST(fisheye_scale_free)
+{
+	cc_distortion d = lens(CC_DIST_FISHEYE, 0), b = lens(CC_DIST_BROWN, 0);
+	const double u[3] = { 0.3, -0.5, 0.8 };
+	double ref[2], xd[2];
+	cci_dist cd;
+
+	d.k[0] = -0.02, d.k[1] = 0.001, d.k[2] = 0.0005;
+	ck_assert_int_eq(cc_distort_ray(&d, u, ref), CC_OK);
+	ck_assert_int_eq(cci_dist_prepare_of(&d, &cd), 0);
+	for (int e = -300; e <= 300; e += 10) {
+		double s = pow(10, e), X[3] = { u[0] * s, u[1] * s, u[2] * s };
+		double J[2][3], dk[2][CC_ND];
+		ck_assert_int_eq(cc_distort_ray(&d, X, xd), CC_OK);
+		ck_assert_msg(fabs(xd[0] - ref[0]) < 1e-15 &&
+		              fabs(xd[1] - ref[1]) < 1e-15, "scale 1e%d: %.17g %.17g",
+		              e, xd[0], xd[1]);
+		ck_assert_int_eq(cd.desc->forward_ray(&cd, X, xd, J, dk), 0);
+		for (int j = 0; j < 3; j++) {
+			double h = 1e-6 * s, Xp[3], Xm[3], xp[2], xm[2];
+			memcpy(Xp, X, sizeof Xp), memcpy(Xm, X, sizeof Xm);
+			Xp[j] += h, Xm[j] -= h;
+			ck_assert_int_eq(cd.desc->forward_ray(&cd, Xp, xp, NULL, NULL), 0);
+			ck_assert_int_eq(cd.desc->forward_ray(&cd, Xm, xm, NULL, NULL), 0);
+			for (int i = 0; i < 2; i++)
+				ck_assert_msg(fabs((xp[i] - xm[i]) / (2 * h) - J[i][j]) <
+				              1e-6 / s, "scale 1e%d: dX[%d][%d]", e, i, j);
+		}
+	}
+	b.k[0] = -0.5;
+	ck_assert_int_eq(cc_distort(&b, (double[2]){ 1e200, 0 }, xd),
+	                 CC_ERR_NUMERIC);
+}
+END_TEST
+
+/*
  * Where a model folds, its inverse reports it.  fisheye with k1 = -0.2:
  * d theta_d / d theta = 1 - 0.6 theta^2 vanishes at 1/sqrt(0.6).
  */
@@ -270,6 +313,7 @@ static Suite *distort_suite(void)
 	tcase_add_test(t, tilt_definition);
 	tcase_add_loop_test(t, undistort_inverts, 0, 20);
 	tcase_add_test(t, fisheye_past_90);
+	tcase_add_test(t, fisheye_scale_free);
 	tcase_add_test(t, folds_reported);
 	tcase_add_test(t, poly_roots);
 	suite_add_tcase(s, t);

@@ -288,7 +288,10 @@ cc_status cc_distort_ray(const cc_distortion *cd, const double X[3],
 
 	if (cd == NULL || cci_dist_prepare_of(cd, &d) != 0)
 		return CC_ERR_INVAL;
-	return cci_dist_forward_X(&d, X, xd) == 0 ? CC_OK : CC_ERR_NUMERIC;
+	/* a map that overflows (brown at |x| = 1e200) is outside the domain,
+	   never a CC_OK with NaN */
+	return cci_dist_forward_X(&d, X, xd) == 0 && isfinite(xd[0]) &&
+	       isfinite(xd[1]) ? CC_OK : CC_ERR_NUMERIC;
 }
 
 cc_status cc_distort(const cc_distortion *cd, const double xn[2],

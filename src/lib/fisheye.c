@@ -41,6 +41,9 @@ double cci_fisheye_fold(const double *k)
 	return CC_PI;
 }
 
+static int fisheye_scaled(const cci_dist *d, const double X[3], double xd[2],
+                          double dX[2][3], double dk[2][CC_ND]);
+
 /* On the axis (rho tiny against Z > 0): the pinhole's n = X / Z. */
 static void on_axis(const double X[3], double xd[2], double dX[2][3],
                     double dk[2][CC_ND])
@@ -56,8 +59,35 @@ static void on_axis(const double X[3], double xd[2], double dX[2][3],
 		dk[0][j] = dk[1][j] = 0; /* theta^(2j+3) / rho: below 1e-200 */
 }
 
-int cci_fisheye_forward(const cci_dist *d, const double X[3], double xd[2],
+/*
+ * The map depends on the ray only: X is first scaled by a power of two
+ * (exactly) to a largest component in [0.5, 1), so that rho^2 neither
+ * overflows past 1e154 (every point would land on the principal point)
+ * nor underflows below 1e-154; the derivatives in X take the scale back.
+ */
+int cci_fisheye_forward(const cci_dist *d, const double X0[3], double xd[2],
                         double dX[2][3], double dk[2][CC_ND])
+{
+	double m = fmax(fabs(X0[0]), fmax(fabs(X0[1]), fabs(X0[2])));
+	int e = 0;
+	double X[3], sc;
+
+	if (!(m > 0) || !isfinite(m))
+		return -1;
+	frexp(m, &e);
+	for (int i = 0; i < 3; i++)
+		X[i] = ldexp(X0[i], -e);
+	sc = ldexp(1, -e); /* d X / d X0 */
+	if (fisheye_scaled(d, X, xd, dX, dk) != 0)
+		return -1;
+	for (int i = 0; dX != NULL && i < 2; i++)
+		for (int j = 0; j < 3; j++)
+			dX[i][j] *= sc;
+	return 0;
+}
+
+static int fisheye_scaled(const cci_dist *d, const double X[3], double xd[2],
+                          double dX[2][3], double dk[2][CC_ND])
 {
 	double rho2 = X[0] * X[0] + X[1] * X[1], rho = sqrt(rho2), Z = X[2];
 	double th = atan2(rho, Z), dth, thd, g, q2, a, gz, p;
