@@ -486,6 +486,46 @@ START_TEST(test_reject_clean)
 END_TEST
 
 /*
+ * A tight --reject on clean data (0.3 px, no outliers) keeps about the
+ * share of Gaussian errors within its threshold, 1 - exp(-K^2) (76 % at
+ * K = 1.2, 89 % at 1.5), and says that clean points go too.  The kept
+ * points' plain median scale shrank with each cut: K = 1.2 kept 11-62 of
+ * 200 (design §8.2).  20 draws each; the least kept over the draws must
+ * stay within 0.25 of the share (so tight a cut need not settle: the kept
+ * set swings by 10 % from pass to pass).
+ */
+START_TEST(test_reject_tight)
+{
+	const double K = _i ? 1.5 : 1.2, share = 1 - exp(-K * K);
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	double least = 1;
+	cc_error err;
+
+	tu_seed(&r, 79 + (unsigned)_i);
+	brown_camera(&r, &cam);
+	cc_calib_opts_dist(&o, CC_DIST_BROWN);
+	o.fix = CC_FIX_SKEW;
+	o.reject = K;
+	for (int k = 0; k < 20; k++) {
+		p = rig(&r, &cam, 200, 0.3);
+		memset(&err, 0, sizeof err);
+		ck_assert_msg(cc_calibrate(p, 200, &o, c, &err) == CC_OK, "%s",
+		              err.msg);
+		ck_assert_ptr_nonnull(strstr(err.warn, "drops clean points"));
+		least = fmin(least, 1 - (double)c->nrejected / 200);
+		free(p);
+	}
+	ck_assert_msg(least > share - 0.25, "kept %.3f, Gaussian share %.3f",
+	              least, share);
+	free(c);
+}
+END_TEST
+
+/*
  * Regression (found by fuzz_calibrate, a 10 s input): RANSAC on 6 or 7
  * points drew 20000 samples of a set that has 1 or 7 distinct ones.
  */
@@ -941,6 +981,7 @@ static Suite *calib_suite(void)
 	tcase_add_test(t, test_options_checked);
 	tcase_add_loop_test(t, test_outliers, 0, 8);
 	tcase_add_test(t, test_reject_clean);
+	tcase_add_loop_test(t, test_reject_tight, 0, 2);
 	tcase_add_test(t, test_ransac_few_points);
 	tcase_add_loop_test(t, test_exact_opencv_models, 0, 10);
 	tcase_add_loop_test(t, test_fisheye_rig, 0, 6);

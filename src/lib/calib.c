@@ -310,7 +310,7 @@ static void single_errors(void *ctx, double *e)
  * about to discard).
  */
 static cc_status first_set(const cc_corr *pts, size_t n,
-                           const cc_calib_opts *o, const cci_reject *r,
+                           const cc_calib_opts *o, cci_reject *r,
                            cc_calib *out, cc_error *err)
 {
 	cc_calib_opts lin = *o;
@@ -355,7 +355,7 @@ static cc_status fit_robust(const cc_corr *pts, size_t n,
 {
 	single x = { pts, n, o, out };
 	cci_reject r = { n, mask, o->reject, o->ransac_threshold, single_fit,
-	                 single_errors, &x };
+	                 single_errors, &x, 0 };
 	cc_status s = first_set(pts, n, o, &r, out, err);
 
 	return s == CC_OK ? cci_reject_run(&r, NULL, err) : s;

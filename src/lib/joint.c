@@ -259,7 +259,7 @@ static cc_status refine_views(cci_view *v, int nv, unsigned char *mask,
 {
 	joint_fit x = { v, nv, o, rr };
 	cci_reject r = { total, mask, o->reject, 0, joint_refine,
-	                 joint_errors, &x };
+	                 joint_errors, &x, 0 };
 
 	if (!(o->reject > 0))
 		return cci_refine(v, nv, o, rr, err);

@@ -82,6 +82,7 @@ typedef struct {
 	/* every point's error under the last fit (HUGE_VAL: not projected) */
 	void (*errors)(void *ctx, double *e);
 	void *ctx;
+	double cut;          /* the last judgement's threshold (0: none yet) */
 } cci_reject;
 
 /*
@@ -89,9 +90,9 @@ typedef struct {
  * the set of the last fit is kept (mask and fit agree) and a warning says
  * so.  *passes (may be NULL) receives the number of fits.
  */
-cc_status cci_reject_run(const cci_reject *r, int *passes, cc_error *err);
+cc_status cci_reject_run(cci_reject *r, int *passes, cc_error *err);
 
 /* Judge every point once: mask = e <= threshold.  1 when mask changed. */
-int cci_reject_judge(const cci_reject *r, const double *e, double *tmp);
+int cci_reject_judge(cci_reject *r, const double *e, double *tmp);
 
 #endif
