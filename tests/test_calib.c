@@ -803,8 +803,9 @@ END_TEST
  * A fisheye fit must explain its points (design §3.10), as the DLT's gap
  * makes the pinhole fits do: random correspondences, and a lens whose
  * points run 15 degrees past its fold (k1 = -0.3 folds at 60.4 degrees;
- * the points reach 75), are refused with the figure; a rig with 5 px of
- * noise is calibrated with a warning.  All three used to give exit 0
+ * the points reach 75), are refused with the figure; a rig with 8 px of
+ * noise is calibrated with a warning; one within 6 degrees of the axis
+ * (0.2 px) with the narrow-field warning.  All three used to give exit 0
  * without a word (rms 260 px, 23 px).
  */
 START_TEST(test_fisheye_not_credible)
@@ -834,14 +835,16 @@ START_TEST(test_fisheye_not_credible)
 			p[i].y = 480 + 300 * td * sin(ph);
 		}
 	}
-	if (_i == 2) {
+	if (_i >= 2) {
 		tu_fisheye_camera(&r, &cam);
-		ck_assert_int_eq(tu_fisheye_points(&r, &cam, 160, 400, 5, p), 0);
+		ck_assert_int_eq(tu_fisheye_points(&r, &cam, _i == 2 ? 160 : 12,
+		                                   400, _i == 2 ? 8 : 0.2, p), 0);
 	}
 	memset(&err, 0, sizeof err);
 	ck_assert_msg(cc_calibrate(p, 400, &o, c, &err) == want, "%s", err.msg);
-	ck_assert_ptr_nonnull(strstr(want == CC_OK ? err.warn : err.msg,
-	                             "of the pixels' spread"));
+	ck_assert_msg(strstr(want == CC_OK ? err.warn : err.msg, _i == 3
+	                     ? "degrees off the axis" : "of the pixels' spread")
+	              != NULL, "'%s' '%s'", err.msg, err.warn);
 	free(c);
 }
 END_TEST
@@ -988,7 +991,7 @@ static Suite *calib_suite(void)
 	tcase_add_test(t, test_fisheye_planar_refused);
 	tcase_add_loop_test(t, test_fisheye_world_origin, 0, 6);
 	tcase_add_loop_test(t, test_fisheye_mirrored, 0, 2);
-	tcase_add_loop_test(t, test_fisheye_not_credible, 0, 3);
+	tcase_add_loop_test(t, test_fisheye_not_credible, 0, 4);
 	tcase_add_loop_test(t, test_sigma_warned, 0, 3);
 	tcase_add_loop_test(t, test_monte_carlo_lens, 0, 3);
 	tcase_set_timeout(t, 60);

@@ -464,6 +464,7 @@ cc_status cci_fisheye_credible(const cci_view *views, int nviews,
                                int robust, cc_error *err)
 {
 	double m[2] = { 0, 0 }, d2 = 0, sse = 0, fig, spread, rho, *e = NULL;
+	double thmax = 0;
 	size_t n = 0, ne = 0;
 
 	for (int k = 0; k < nviews; k++)
@@ -487,6 +488,13 @@ cc_status cci_fisheye_credible(const cci_view *views, int nviews,
 			      (p->y - m[1]) * (p->y - m[1]);
 			ei = cc_residual(views[k].cam, p, r) == CC_OK
 			   ? r[0] * r[0] + r[1] * r[1] : HUGE_VAL;
+			{
+				const cc_camera *c = views[k].cam;
+				double P[3] = { p->X, p->Y, p->Z }, X[3];
+				for (int a = 0; a < 3; a++)
+					X[a] = cci_dot3(c->R[a], P) + c->t[a];
+				thmax = fmax(thmax, atan2(hypot(X[0], X[1]), X[2]));
+			}
 			sse += ei;
 			if (e != NULL)
 				e[ne++] = sqrt(ei);
@@ -510,5 +518,10 @@ cc_status cci_fisheye_credible(const cci_view *views, int nviews,
 		         "%.3g of the pixels' spread (%.4g px; more than %g): "
 		         "check the correspondences and the lens model", fig,
 		         rho, spread, CCI_FISHEYE_WARN);
+	else if (thmax * 180 / CC_PI < CCI_FISHEYE_NARROW)
+		cci_warn(err, "the points reach only %.3g degrees off the axis "
+		         "(below %g): so near the axis a fisheye's principal point "
+		         "and coefficients are poorly determined, and their sigma "
+		         "understate it", thmax * 180 / CC_PI, CCI_FISHEYE_NARROW);
 	return CC_OK;
 }

@@ -34,7 +34,9 @@ cc_status cci_fisheye_init(cci_view *views, int nviews, int *planar,
  * null-space gap would refuse data no camera produced; this is its check.
  */
 #define CCI_FISHEYE_REFUSE 0.05
-#define CCI_FISHEYE_WARN 0.01
+#define CCI_FISHEYE_WARN 0.02
+/* Points within this many degrees of the axis: a warning (design §3.10). */
+#define CCI_FISHEYE_NARROW 15.0
 cc_status cci_fisheye_credible(const cci_view *views, int nviews,
                                int robust, cc_error *err);
 
