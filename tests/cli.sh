@@ -1202,6 +1202,20 @@ if ! crashed && ! grep -q 'RANSAC: samples' "$T/err" &&
    tr -d '\r\033' <"$T/err" | cmp -s - "$T/err"; then ok "$N"
 else fail "$N" "$(what)"; fi
 
+# 4 points in 5 replaced by random pixels: the default seed's best consensus
+# was one face of the box and 2 stray points, a camera 2.7 times off at 16
+# degrees of skew with exit 0.  Either the camera (alpha near the sample's
+# 1006, if another awk draws other numbers) or a refusal naming the plane.
+awk 'BEGIN { srand(3) } !/^#/ && NF { if (rand() < 0.8)
+	printf "%s %s %s %.6f %.6f\n", $1, $2, $3, rand() * 768, rand() * 576
+	else print }' "$SAMPLE" > "$T/rand80.txt"
+run calibrate --ransac "$T/rand80.txt"
+N="--ransac, consensus a plane and 2 points: refused, never a wrong camera"
+a=$(yget "$T/out" intrinsics.alpha)
+if [ "$rc" -eq 1 ] && grep -q 'is a plane and' "$T/err"; then ok "$N"
+elif [ "$rc" -eq 0 ] && awk -v a="$a" 'BEGIN { exit !(a > 990 && a < 1020) }'; then ok "$N"
+else fail "$N" "$(what) alpha '$a'"; fi
+
 N="--ransac on a terminal: a progress line, cleared at the end"
 if script -qc true /dev/null >/dev/null 2>&1 </dev/null; then
 	script -qc "$CAMCAL_WRAP $CAMCAL calibrate --ransac -o $T/r80t.yaml $T/outl80.txt" \

@@ -196,6 +196,47 @@ typedef struct {
 	long calls, last_done, last_total, bad;
 } seen;
 
+/*
+ * A consensus of one face and a stray point or two does not determine a
+ * camera: a box face of 60 points and 2 (or _i = 1: 30) points off it,
+ * 0.2 px, through --ransac.  With 2 off the plane it is refused; with 30
+ * it is the camera.  (cli.sh holds the case the plane-and-points check
+ * was made for: 80 % outliers on the sample, whose consensus is a face
+ * and 2 stray points.)
+ */
+START_TEST(test_plane_plus_two)
+{
+	size_t noff = _i ? 30 : 2, n = 60 + noff;
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p = malloc(n * sizeof *p);
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_error err;
+
+	tu_seed(&r, 4100 + (unsigned)_i);
+	tu_camera(&r, 0, 1, &cam);
+	ck_assert_int_eq(tu_points(&r, &cam, 1, n, 0.2, p), 0);
+	for (size_t i = 0; i < 60; i++) { /* onto the face Z = -1 */
+		double P[3], x[2];
+		P[0] = p[i].X, P[1] = p[i].Y, P[2] = -1;
+		ck_assert_int_eq(cc_project(&cam, P, x), CC_OK);
+		p[i].Z = -1;
+		p[i].x = x[0] + 0.2 * tu_gauss(&r), p[i].y = x[1] + 0.2 * tu_gauss(&r);
+	}
+	o.ransac = 1;
+	memset(&err, 0, sizeof err);
+	if (_i == 0) {
+		ck_assert_int_eq(cc_calibrate(p, n, &o, c, &err), CC_ERR_DEGENERATE);
+	} else {
+		ck_assert_msg(cc_calibrate(p, n, &o, c, &err) == CC_OK, "%s",
+		              err.msg);
+	}
+	free(p);
+	free(c);
+}
+END_TEST
+
 static void progress(void *ctx, long done, long total)
 {
 	seen *s = ctx;
@@ -255,6 +296,7 @@ static Suite *ransac_suite(void)
 
 	tcase_add_loop_test(t, test_same_as_full_scoring, 0, 24);
 	tcase_add_test(t, test_planted_20000);
+	tcase_add_loop_test(t, test_plane_plus_two, 0, 2);
 	tcase_add_test(t, test_deterministic);
 	tcase_add_loop_test(t, test_stopping_70, 0, 6);
 	tcase_add_test(t, test_progress);

@@ -18,9 +18,11 @@
 #include "distort.h"
 #include "dlt.h"
 #include "fisheye_init.h"
+#include "planar.h"
 #include "refine.h"
 #include "reproj.h"
 #include "robust.h"
+#include "spread.h"
 #include "weak.h"
 
 cc_calib_opts cc_calib_default_opts(void)
@@ -246,7 +248,7 @@ static void errors(const cc_calib *c, const cc_corr *pts, size_t n,
 	}
 }
 
-enum { SCALE_PASSES = 5 };
+enum { SCALE_PASSES = 5, CCI_MIN_OFF_PLANE = 6 };
 
 /*
  * A robust loss with an automatic scale: Huber's c = 1.345 sigma (95%
@@ -392,6 +394,78 @@ void cci_calib_init(cc_calib *out, size_t n)
 	out->sigma_fy = -1;
 }
 
+/*
+ * How many kept points lie off the plane that holds most of them (design
+ * §8.4): the plane of the kept points, refitted three times on those
+ * within 3 x the median distance of the last (at least 1e-9 of the
+ * extent); a point is off it beyond CCI_THIN_WARN of the extent.  *kept
+ * gets the kept count; -1 when no plane is defined.
+ */
+static long off_plane(const cc_corr *pts, size_t n, const unsigned char *mask,
+                      size_t *kept)
+{
+	cc_corr *sub = malloc((n ? n : 1) * sizeof *sub);
+	double *z = malloc((n ? n : 1) * sizeof *z), *tmp, T[4][4], med = 0;
+	double ext = 0;
+	size_t m = 0, ms;
+	long off = 0;
+
+	*kept = 0;
+	if (sub == NULL || z == NULL) {
+		free(sub), free(z);
+		return -1;
+	}
+	for (size_t i = 0; i < n; i++)
+		if (!mask || mask[i])
+			sub[m++] = pts[i];
+	*kept = m;
+	ms = m;
+	for (int it = 0; it < 4; it++) {
+		double th, lim;
+		size_t k = 0;
+		cc_status st = cci_plane_frame(sub, ms, T, &th, NULL);
+		if (st != CC_OK && st != CC_ERR_DEGENERATE) {
+			off = -1;
+			goto out;
+		}
+		ext = 0;
+		for (size_t i = 0, j = 0; i < n; i++) {
+			double P[3] = { pts[i].X, pts[i].Y, pts[i].Z };
+			if (mask && !mask[i])
+				continue;
+			z[j] = fabs(cci_dot3(T[2], P) + T[2][3]);
+			ext = fmax(ext, hypot(cci_dot3(T[0], P) + T[0][3],
+			                      cci_dot3(T[1], P) + T[1][3]));
+			j++;
+		}
+		tmp = malloc(m * sizeof *tmp);
+		if (tmp == NULL) {
+			off = -1;
+			goto out;
+		}
+		memcpy(tmp, z, m * sizeof *tmp);
+		med = cci_robust_scale(tmp, m) / 1.2011224087864498;
+		free(tmp);
+		if (it == 3)
+			break;
+		lim = fmax(3 * med, 1e-9 * ext);
+		for (size_t i = 0, j = 0; i < n; i++)
+			if (!mask || mask[i]) {
+				if (z[j] <= lim)
+					sub[k++] = pts[i];
+				j++;
+			}
+		if (k < 3)
+			break;
+		ms = k;
+	}
+	for (size_t j = 0; j < m; j++)
+		off += z[j] > CCI_THIN_WARN * ext;
+out:
+	free(sub), free(z);
+	return off;
+}
+
 /* Reject or RANSAC: the mask lives in o->inliers, or here for the call. */
 static cc_status calibrate_robust(const cc_corr *pts, size_t n,
                                   const cc_calib_opts *o, cc_calib *out,
@@ -409,6 +483,20 @@ static cc_status calibrate_robust(const cc_corr *pts, size_t n,
 	 * point was dropped (design §2.4).
 	 */
 	s = cci_weak_check(s, pts, n, mask, &out->dlt, s == CC_OK, err);
+	if (s == CC_OK && o->ransac) {
+		/* a consensus of one face and a stray point or two: its DLT is
+		   determined, barely, and the camera is not the data's */
+		size_t kept;
+		long off = off_plane(pts, n, mask, &kept);
+		if (off >= 0 && off < CCI_MIN_OFF_PLANE)
+			s = cci_fail(err, CC_ERR_DEGENERATE, NULL, 0, "RANSAC's "
+			             "consensus (%zu of %zu points) is a plane and "
+			             "%ld point%s off it, too few to determine a "
+			             "camera: the inliers are not found (try "
+			             "another --seed or a larger "
+			             "--ransac-threshold)", kept, n, off,
+			             off == 1 ? "" : "s");
+	}
 	if (s == CC_OK && o->dist == CC_DIST_FISHEYE) {
 		cci_view v = { pts, n, mask, &out->cam };
 		s = cci_fisheye_credible(&v, 1, o->loss != CC_LOSS_NONE, err);
