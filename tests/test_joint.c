@@ -368,6 +368,39 @@ START_TEST(test_parallel_boards)
 }
 END_TEST
 
+/*
+ * A view given twice (the same file listed again) counts twice, as a
+ * point repeated within a view does: sigma shrinks by sqrt 2 (0.8165 to
+ * 0.5735 in the report), now with a warning naming both views.
+ */
+START_TEST(test_repeated_view_warned)
+{
+	tu_rng r;
+	cc_camera cam, cam2;
+	cc_corr *p1 = malloc(100 * sizeof *p1), *p2 = malloc(100 * sizeof *p2);
+	cc_view_data d[3] = { { p1, 100 }, { p2, 100 }, { p1, 100 } };
+	cc_view_result vr[3];
+	cc_calib *j = malloc(sizeof *j);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_error err;
+
+	tu_seed(&r, 13);
+	tu_camera(&r, 0, 1, &cam);
+	cam2 = cam;
+	tu_rotation(&r, cam2.R);
+	ck_assert_int_eq(tu_points(&r, &cam, 1, 100, 0.3, p1), 0);
+	ck_assert_int_eq(tu_points(&r, &cam2, 1, 100, 0.3, p2), 0);
+	memset(&err, 0, sizeof err);
+	ck_assert_int_eq(cc_calibrate_joint(d, 2, &o, j, vr, &err), CC_OK);
+	ck_assert_ptr_null(strstr(err.warn, "repeats view"));
+	memset(&err, 0, sizeof err);
+	ck_assert_int_eq(cc_calibrate_joint(d, 3, &o, j, vr, &err), CC_OK);
+	ck_assert_msg(strstr(err.warn, "view 3 repeats view 1") != NULL, "'%s'",
+	              err.warn);
+	free(p1), free(p2), free(j);
+}
+END_TEST
+
 /* Mixed: a rig view and two board views. */
 START_TEST(test_mixed)
 {
@@ -645,6 +678,7 @@ static Suite *joint_suite(void)
 	tcase_add_test(t, test_rig_two_views);
 	tcase_add_loop_test(t, test_rig_mirrored_view, 0, 2);
 	tcase_add_loop_test(t, test_parallel_boards, 0, 2);
+	tcase_add_test(t, test_repeated_view_warned);
 	tcase_add_test(t, test_mixed);
 	tcase_add_test(t, test_repeats_warned);
 	tcase_add_loop_test(t, test_fisheye_views, 0, 6);

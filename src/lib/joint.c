@@ -148,6 +148,31 @@ static void parallel_check(const cc_view_data *d, const cci_view *v,
 		         m, worst * 180 / CC_PI, ext, worst * ext, CCI_PARALLEL);
 }
 
+/*
+ * A view that repeats an earlier one, correspondence for correspondence
+ * (a file given twice): it counts again in the fit, and every sigma
+ * shrinks by sqrt 2 with nothing in the data to support it, as repeated
+ * points do within a view.  Only the first such pair is named.
+ */
+static void warn_repeated_views(const cc_view_data *d, int nv, cc_error *err)
+{
+	for (int k = 1; k < nv; k++)
+		for (int j = 0; j < k; j++) {
+			size_t i = 0;
+			if (d[j].n != d[k].n || d[k].n == 0)
+				continue;
+			while (i < d[k].n && !memcmp(&d[j].pts[i], &d[k].pts[i],
+			                             sizeof d[k].pts[i]))
+				i++;
+			if (i < d[k].n)
+				continue;
+			cci_warn(err, "view %d repeats view %d exactly: it counts "
+			         "again in the fit, so the uncertainties come out too "
+			         "small", k + 1, j + 1);
+			return;
+		}
+}
+
 /* The shared intrinsics: best non-planar view, else Zhang. */
 static cc_status init_intrinsics(init_view *iv, int nv, const cc_calib_opts *o,
                                  cc_intrinsics *in, cc_error *err)
@@ -449,6 +474,8 @@ cc_status cc_calibrate_joint(const cc_view_data *views, int nviews,
 		vres[k].planar = iv[k].planar;
 		cci_warn_repeats(views[k].pts, views[k].n, k + 1, err);
 	}
+	if (s == CC_OK)
+		warn_repeated_views(views, nviews, err);
 	out->inliers = o->inliers;
 	if (s == CC_OK && out->cam.mirrored)
 		cci_warn(err, "the pixel frame is mirrored relative to the world "
