@@ -1127,6 +1127,11 @@ if [ "$rc" -eq 0 ] && grep -q '^model: affine$' "$T/aff.yaml" &&
    grep -q '^affine_matrix:' "$T/aff.yaml" && grep -q '^weak_perspective:' "$T/aff.yaml" &&
    grep -q '^weak_perspective_alt:' "$T/aff.yaml"; then ok "$N"
 else fail "$N" "$(what)"; fi
+awk '!/^#/ && NF { $3 = 0; print }' "$SAMPLE" >"$T/flat.txt"
+run calibrate --model affine "$T/flat.txt"
+expect_err "--model affine on coplanar points: exit 1, no --joint advice (affine refuses it)" 1 'coplanar'
+if grep -q -- '--joint' "$T/err"; then fail "affine coplanar: no --joint hint" "$(firstline "$T/err")"
+else ok "affine coplanar: no --joint hint"; fi
 run convert --format camcal "$T/aff.yaml"
 N="affine camera file: read back and written again byte for byte"
 if [ "$rc" -eq 0 ] && cmp -s "$T/out" "$T/aff.yaml"; then ok "$N"; else fail "$N" "$(what)"; fi

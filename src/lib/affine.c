@@ -21,7 +21,8 @@
 
 /* Why a coplanar rig cannot do (design §2.1). */
 #define COPLANAR \
-	"the affine camera needs 4 non-coplanar points (section 1.2.5)"
+	"the affine camera needs 4 non-coplanar points (section 1.2.5); " \
+	"views of a plane calibrate a perspective camera jointly"
 
 enum {
 	NC = 6,  /* columns: X Y Z 1 (unknowns) | x y (right-hand sides) */
@@ -263,8 +264,12 @@ cc_status cc_affine_fit(const cc_corr *pts, size_t n, cc_affine *a,
 		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
 		               "a coordinate is not finite");
 	if ((s = cci_rig_check(pts, n, NULL, "an affine camera", COPLANAR, &h,
-	                       &a->planarity, err)) != CC_OK)
+	                       &a->planarity, err)) != CC_OK) {
+		/* not the --joint advice: an affine camera is one view's fit */
+		if (err != NULL && err->why == CC_WHY_COPLANAR)
+			err->why = CC_WHY_NONE;
 		return s;
+	}
 	if (reduce(pts, n, &h, T) != 0)
 		return cci_fail(err, CC_ERR_NUMERIC, NULL, 0,
 		                "the QR reduction of the affine system failed");
