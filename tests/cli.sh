@@ -1127,6 +1127,11 @@ if [ "$rc" -eq 0 ] && grep -q '^model: affine$' "$T/aff.yaml" &&
    grep -q '^affine_matrix:' "$T/aff.yaml" && grep -q '^weak_perspective:' "$T/aff.yaml" &&
    grep -q '^weak_perspective_alt:' "$T/aff.yaml"; then ok "$N"
 else fail "$N" "$(what)"; fi
+awk '!/^#/ && NF { $3 = 0; print }' "$SAMPLE" >"$T/flat.txt"
+run calibrate --model affine "$T/flat.txt"
+expect_err "--model affine on coplanar points: exit 1, no --joint advice (affine refuses it)" 1 'coplanar'
+if grep -q -- '--joint' "$T/err"; then fail "affine coplanar: no --joint hint" "$(firstline "$T/err")"
+else ok "affine coplanar: no --joint hint"; fi
 run convert --format camcal "$T/aff.yaml"
 N="affine camera file: read back and written again byte for byte"
 if [ "$rc" -eq 0 ] && cmp -s "$T/out" "$T/aff.yaml"; then ok "$N"; else fail "$N" "$(what)"; fi
@@ -1202,6 +1207,20 @@ if ! crashed && ! grep -q 'RANSAC: samples' "$T/err" &&
    tr -d '\r\033' <"$T/err" | cmp -s - "$T/err"; then ok "$N"
 else fail "$N" "$(what)"; fi
 
+# 4 points in 5 replaced by random pixels: the default seed's best consensus
+# was one face of the box and 2 stray points, a camera 2.7 times off at 16
+# degrees of skew with exit 0.  Either the camera (alpha near the sample's
+# 1006, if another awk draws other numbers) or a refusal naming the plane.
+awk 'BEGIN { srand(3) } !/^#/ && NF { if (rand() < 0.8)
+	printf "%s %s %s %.6f %.6f\n", $1, $2, $3, rand() * 768, rand() * 576
+	else print }' "$SAMPLE" > "$T/rand80.txt"
+run calibrate --ransac "$T/rand80.txt"
+N="--ransac, consensus a plane and 2 points: refused, never a wrong camera"
+a=$(yget "$T/out" intrinsics.alpha)
+if [ "$rc" -eq 1 ] && grep -q 'is a plane and' "$T/err"; then ok "$N"
+elif [ "$rc" -eq 0 ] && awk -v a="$a" 'BEGIN { exit !(a > 990 && a < 1020) }'; then ok "$N"
+else fail "$N" "$(what) alpha '$a'"; fi
+
 N="--ransac on a terminal: a progress line, cleared at the end"
 if script -qc true /dev/null >/dev/null 2>&1 </dev/null; then
 	script -qc "$CAMCAL_WRAP $CAMCAL calibrate --ransac -o $T/r80t.yaml $T/outl80.txt" \
@@ -1253,6 +1272,17 @@ else fail "$N" "$(what) $(grep coefficients "$T/out")"; fi
 
 run calibrate --fix k9 "$SAMPLE"
 expect_err "--fix k9: exit 2, the model has no such coefficient" 2 'k9'
+# a term the run does not refine: fixing it would change nothing (was exit 0)
+run calibrate --distortion brown --fix k5 "$SAMPLE"
+expect_err "--distortion brown --fix k5: exit 2 (always 0)" 2 'fixing k5 changes nothing'
+run calibrate --distortion brown --fix s1 "$SAMPLE"
+expect_err "--distortion brown --fix s1 without --thin-prism: exit 2" 2 'fixing s1 changes nothing'
+run calibrate --distortion brown --fix tau_x "$SAMPLE"
+expect_err "--distortion brown --fix tau_x without --tilt: exit 2" 2 'fixing tau_x changes nothing'
+run calibrate --distortion brown --radial 1 --fix k2 "$SAMPLE"
+expect_err "--radial 1 --fix k2: exit 2" 2 'fixing k2 changes nothing'
+run calibrate --distortion fp --radial 0 --fix kappa1 "$SAMPLE"
+expect_err "--distortion fp --radial 0 --fix kappa1: exit 2" 2 'fixing kappa1 changes nothing'
 run calibrate --distortion fisheye --tangential "$SAMPLE"
 expect_err "--distortion fisheye --tangential: exit 2" 2 'tangential'
 run calibrate --thin-prism "$SAMPLE"

@@ -486,6 +486,46 @@ START_TEST(test_reject_clean)
 END_TEST
 
 /*
+ * A tight --reject on clean data (0.3 px, no outliers) keeps about the
+ * share of Gaussian errors within its threshold, 1 - exp(-K^2) (76 % at
+ * K = 1.2, 89 % at 1.5), and says that clean points go too.  The kept
+ * points' plain median scale shrank with each cut: K = 1.2 kept 11-62 of
+ * 200 (design §8.2).  20 draws each; the least kept over the draws must
+ * stay within 0.25 of the share (so tight a cut need not settle: the kept
+ * set swings by 10 % from pass to pass).
+ */
+START_TEST(test_reject_tight)
+{
+	const double K = _i ? 1.5 : 1.2, share = 1 - exp(-K * K);
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	double least = 1;
+	cc_error err;
+
+	tu_seed(&r, 79 + (unsigned)_i);
+	brown_camera(&r, &cam);
+	cc_calib_opts_dist(&o, CC_DIST_BROWN);
+	o.fix = CC_FIX_SKEW;
+	o.reject = K;
+	for (int k = 0; k < 20; k++) {
+		p = rig(&r, &cam, 200, 0.3);
+		memset(&err, 0, sizeof err);
+		ck_assert_msg(cc_calibrate(p, 200, &o, c, &err) == CC_OK, "%s",
+		              err.msg);
+		ck_assert_ptr_nonnull(strstr(err.warn, "drops clean points"));
+		least = fmin(least, 1 - (double)c->nrejected / 200);
+		free(p);
+	}
+	ck_assert_msg(least > share - 0.25, "kept %.3f, Gaussian share %.3f",
+	              least, share);
+	free(c);
+}
+END_TEST
+
+/*
  * Regression (found by fuzz_calibrate, a 10 s input): RANSAC on 6 or 7
  * points drew 20000 samples of a set that has 1 or 7 distinct ones.
  */
@@ -673,6 +713,181 @@ START_TEST(test_fisheye_planar_refused)
 END_TEST
 
 /*
+ * The fisheye start does not depend on the world frame: the same rig with
+ * its world rotated and its origin moved 1e2, 1e3 or 1e6 extents away
+ * gives the camera of the rig's own frame.  Fisheye data at 160 degrees
+ * and brown (pinhole) data, both with 0.3 px of noise.  The start used to
+ * undo the points' normalisation before taking the pose, and the left
+ * block's departure from a rotation, times the offset, went into t:
+ * 1e2 gave fx 73 for 800 (rms 168 px) on the brown rig, exit 0.
+ */
+START_TEST(test_fisheye_world_origin)
+{
+	static const double off[] = { 1e2, 1e3, 1e6 };
+	tu_rng r;
+	cc_camera cam;
+	cc_corr p[300], q[300];
+	cc_calib *c0 = malloc(sizeof *c0), *c = malloc(sizeof *c);
+	cc_calib_opts o = lens_opts(CC_DIST_FISHEYE, 0);
+	double Rw[3][3], d = off[_i % 3];
+	cc_error err;
+
+	tu_seed(&r, 1250 + (unsigned)_i);
+	if (_i < 3) {
+		tu_fisheye_camera(&r, &cam);
+		ck_assert_int_eq(tu_fisheye_points(&r, &cam, 160, 300, 0.3, p), 0);
+	} else {
+		brown_camera(&r, &cam);
+		ck_assert_int_eq(tu_points(&r, &cam, 1, 300, 0.3, p), 0);
+	}
+	tu_rotation(&r, Rw);
+	for (int i = 0; i < 300; i++) {
+		double P[3] = { p[i].X, p[i].Y, p[i].Z };
+		q[i] = p[i];
+		double w[3];
+		for (int a = 0; a < 3; a++)
+			w[a] = Rw[a][0] * P[0] + Rw[a][1] * P[1] + Rw[a][2] * P[2];
+		q[i].X = w[0] + d, q[i].Y = w[1] + 2 * d, q[i].Z = w[2] - d;
+	}
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, 300, &o, c0, &err) == CC_OK, "%s", err.msg);
+	ck_assert_msg(cc_calibrate(q, 300, &o, c, &err) == CC_OK, "%s", err.msg);
+	ck_assert_msg(rel(c->final.rms, c0->final.rms) < 1e-6, "rms %.17g vs "
+	              "%.17g", c->final.rms, c0->final.rms);
+	assert_intrinsics(&c->cam, &c0->cam, 1e-6);
+	for (int j = 0; j < 4; j++)
+		ck_assert_double_eq_tol(c->cam.dist.k[j], c0->cam.dist.k[j], 1e-6);
+	free(c0), free(c);
+}
+END_TEST
+
+/*
+ * A fisheye rig seen in a mirrored pixel frame (image y measured
+ * upwards): the start tries both signs of beta, so the exact data come
+ * back exactly, with beta < 0, mirrored set and the warning.  It used to
+ * start from beta > 0 only: fx 1048 for 300, rms 78 px, exit 0.
+ */
+START_TEST(test_fisheye_mirrored)
+{
+	tu_rng r;
+	cc_camera cam, mir;
+	cc_corr p[300];
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = lens_opts(CC_DIST_FISHEYE, 0);
+	cc_error err;
+
+	tu_seed(&r, 1260 + (unsigned)_i);
+	tu_fisheye_camera(&r, &cam);
+	ck_assert_int_eq(tu_fisheye_points(&r, &cam, _i ? 190 : 140, 300, 0, p),
+	                 0);
+	mir = cam;
+	mir.in.beta = -cam.in.beta;
+	mir.in.y0 = 1024 - cam.in.y0;
+	mir.mirrored = 1;
+	for (int i = 0; i < 300; i++)
+		p[i].y = 1024 - p[i].y;
+	o.fix = 0;
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, 300, &o, c, &err) == CC_OK, "%s", err.msg);
+	ck_assert_msg(c->final.rms < 1e-8, "rms %.3g", c->final.rms);
+	ck_assert(c->cam.mirrored && c->cam.in.beta < 0);
+	ck_assert_ptr_nonnull(strstr(err.warn, "mirrored"));
+	assert_intrinsics(&c->cam, &mir, 1e-8);
+	for (int j = 0; j < 4; j++)
+		ck_assert_double_eq_tol(c->cam.dist.k[j], cam.dist.k[j], 1e-8);
+	free(c);
+}
+END_TEST
+
+/*
+ * A fisheye fit must explain its points (design §3.10), as the DLT's gap
+ * makes the pinhole fits do: random correspondences, and a lens whose
+ * points run 15 degrees past its fold (k1 = -0.3 folds at 60.4 degrees;
+ * the points reach 75), are refused with the figure; a rig with 8 px of
+ * noise is calibrated with a warning; one within 6 degrees of the axis
+ * (0.2 px) with the narrow-field warning.  All three used to give exit 0
+ * without a word (rms 260 px, 23 px).
+ */
+START_TEST(test_fisheye_not_credible)
+{
+	tu_rng r;
+	cc_camera cam;
+	cc_corr p[400];
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = lens_opts(CC_DIST_FISHEYE, 0);
+	cc_status want = _i < 2 ? CC_ERR_DEGENERATE : CC_OK;
+	cc_error err;
+
+	tu_seed(&r, 1270 + (unsigned)_i);
+	for (int i = 0; i < 400; i++) {
+		if (_i == 0) { /* random */
+			p[i].X = tu_uniform(&r, -1, 1), p[i].Y = tu_uniform(&r, -1, 1);
+			p[i].Z = tu_uniform(&r, -1, 1);
+			p[i].x = tu_uniform(&r, 0, 640), p[i].y = tu_uniform(&r, 0, 480);
+		} else if (_i == 1) { /* past the fold, camera frame shifted */
+			double th = sqrt(tu_uniform(&r, 0, 1)) * 75 * 3.14159265358979 /
+			            180, ph = tu_uniform(&r, 0, 2 * 3.14159265358979);
+			double d = tu_uniform(&r, 1, 3), td = th * (1 - 0.3 * th * th);
+			p[i].X = d * sin(th) * cos(ph) + 0.1;
+			p[i].Y = d * sin(th) * sin(ph) + 0.2;
+			p[i].Z = d * cos(th) + 0.3;
+			p[i].x = 640 + 300 * td * cos(ph);
+			p[i].y = 480 + 300 * td * sin(ph);
+		}
+	}
+	if (_i >= 2) {
+		tu_fisheye_camera(&r, &cam);
+		ck_assert_int_eq(tu_fisheye_points(&r, &cam, _i == 2 ? 160 : 12,
+		                                   400, _i == 2 ? 8 : 0.2, p), 0);
+	}
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, 400, &o, c, &err) == want, "%s", err.msg);
+	ck_assert_msg(strstr(want == CC_OK ? err.warn : err.msg, _i == 3
+	                     ? "degrees off the axis" : "of the pixels' spread")
+	              != NULL, "'%s' '%s'", err.msg, err.warn);
+	free(c);
+}
+END_TEST
+
+/*
+ * The sigma are warned about where the linearisation cannot hold (design
+ * §4.7), and only there: a brown rig of 300 points is quiet; the rational
+ * model on one rig (the scaled normal matrix's condition ~1e11: at 0.3 px
+ * k1 came 60 sigma from the truth in most draws) and brown on 10 points
+ * (8 degrees of freedom: |z| > 3 in 13 % of draws) are warned about.
+ * Neither was before.
+ */
+START_TEST(test_sigma_warned)
+{
+	static const char *const want[] = { NULL, "nearly dependent",
+	                                    "degrees of freedom" };
+	static const size_t npts[] = { 300, 300, 10 };
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = lens_opts(_i == 1 ? CC_DIST_RATIONAL : CC_DIST_BROWN, 0);
+	cc_error err;
+
+	tu_seed(&r, 1290 + (unsigned)_i);
+	lens_camera(&r, _i == 1 ? CC_DIST_RATIONAL : CC_DIST_BROWN, 0, &cam);
+	p = rig(&r, &cam, npts[_i], 0.3);
+	if (_i == 2)
+		o.nrad = 2, o.tangential = 0;
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, npts[_i], &o, c, &err) == CC_OK, "%s",
+	              err.msg);
+	ck_assert(c->lm.cov_ok);
+	if (want[_i] == NULL)
+		ck_assert_msg(err.warn[0] == '\0', "'%s'", err.warn);
+	else
+		ck_assert_msg(strstr(err.warn, want[_i]) != NULL, "'%s'", err.warn);
+	free(p);
+	free(c);
+}
+END_TEST
+
+/*
  * Monte Carlo of every free coefficient: one camera and rig, 150 noise
  * draws; the spread of each estimate matches its mean reported sigma
  * within 20% (a 150-sample standard deviation scatters by about 6%).
@@ -769,10 +984,15 @@ static Suite *calib_suite(void)
 	tcase_add_test(t, test_options_checked);
 	tcase_add_loop_test(t, test_outliers, 0, 8);
 	tcase_add_test(t, test_reject_clean);
+	tcase_add_loop_test(t, test_reject_tight, 0, 2);
 	tcase_add_test(t, test_ransac_few_points);
 	tcase_add_loop_test(t, test_exact_opencv_models, 0, 10);
 	tcase_add_loop_test(t, test_fisheye_rig, 0, 6);
 	tcase_add_test(t, test_fisheye_planar_refused);
+	tcase_add_loop_test(t, test_fisheye_world_origin, 0, 6);
+	tcase_add_loop_test(t, test_fisheye_mirrored, 0, 2);
+	tcase_add_loop_test(t, test_fisheye_not_credible, 0, 4);
+	tcase_add_loop_test(t, test_sigma_warned, 0, 3);
 	tcase_add_loop_test(t, test_monte_carlo_lens, 0, 3);
 	tcase_set_timeout(t, 60);
 	suite_add_tcase(s, t);

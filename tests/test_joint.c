@@ -256,6 +256,151 @@ START_TEST(test_rig_two_views)
 }
 END_TEST
 
+/*
+ * Three 3D rigs of one camera, the second's pixels saved with y up: the
+ * views are not of one pixel frame, and the joint calibration refuses
+ * them (the DLTs' handedness differ; a fisheye's fit is not credible).
+ * It used to return fx 1387 for 600 at 13 px with exit 0.
+ */
+START_TEST(test_rig_mirrored_view)
+{
+	cc_corr pts[3][150];
+	cc_view_data d[3];
+	cc_view_result vr[3];
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_camera K;
+	cc_error err;
+	tu_rng r;
+
+	tu_seed(&r, 40 + (unsigned)_i);
+	if (_i == 0) {
+		tu_camera(&r, 0, 1, &K);
+	} else {
+		tu_fisheye_camera(&r, &K);
+		cc_calib_opts_dist(&o, CC_DIST_FISHEYE);
+	}
+	for (int k = 0; k < 3; k++) {
+		if (k > 0)
+			tu_rotation(&r, K.R);
+		if (_i == 0)
+			ck_assert_int_eq(tu_points(&r, &K, 1, 150, 0.2, pts[k]), 0);
+		else
+			ck_assert_int_eq(tu_fisheye_points(&r, &K, 160, 150, 0.2,
+			                                   pts[k]), 0);
+		for (int i = 0; k == 1 && i < 150; i++)
+			pts[k][i].y = 2 * K.in.y0 - pts[k][i].y;
+		d[k].pts = pts[k], d[k].n = 150;
+	}
+	memset(&err, 0, sizeof err);
+	ck_assert_int_eq(cc_calibrate_joint(d, 3, &o, c, vr, &err),
+	                 CC_ERR_DEGENERATE);
+	ck_assert_ptr_nonnull(strstr(err.msg, _i == 0 ? "mirrored against"
+	                                              : "pixels' spread"));
+	free(c);
+}
+END_TEST
+
+/*
+ * Three 9 x 6 boards (30 mm) 0.6 m away, each turned 0.02 or _i = 1: 0.1
+ * rad off the fronto-parallel pose about a different axis, brown lens,
+ * 0.2 px.  Nearly parallel boards leave the focal length to
+ * foreshortening: the refinement stopped in a local minimum (fx 4277
+ * for 600, the cost above the truth's), and nothing was said.  Now the
+ * profile test finds the lower minimum (design §4.7): the cost is at most
+ * that of the true cameras; and the set is warned about as nearly
+ * parallel (design §7.5).  At 0.1 rad it is not.
+ */
+START_TEST(test_parallel_boards)
+{
+	enum { N9 = 54 };
+	const double a = _i ? 0.1 : 0.02;
+	const double w[3][3] = { { a, 0, 0 }, { 0, a, 0.5 }, { -a, 0.6 * a, 1 } };
+	const double tt[3][3] = { { 0, 0, 0.6 }, { 0.02, 0, 0.6 },
+	                          { 0, 0.02, 0.6 } };
+	cc_corr p[3][N9];
+	cc_view_data d[3];
+	cc_view_result vr[3];
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_camera K, pose;
+	cc_error err;
+	double sse = 0;
+	tu_rng r;
+
+	memset(&K, 0, sizeof K);
+	K.in.alpha = K.in.beta = 600, K.in.theta_deg = 90;
+	K.in.x0 = 320, K.in.y0 = 240;
+	K.dist.model = CC_DIST_BROWN, K.dist.nrad = 2;
+	K.dist.k[0] = -0.2, K.dist.k[1] = 0.08;
+	tu_seed(&r, 352);
+	for (int v = 0; v < 3; v++) {
+		pose = K;
+		cc_rodrigues(w[v], pose.R);
+		for (int i = 0; i < 3; i++) /* the board's centre at tt */
+			pose.t[i] = tt[v][i] - (pose.R[i][0] * 0.12 +
+			                        pose.R[i][1] * 0.075);
+		for (int j = 0; j < N9; j++) {
+			double P[3] = { 0.03 * (j % 9), 0.03 * (j / 9), 0 }, x[2], e[2];
+			ck_assert_int_eq(cc_project(&pose, P, x), CC_OK);
+			p[v][j].X = P[0], p[v][j].Y = P[1], p[v][j].Z = 0;
+			p[v][j].x = x[0] + 0.2 * tu_gauss(&r);
+			p[v][j].y = x[1] + 0.2 * tu_gauss(&r);
+			ck_assert_int_eq(cc_residual(&pose, &p[v][j], e), CC_OK);
+			sse += e[0] * e[0] + e[1] * e[1];
+		}
+		d[v].pts = p[v], d[v].n = N9;
+	}
+	cc_calib_opts_dist(&o, CC_DIST_BROWN);
+	o.fix = CC_FIX_SKEW;
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate_joint(d, 3, &o, c, vr, &err) == CC_OK, "%s",
+	              err.msg);
+	ck_assert_msg(c->final.rms <= sqrt(sse / (3 * N9)), "rms %.6f above "
+	              "the truth's %.6f (fx %.1f)", c->final.rms,
+	              sqrt(sse / (3 * N9)), c->cam.in.alpha);
+	if (_i == 0)
+		ck_assert_msg(strstr(err.warn, "nearly parallel") != NULL, "'%s'",
+		              err.warn);
+	else
+		ck_assert_msg(err.warn[0] == '\0', "'%s'", err.warn);
+	free(c);
+}
+END_TEST
+
+/*
+ * A view given twice (the same file listed again) counts twice, as a
+ * point repeated within a view does: sigma shrinks by sqrt 2 (0.8165 to
+ * 0.5735 in the report), now with a warning naming both views.
+ */
+START_TEST(test_repeated_view_warned)
+{
+	tu_rng r;
+	cc_camera cam, cam2;
+	cc_corr *p1 = malloc(100 * sizeof *p1), *p2 = malloc(100 * sizeof *p2);
+	cc_view_data d[3] = { { p1, 100 }, { p2, 100 }, { p1, 100 } };
+	cc_view_result vr[3];
+	cc_calib *j = malloc(sizeof *j);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_error err;
+
+	tu_seed(&r, 13);
+	tu_camera(&r, 0, 1, &cam);
+	cam2 = cam;
+	tu_rotation(&r, cam2.R);
+	ck_assert_int_eq(tu_points(&r, &cam, 1, 100, 0.3, p1), 0);
+	ck_assert_int_eq(tu_points(&r, &cam2, 1, 100, 0.3, p2), 0);
+	memset(&err, 0, sizeof err);
+	ck_assert_int_eq(cc_calibrate_joint(d, 2, &o, j, vr, &err), CC_OK);
+	ck_assert_ptr_null(strstr(err.warn, "repeats an earlier view"));
+	memset(&err, 0, sizeof err);
+	ck_assert_int_eq(cc_calibrate_joint(d, 3, &o, j, vr, &err), CC_OK);
+	ck_assert_msg(strstr(err.warn, "(view 3 = view 1)") != NULL, "'%s'",
+	              err.warn);
+	free(p1), free(p2), free(j);
+}
+END_TEST
+
 /* Mixed: a rig view and two board views. */
 START_TEST(test_mixed)
 {
@@ -531,6 +676,9 @@ static Suite *joint_suite(void)
 	tcase_add_test(t, test_planar_monte_carlo);
 	tcase_add_test(t, test_degenerate_views);
 	tcase_add_test(t, test_rig_two_views);
+	tcase_add_loop_test(t, test_rig_mirrored_view, 0, 2);
+	tcase_add_loop_test(t, test_parallel_boards, 0, 2);
+	tcase_add_test(t, test_repeated_view_warned);
 	tcase_add_test(t, test_mixed);
 	tcase_add_test(t, test_repeats_warned);
 	tcase_add_loop_test(t, test_fisheye_views, 0, 6);
