@@ -131,6 +131,21 @@ for cmd in project unproject; do
 	    "$([ $rc -eq 2 ]; echo $?)" "$(what)"
 done
 
+# [S11] info --sigma-map --plot and diff --plot: a failed stdout keeps the plot
+if [ -w /dev/full ]; then
+	echo OLD >m.svg
+	W info --sigma-map --image-size 768x576 --plot m.svg ref.yaml >/dev/full 2>err
+	rc=$?
+	check "[S11] info --sigma-map --plot with stdout on /dev/full: the plot kept" \
+	    "$([ $rc -eq 1 ] && [ "$(cat m.svg)" = OLD ]; echo $?)" "$(what)"
+	W diff --image-size 768x576 --plot m.svg ref.yaml ref.yaml >/dev/full 2>err
+	rc=$?
+	check "[S11] diff --plot with stdout on /dev/full: the plot kept" \
+	    "$([ $rc -eq 1 ] && [ "$(cat m.svg)" = OLD ]; echo $?)" "$(what)"
+else
+	ok "[S11] skipped: no /dev/full"
+fi
+
 # [A13] the filters and board under a file-size limit: a write error, exit 1
 yes '1 2 3' | head -2000 >p3.txt
 (ulimit -f 1; W project ref.yaml p3.txt >fx1.txt 2>err)

@@ -179,16 +179,16 @@ int cmd_diff(int argc, char **argv)
 		                    cli_display_name(argv[optind + 1])) == 0)
 			rc = compare(a, b, &da, out.f, da.plot ? plot.f : NULL);
 	}
-	if (da.plot != NULL && (rc != EXIT_OK || cli_out_commit(&plot) != 0)) {
-		if (rc == EXIT_OK)
-			rc = EXIT_FAIL;
-		else
+	if (rc == EXIT_OK) { /* the plot renamed only once stdout is out */
+		cli_out *v[2] = { &out, &plot };
+		rc = cli_out_commit_all(v, da.plot != NULL ? 2 : 1) == 0
+		             ? EXIT_OK : EXIT_FAIL;
+	} else {
+		if (opened)
+			cli_out_abort(&out);
+		if (da.plot != NULL)
 			cli_out_abort(&plot);
 	}
-	if (rc == EXIT_OK)
-		rc = cli_out_commit(&out) == 0 ? EXIT_OK : EXIT_FAIL;
-	else if (opened)
-		cli_out_abort(&out);
 	if (a != NULL)
 		cli_free_camera(a);
 	if (b != NULL)

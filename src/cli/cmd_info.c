@@ -483,14 +483,16 @@ int cmd_info(int argc, char **argv)
 			rc = EXIT_OK;
 		}
 	}
-	if (rc == EXIT_OK && ia.plot != NULL && cli_out_commit(&plot) != 0)
-		rc = EXIT_FAIL;
-	else if (rc != EXIT_OK && ia.plot != NULL)
-		cli_out_abort(&plot);
-	if (rc == EXIT_OK)
-		rc = cli_out_commit(&out) == 0 ? EXIT_OK : EXIT_FAIL;
-	else if (opened)
-		cli_out_abort(&out);
+	if (rc == EXIT_OK) { /* the plot renamed only once stdout is out */
+		cli_out *v[2] = { &out, &plot };
+		rc = cli_out_commit_all(v, ia.plot != NULL ? 2 : 1) == 0
+		             ? EXIT_OK : EXIT_FAIL;
+	} else {
+		if (opened)
+			cli_out_abort(&out);
+		if (ia.plot != NULL)
+			cli_out_abort(&plot);
+	}
 	if (cal != NULL)
 		cli_free_camera(cal);
 	free(ia.points);
