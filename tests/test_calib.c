@@ -526,6 +526,62 @@ START_TEST(test_reject_tight)
 END_TEST
 
 /*
+ * Monte Carlo of a robust loss with 20 % outliers: one brown rig of 200
+ * points, 0.3 px, a fifth of the points moved by up to 50 px (new ones
+ * each draw), 60 draws under Huber (_i = 0) and Cauchy with scale 1 px.
+ * The spread of fx, cx, cy over the mean reported sigma is 0.75 to 1.33.
+ * The sigma were scaled by sum w r^2 / (2 sum w - p), in which outliers
+ * grow: Huber's came out 4 times the spread (design §4.8).
+ */
+START_TEST(test_loss_sigma)
+{
+	enum { N = 200, TRIALS = 60 };
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *clean, *p = malloc(N * sizeof *p);
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	double sum[3] = { 0 }, sum2[3] = { 0 }, rep[3] = { 0 };
+	const int idx[3] = { CC_P_ALPHA, CC_P_X0, CC_P_Y0 };
+	cc_error err;
+
+	tu_seed(&r, 4000 + (unsigned)_i);
+	brown_camera(&r, &cam);
+	clean = rig(&r, &cam, N, 0);
+	cc_calib_opts_dist(&o, CC_DIST_BROWN);
+	o.fix = CC_FIX_SKEW;
+	o.loss = _i ? CC_LOSS_CAUCHY : CC_LOSS_HUBER;
+	o.loss_scale = 1;
+	for (int k = 0; k < TRIALS; k++) {
+		for (int i = 0; i < N; i++) {
+			p[i] = clean[i];
+			p[i].x += 0.3 * tu_gauss(&r), p[i].y += 0.3 * tu_gauss(&r);
+			if (tu_uniform(&r, 0, 1) < 0.2)
+				p[i].x += tu_uniform(&r, -50, 50),
+				p[i].y += tu_uniform(&r, -50, 50);
+		}
+		memset(&err, 0, sizeof err);
+		ck_assert_msg(cc_calibrate(p, N, &o, c, &err) == CC_OK, "%s",
+		              err.msg);
+		for (int j = 0; j < 3; j++) {
+			double v = idx[j] == CC_P_ALPHA ? c->cam.in.alpha
+			         : idx[j] == CC_P_X0 ? c->cam.in.x0 : c->cam.in.y0;
+			sum[j] += v, sum2[j] += v * v;
+			rep[j] += c->sigma[idx[j]] / TRIALS;
+		}
+	}
+	for (int j = 0; j < 3; j++) {
+		double sd = sqrt((sum2[j] - sum[j] * sum[j] / TRIALS) / (TRIALS - 1));
+		printf("loss %s: %s spread/sigma %.3f\n", _i ? "cauchy" : "huber",
+		       (const char *[]){ "fx", "cx", "cy" }[j], sd / rep[j]);
+		ck_assert_double_gt(sd / rep[j], 0.75);
+		ck_assert_double_lt(sd / rep[j], 1.33);
+	}
+	free(clean), free(p), free(c);
+}
+END_TEST
+
+/*
  * Regression (found by fuzz_calibrate, a 10 s input): RANSAC on 6 or 7
  * points drew 20000 samples of a set that has 1 or 7 distinct ones.
  */
@@ -984,6 +1040,7 @@ static Suite *calib_suite(void)
 	tcase_add_test(t, test_options_checked);
 	tcase_add_loop_test(t, test_outliers, 0, 8);
 	tcase_add_test(t, test_reject_clean);
+	tcase_add_loop_test(t, test_loss_sigma, 0, 2);
 	tcase_add_loop_test(t, test_reject_tight, 0, 2);
 	tcase_add_test(t, test_ransac_few_points);
 	tcase_add_loop_test(t, test_exact_opencv_models, 0, 10);

@@ -294,13 +294,18 @@ static void collect(const problem *pr, const double *p, const cc_calib_opts *o)
 }
 
 /*
- * The plain SSE and the weighted SSE over the points used, to scale the
- * covariance: sigma^2 = sum w r^2 / (sum of weights * 2 - p).
+ * The scale of the covariance (design §4.8): s2 = sum psi^2 /
+ * (2 sum psi' - p), psi = w |r| the influence of a point's error and psi'
+ * its slope (Huber 1 inside the scale, 0 beyond; Cauchy w^2 (1 - q/c^2)),
+ * the M-estimator's sandwich to first order.  Without a loss it is
+ * SSE / (2n - p).  The former sum w r^2 / (2 sum w - p) let an outlier's
+ * w r^2 = c |r| grow with it: under Huber with 20 % outliers the sigma
+ * came out 4 times the spread (Cauchy 1.3); now 0.9-1.0 (Cauchy 1.1-1.2).
  */
 static void residual_scale(const problem *pr, const double *p, size_t *used,
                            double *s2w, int nfree)
 {
-	double wsum = 0, wss = 0, full[NS];
+	double wss = 0, dsum = 0, full[NS];
 	cci_model_view sh;
 
 	*used = 0;
@@ -311,18 +316,23 @@ static void residual_scale(const problem *pr, const double *p, size_t *used,
 		cci_model_view mv;
 		prepare(pr, v, &sh, p, &mv);
 		for (size_t k = 0; k < vw->n; k++) {
-			double r[2], w;
+			double r[2], w, q;
 			if (vw->mask && !vw->mask[k])
 				continue;
 			if (cci_model_residual_v(&mv, &vw->pts[k], r, NULL) != 0)
 				continue;
-			loss(pr, r[0] * r[0] + r[1] * r[1], &w);
-			wss += w * (r[0] * r[0] + r[1] * r[1]);
-			wsum += w;
+			q = r[0] * r[0] + r[1] * r[1];
+			loss(pr, q, &w);
+			wss += w * w * q;
+			/* psi' of the point error: Huber 1 inside, 0 beyond;
+			   Cauchy w^2 (1 - q / c^2) */
+			dsum += pr->loss == CC_LOSS_HUBER ? (q <= pr->c2 ? 1 : 0)
+			      : pr->loss == CC_LOSS_CAUCHY ? w * w * (1 - q / pr->c2)
+			      : 1;
 			(*used)++;
 		}
 	}
-	*s2w = 2 * wsum > nfree ? wss / (2 * wsum - nfree) : 0;
+	*s2w = dsum > 0 && 2 * dsum > nfree ? wss / (2 * dsum - nfree) : 0;
 }
 
 static void uncertainty(const problem *pr, const double *p, double *cov,
