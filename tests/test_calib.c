@@ -582,6 +582,41 @@ START_TEST(test_loss_sigma)
 END_TEST
 
 /*
+ * --fix-center holds the linear estimate, which a strong lens biases: a
+ * brown rig (k1 -0.2) is calibrated with a warning giving the distance to
+ * the centre the data put; a pinhole rig (no distortion: the linear
+ * centre is unbiased) without one.  Nothing was said before (design
+ * §3.5).
+ */
+START_TEST(test_fix_center_biased)
+{
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_error err;
+
+	tu_seed(&r, 90 + (unsigned)_i);
+	brown_camera(&r, &cam);
+	if (_i == 1)
+		memset(&cam.dist, 0, sizeof cam.dist);
+	p = rig(&r, &cam, 300, 0.3);
+	cc_calib_opts_dist(&o, CC_DIST_BROWN);
+	o.fix = CC_FIX_SKEW | CC_FIX_CENTER;
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, 300, &o, c, &err) == CC_OK, "%s", err.msg);
+	if (_i == 0)
+		ck_assert_msg(strstr(err.warn, "fixed principal point") != NULL,
+		              "'%s'", err.warn);
+	else
+		ck_assert_msg(err.warn[0] == '\0', "'%s'", err.warn);
+	free(p);
+	free(c);
+}
+END_TEST
+
+/*
  * Regression (found by fuzz_calibrate, a 10 s input): RANSAC on 6 or 7
  * points drew 20000 samples of a set that has 1 or 7 distinct ones.
  */
@@ -1041,6 +1076,7 @@ static Suite *calib_suite(void)
 	tcase_add_loop_test(t, test_outliers, 0, 8);
 	tcase_add_test(t, test_reject_clean);
 	tcase_add_loop_test(t, test_loss_sigma, 0, 2);
+	tcase_add_loop_test(t, test_fix_center_biased, 0, 2);
 	tcase_add_loop_test(t, test_reject_tight, 0, 2);
 	tcase_add_test(t, test_ransac_few_points);
 	tcase_add_loop_test(t, test_exact_opencv_models, 0, 10);

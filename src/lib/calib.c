@@ -525,6 +525,41 @@ void cci_warn_repeats(const cc_corr *pts, size_t n, int view, cc_error *err)
 	         in, k, n, k == 1 ? "s" : "", first + 1, of + 1);
 }
 
+/*
+ * --fix-center holds the principal point at the linear estimate, which
+ * distortion biases (the DLT has none): 32 px off under a strong brown
+ * lens, p1 then 4 sigma off in 97 % of draws, without a word.  The fit is
+ * made once more with the centre free; when the centre the data put is
+ * more than 3 of its sigma from the fixed one, a warning gives the
+ * distance (design §3.5).
+ */
+static void centre_check(const cc_corr *pts, size_t n,
+                         const cc_calib_opts *o, const cc_calib *out,
+                         cc_error *err)
+{
+	cc_calib_opts oo = *o;
+	cc_calib *fr = malloc(sizeof *fr);
+	double dx, dy, sx, sy;
+
+	if (fr == NULL)
+		return;
+	cci_calib_init(fr, n);
+	oo.fix &= ~CC_FIX_CENTER;
+	if (fit(pts, n, NULL, &oo, fr, NULL) == CC_OK && fr->lm.cov_ok) {
+		dx = fr->cam.in.x0 - out->cam.in.x0;
+		dy = fr->cam.in.y0 - out->cam.in.y0;
+		sx = fr->sigma[CC_P_X0], sy = fr->sigma[CC_P_Y0];
+		if (sx > 0 && sy > 0 && hypot(dx / sx, dy / sy) > 3)
+			cci_warn(err, "the fixed principal point (the linear "
+			         "estimate) is %.3g px from the one the data put "
+			         "(%.1f sigma): fixing it biases the other "
+			         "parameters and their sigma do not show it",
+			         hypot(dx, dy), hypot(dx / sx, dy / sy));
+	}
+	cc_calib_free(fr);
+	free(fr);
+}
+
 cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
                        cc_calib *out, cc_error *err)
 {
@@ -572,6 +607,9 @@ cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
 	if (s == CC_OK && out->cam.mirrored)
 		cci_warn(err, "the pixel frame is mirrored relative to the world "
 		         "(e.g. image y measured upwards): beta is negative");
+	if (s == CC_OK && (o->fix & CC_FIX_CENTER) && o->nonlinear &&
+	    !(o->reject > 0 || o->ransac) && o->loss == CC_LOSS_NONE)
+		centre_check(pts, n, o, out, err);
 	return s;
 }
 
