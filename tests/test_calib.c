@@ -617,6 +617,57 @@ START_TEST(test_fix_center_biased)
 END_TEST
 
 /*
+ * A wide-angle rational lens (monotonic to r = 3), 400 exact points in a
+ * cone out to r = 2.5 or 3 (136 and 143 degrees): the DLT cannot follow
+ * the distortion and its raw gap is above 0.5, which refused the exact
+ * camera.  The gap is now judged on the pixels the refined lens
+ * undistorts (design §2.4): the camera comes back exactly.
+ */
+START_TEST(test_wide_rational_exact)
+{
+	static const double k[8] = { -0.1, 0.02, 0.001, 0.001, 0, 0.3, 0.01, 0 };
+	const double maxr = _i ? 3.0 : 2.5;
+	tu_rng r;
+	cc_camera cam;
+	cc_corr p[400];
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	double w[3] = { 0.2, 0.4, -0.3 };
+	cc_error err;
+
+	memset(&cam, 0, sizeof cam);
+	cam.in.alpha = cam.in.beta = 400, cam.in.theta_deg = 90;
+	cam.in.x0 = 640, cam.in.y0 = 480;
+	cam.dist.model = CC_DIST_RATIONAL, cam.dist.nrad = 3;
+	cam.dist.tangential = 1;
+	memcpy(cam.dist.k, k, sizeof k);
+	cc_rodrigues(w, cam.R);
+	cam.t[0] = 0.5, cam.t[1] = 0.2, cam.t[2] = 1;
+	tu_seed(&r, 1400 + (unsigned)_i);
+	for (int i = 0; i < 400; i++) {
+		double rr = sqrt(tu_uniform(&r, 0, 1)) * maxr;
+		double ph = tu_uniform(&r, 0, 6.283185307179586);
+		double z = tu_uniform(&r, 1, 3), Xc[3], P[3], x[2];
+		Xc[0] = rr * cos(ph) * z, Xc[1] = rr * sin(ph) * z, Xc[2] = z;
+		for (int a = 0; a < 3; a++) /* P = R^T (Xc - t) */
+			P[a] = cam.R[0][a] * (Xc[0] - cam.t[0]) +
+			       cam.R[1][a] * (Xc[1] - cam.t[1]) +
+			       cam.R[2][a] * (Xc[2] - cam.t[2]);
+		ck_assert_int_eq(cc_project(&cam, P, x), CC_OK);
+		p[i].X = P[0], p[i].Y = P[1], p[i].Z = P[2];
+		p[i].x = x[0], p[i].y = x[1];
+	}
+	cc_calib_opts_dist(&o, CC_DIST_RATIONAL);
+	o.fix = CC_FIX_SKEW;
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, 400, &o, c, &err) == CC_OK, "%s", err.msg);
+	ck_assert_msg(c->final.rms < 1e-8, "rms %.3g", c->final.rms);
+	assert_intrinsics(&c->cam, &cam, 1e-8);
+	free(c);
+}
+END_TEST
+
+/*
  * Regression (found by fuzz_calibrate, a 10 s input): RANSAC on 6 or 7
  * points drew 20000 samples of a set that has 1 or 7 distinct ones.
  */
@@ -1077,6 +1128,7 @@ static Suite *calib_suite(void)
 	tcase_add_test(t, test_reject_clean);
 	tcase_add_loop_test(t, test_loss_sigma, 0, 2);
 	tcase_add_loop_test(t, test_fix_center_biased, 0, 2);
+	tcase_add_loop_test(t, test_wide_rational_exact, 0, 2);
 	tcase_add_loop_test(t, test_reject_tight, 0, 2);
 	tcase_add_test(t, test_ransac_few_points);
 	tcase_add_loop_test(t, test_exact_opencv_models, 0, 10);

@@ -15,6 +15,7 @@
 
 #include "internal.h"
 #include "calib.h"
+#include "camera.h"
 #include "distort.h"
 #include "dlt.h"
 #include "fisheye_init.h"
@@ -526,6 +527,57 @@ void cci_warn_repeats(const cc_corr *pts, size_t n, int view, cc_error *err)
 }
 
 /*
+ * The DLT's gap after the fit, of the pixels the refined lens undistorts
+ * (design §2.4): the DLT has no distortion, and a wide-angle lens it
+ * cannot follow lifts sigma12 as a second solution would (an exact
+ * 127-degree rational rig was refused at gap 0.52).  Only when the raw
+ * gap would warn, the fit is nonlinear with a distortion, and every point
+ * undistorts; 1 when *ud was made.
+ */
+static int undistorted_dlt(const cc_corr *pts, size_t n,
+                           const unsigned char *mask, const cc_calib_opts *o,
+                           const cc_calib *out, cc_dlt_result *ud)
+{
+	const cc_camera *c = &out->cam;
+	cc_corr *q;
+	unsigned char *m;
+	double K[3][3];
+	size_t used = 0, good = 0;
+	int ok;
+
+	if (!o->nonlinear || o->affine || !(out->dlt.gap > CCI_GAP_WARN) ||
+	    c->dist.model == CC_DIST_NONE || c->dist.model == CC_DIST_FISHEYE ||
+	    !out->dlt.normalized)
+		return 0;
+	q = malloc((n ? n : 1) * sizeof *q);
+	m = malloc(n ? n : 1);
+	if (q == NULL || m == NULL) {
+		free(q), free(m);
+		return 0;
+	}
+	cc_camera_K(&c->in, K);
+	for (size_t i = 0; i < n; i++) {
+		double p[2] = { pts[i].x, pts[i].y }, xd[2], xn[2];
+		q[i] = pts[i];
+		m[i] = 0;
+		if (mask && !mask[i])
+			continue;
+		used++;
+		cc_camera_ray(&c->in, p, xd);
+		if (cc_undistort(&c->dist, xd, xn) != CC_OK)
+			continue; /* past a fold: left out */
+		q[i].x = K[0][0] * xn[0] + K[0][1] * xn[1] + K[0][2];
+		q[i].y = K[1][1] * xn[1] + K[1][2];
+		m[i] = 1, good++;
+	}
+	/* every point but a few at the edge of the lens's domain */
+	ok = good >= used - used / 20 &&
+	     cci_dlt_masked(q, n, m, o->dlt_flags, ud, NULL) == CC_OK;
+	free(q), free(m);
+	return ok;
+}
+
+/*
  * --fix-center holds the principal point at the linear estimate, which
  * distortion biases (the DLT has none): 32 px off under a strong brown
  * lens, p1 then 4 sigma off in 97 % of draws, without a word.  The fit is
@@ -591,9 +643,14 @@ cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
 	 * still holds the outliers the loss discounts, and its gap measures
 	 * them rather than the noise.
 	 */
-	if (!(o->reject > 0 || o->ransac))
-		s = cci_weak_check(s, pts, n, NULL, &out->dlt,
+	if (!(o->reject > 0 || o->ransac)) {
+		cc_dlt_result ud;
+		const cc_dlt_result *judged = &out->dlt;
+		if (s == CC_OK && undistorted_dlt(pts, n, NULL, o, out, &ud))
+			judged = &ud;
+		s = cci_weak_check(s, pts, n, NULL, judged,
 		                   !o->nonlinear || o->loss == CC_LOSS_NONE, err);
+	}
 	if (s == CC_OK && !(o->reject > 0 || o->ransac) &&
 	    o->dist == CC_DIST_FISHEYE) {
 		cci_view v = { pts, n, NULL, &out->cam };
