@@ -526,6 +526,148 @@ START_TEST(test_reject_tight)
 END_TEST
 
 /*
+ * Monte Carlo of a robust loss with 20 % outliers: one brown rig of 200
+ * points, 0.3 px, a fifth of the points moved by up to 50 px (new ones
+ * each draw), 60 draws under Huber (_i = 0) and Cauchy with scale 1 px.
+ * The spread of fx, cx, cy over the mean reported sigma is 0.75 to 1.33.
+ * The sigma were scaled by sum w r^2 / (2 sum w - p), in which outliers
+ * grow: Huber's came out 4 times the spread (design §4.8).
+ */
+START_TEST(test_loss_sigma)
+{
+	enum { N = 200, TRIALS = 60 };
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *clean, *p = malloc(N * sizeof *p);
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	double sum[3] = { 0 }, sum2[3] = { 0 }, rep[3] = { 0 };
+	const int idx[3] = { CC_P_ALPHA, CC_P_X0, CC_P_Y0 };
+	cc_error err;
+
+	tu_seed(&r, 4000 + (unsigned)_i);
+	brown_camera(&r, &cam);
+	clean = rig(&r, &cam, N, 0);
+	cc_calib_opts_dist(&o, CC_DIST_BROWN);
+	o.fix = CC_FIX_SKEW;
+	o.loss = _i ? CC_LOSS_CAUCHY : CC_LOSS_HUBER;
+	o.loss_scale = 1;
+	for (int k = 0; k < TRIALS; k++) {
+		for (int i = 0; i < N; i++) {
+			p[i] = clean[i];
+			p[i].x += 0.3 * tu_gauss(&r), p[i].y += 0.3 * tu_gauss(&r);
+			if (tu_uniform(&r, 0, 1) < 0.2)
+				p[i].x += tu_uniform(&r, -50, 50),
+				p[i].y += tu_uniform(&r, -50, 50);
+		}
+		memset(&err, 0, sizeof err);
+		ck_assert_msg(cc_calibrate(p, N, &o, c, &err) == CC_OK, "%s",
+		              err.msg);
+		for (int j = 0; j < 3; j++) {
+			double v = idx[j] == CC_P_ALPHA ? c->cam.in.alpha
+			         : idx[j] == CC_P_X0 ? c->cam.in.x0 : c->cam.in.y0;
+			sum[j] += v, sum2[j] += v * v;
+			rep[j] += c->sigma[idx[j]] / TRIALS;
+		}
+	}
+	for (int j = 0; j < 3; j++) {
+		double sd = sqrt((sum2[j] - sum[j] * sum[j] / TRIALS) / (TRIALS - 1));
+		printf("loss %s: %s spread/sigma %.3f\n", _i ? "cauchy" : "huber",
+		       (const char *[]){ "fx", "cx", "cy" }[j], sd / rep[j]);
+		ck_assert_double_gt(sd / rep[j], 0.75);
+		ck_assert_double_lt(sd / rep[j], 1.33);
+	}
+	free(clean), free(p), free(c);
+}
+END_TEST
+
+/*
+ * --fix-center holds the linear estimate, which a strong lens biases: a
+ * brown rig (k1 -0.2) is calibrated with a warning giving the distance to
+ * the centre the data put; a pinhole rig (no distortion: the linear
+ * centre is unbiased) without one.  Nothing was said before (design
+ * §3.5).
+ */
+START_TEST(test_fix_center_biased)
+{
+	tu_rng r;
+	cc_camera cam;
+	cc_corr *p;
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	cc_error err;
+
+	tu_seed(&r, 90 + (unsigned)_i);
+	brown_camera(&r, &cam);
+	if (_i == 1)
+		memset(&cam.dist, 0, sizeof cam.dist);
+	p = rig(&r, &cam, 300, 0.3);
+	cc_calib_opts_dist(&o, CC_DIST_BROWN);
+	o.fix = CC_FIX_SKEW | CC_FIX_CENTER;
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, 300, &o, c, &err) == CC_OK, "%s", err.msg);
+	if (_i == 0)
+		ck_assert_msg(strstr(err.warn, "fixed principal point") != NULL,
+		              "'%s'", err.warn);
+	else
+		ck_assert_msg(err.warn[0] == '\0', "'%s'", err.warn);
+	free(p);
+	free(c);
+}
+END_TEST
+
+/*
+ * A wide-angle rational lens (monotonic to r = 3), 400 exact points in a
+ * cone out to r = 2.5 or 3 (136 and 143 degrees): the DLT cannot follow
+ * the distortion and its raw gap is above 0.5, which refused the exact
+ * camera.  The gap is now judged on the pixels the refined lens
+ * undistorts (design §2.4): the camera comes back exactly.
+ */
+START_TEST(test_wide_rational_exact)
+{
+	static const double k[8] = { -0.1, 0.02, 0.001, 0.001, 0, 0.3, 0.01, 0 };
+	const double maxr = _i ? 3.0 : 2.5;
+	tu_rng r;
+	cc_camera cam;
+	cc_corr p[400];
+	cc_calib *c = malloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	double w[3] = { 0.2, 0.4, -0.3 };
+	cc_error err;
+
+	memset(&cam, 0, sizeof cam);
+	cam.in.alpha = cam.in.beta = 400, cam.in.theta_deg = 90;
+	cam.in.x0 = 640, cam.in.y0 = 480;
+	cam.dist.model = CC_DIST_RATIONAL, cam.dist.nrad = 3;
+	cam.dist.tangential = 1;
+	memcpy(cam.dist.k, k, sizeof k);
+	cc_rodrigues(w, cam.R);
+	cam.t[0] = 0.5, cam.t[1] = 0.2, cam.t[2] = 1;
+	tu_seed(&r, 1400 + (unsigned)_i);
+	for (int i = 0; i < 400; i++) {
+		double rr = sqrt(tu_uniform(&r, 0, 1)) * maxr;
+		double ph = tu_uniform(&r, 0, 6.283185307179586);
+		double z = tu_uniform(&r, 1, 3), Xc[3], P[3], x[2];
+		Xc[0] = rr * cos(ph) * z, Xc[1] = rr * sin(ph) * z, Xc[2] = z;
+		for (int a = 0; a < 3; a++) /* P = R^T (Xc - t) */
+			P[a] = cam.R[0][a] * (Xc[0] - cam.t[0]) +
+			       cam.R[1][a] * (Xc[1] - cam.t[1]) +
+			       cam.R[2][a] * (Xc[2] - cam.t[2]);
+		ck_assert_int_eq(cc_project(&cam, P, x), CC_OK);
+		p[i].X = P[0], p[i].Y = P[1], p[i].Z = P[2];
+		p[i].x = x[0], p[i].y = x[1];
+	}
+	cc_calib_opts_dist(&o, CC_DIST_RATIONAL);
+	o.fix = CC_FIX_SKEW;
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_calibrate(p, 400, &o, c, &err) == CC_OK, "%s", err.msg);
+	ck_assert_msg(c->final.rms < 1e-8, "rms %.3g", c->final.rms);
+	assert_intrinsics(&c->cam, &cam, 1e-8);
+	free(c);
+}
+END_TEST
+
+/*
  * Regression (found by fuzz_calibrate, a 10 s input): RANSAC on 6 or 7
  * points drew 20000 samples of a set that has 1 or 7 distinct ones.
  */
@@ -984,6 +1126,9 @@ static Suite *calib_suite(void)
 	tcase_add_test(t, test_options_checked);
 	tcase_add_loop_test(t, test_outliers, 0, 8);
 	tcase_add_test(t, test_reject_clean);
+	tcase_add_loop_test(t, test_loss_sigma, 0, 2);
+	tcase_add_loop_test(t, test_fix_center_biased, 0, 2);
+	tcase_add_loop_test(t, test_wide_rational_exact, 0, 2);
 	tcase_add_loop_test(t, test_reject_tight, 0, 2);
 	tcase_add_test(t, test_ransac_few_points);
 	tcase_add_loop_test(t, test_exact_opencv_models, 0, 10);

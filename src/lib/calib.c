@@ -15,6 +15,7 @@
 
 #include "internal.h"
 #include "calib.h"
+#include "camera.h"
 #include "distort.h"
 #include "dlt.h"
 #include "fisheye_init.h"
@@ -536,6 +537,92 @@ void cci_warn_repeats(const cc_corr *pts, size_t n, int view, cc_error *err)
 	         in, k, n, k == 1 ? "s" : "", first + 1, of + 1);
 }
 
+/*
+ * The DLT's gap after the fit, of the pixels the refined lens undistorts
+ * (design §2.4): the DLT has no distortion, and a wide-angle lens it
+ * cannot follow lifts sigma12 as a second solution would (an exact
+ * 127-degree rational rig was refused at gap 0.52).  Only when the raw
+ * gap would warn, the fit is nonlinear with a distortion, and every point
+ * undistorts; 1 when *ud was made.
+ */
+static int undistorted_dlt(const cc_corr *pts, size_t n,
+                           const unsigned char *mask, const cc_calib_opts *o,
+                           const cc_calib *out, cc_dlt_result *ud)
+{
+	const cc_camera *c = &out->cam;
+	cc_corr *q;
+	unsigned char *m;
+	double K[3][3];
+	size_t used = 0, good = 0;
+	int ok;
+
+	if (!o->nonlinear || o->affine || !(out->dlt.gap > CCI_GAP_WARN) ||
+	    c->dist.model == CC_DIST_NONE || c->dist.model == CC_DIST_FISHEYE ||
+	    !out->dlt.normalized)
+		return 0;
+	q = malloc((n ? n : 1) * sizeof *q);
+	m = malloc(n ? n : 1);
+	if (q == NULL || m == NULL) {
+		free(q), free(m);
+		return 0;
+	}
+	cc_camera_K(&c->in, K);
+	for (size_t i = 0; i < n; i++) {
+		double p[2] = { pts[i].x, pts[i].y }, xd[2], xn[2];
+		q[i] = pts[i];
+		m[i] = 0;
+		if (mask && !mask[i])
+			continue;
+		used++;
+		cc_camera_ray(&c->in, p, xd);
+		if (cc_undistort(&c->dist, xd, xn) != CC_OK)
+			continue; /* past a fold: left out */
+		q[i].x = K[0][0] * xn[0] + K[0][1] * xn[1] + K[0][2];
+		q[i].y = K[1][1] * xn[1] + K[1][2];
+		m[i] = 1, good++;
+	}
+	/* every point but a few at the edge of the lens's domain */
+	ok = good >= used - used / 20 &&
+	     cci_dlt_masked(q, n, m, o->dlt_flags, ud, NULL) == CC_OK;
+	free(q), free(m);
+	return ok;
+}
+
+/*
+ * --fix-center holds the principal point at the linear estimate, which
+ * distortion biases (the DLT has none): 32 px off under a strong brown
+ * lens, p1 then 4 sigma off in 97 % of draws, without a word.  The fit is
+ * made once more with the centre free; when the centre the data put is
+ * more than 3 of its sigma from the fixed one, a warning gives the
+ * distance (design §3.5).
+ */
+static void centre_check(const cc_corr *pts, size_t n,
+                         const cc_calib_opts *o, const cc_calib *out,
+                         cc_error *err)
+{
+	cc_calib_opts oo = *o;
+	cc_calib *fr = malloc(sizeof *fr);
+	double dx, dy, sx, sy;
+
+	if (fr == NULL)
+		return;
+	cci_calib_init(fr, n);
+	oo.fix &= ~CC_FIX_CENTER;
+	if (fit(pts, n, NULL, &oo, fr, NULL) == CC_OK && fr->lm.cov_ok) {
+		dx = fr->cam.in.x0 - out->cam.in.x0;
+		dy = fr->cam.in.y0 - out->cam.in.y0;
+		sx = fr->sigma[CC_P_X0], sy = fr->sigma[CC_P_Y0];
+		if (sx > 0 && sy > 0 && hypot(dx / sx, dy / sy) > 3)
+			cci_warn(err, "the fixed principal point (the linear "
+			         "estimate) is %.3g px from the one the data put "
+			         "(%.1f sigma): fixing it biases the other "
+			         "parameters and their sigma do not show it",
+			         hypot(dx, dy), hypot(dx / sx, dy / sy));
+	}
+	cc_calib_free(fr);
+	free(fr);
+}
+
 cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
                        cc_calib *out, cc_error *err)
 {
@@ -567,9 +654,14 @@ cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
 	 * still holds the outliers the loss discounts, and its gap measures
 	 * them rather than the noise.
 	 */
-	if (!(o->reject > 0 || o->ransac))
-		s = cci_weak_check(s, pts, n, NULL, &out->dlt,
+	if (!(o->reject > 0 || o->ransac)) {
+		cc_dlt_result ud;
+		const cc_dlt_result *judged = &out->dlt;
+		if (s == CC_OK && undistorted_dlt(pts, n, NULL, o, out, &ud))
+			judged = &ud;
+		s = cci_weak_check(s, pts, n, NULL, judged,
 		                   !o->nonlinear || o->loss == CC_LOSS_NONE, err);
+	}
 	if (s == CC_OK && !(o->reject > 0 || o->ransac) &&
 	    o->dist == CC_DIST_FISHEYE) {
 		cci_view v = { pts, n, NULL, &out->cam };
@@ -583,6 +675,9 @@ cc_status cc_calibrate(const cc_corr *pts, size_t n, const cc_calib_opts *o,
 	if (s == CC_OK && out->cam.mirrored)
 		cci_warn(err, "the pixel frame is mirrored relative to the world "
 		         "(e.g. image y measured upwards): beta is negative");
+	if (s == CC_OK && (o->fix & CC_FIX_CENTER) && o->nonlinear &&
+	    !(o->reject > 0 || o->ransac) && o->loss == CC_LOSS_NONE)
+		centre_check(pts, n, o, out, err);
 	return s;
 }
 
