@@ -211,13 +211,14 @@ check "[P17] -O with DIR/a.yaml a link to DIR/b.yaml: refused" \
     "$([ $rc -eq 2 ] && [ ! -e d/b.yaml ]; echo $?)" "$(what)"
 
 # [P12] closed standard error: messages never go into the camera file
+# (run directly: valgrind cannot start without its standard error)
 cat "$SAMPLE" "$SAMPLE" >dup.txt
-W calibrate -o e.yaml -v dup.txt 2>&- >out
+"$CAMCAL" calibrate -o e.yaml -v dup.txt 2>&- >out
 rc=$?
 check "[P12] stderr closed, -v and a warning: the camera file is YAML only" \
     "$([ $rc -eq 0 ] && ! grep -q 'warning\|points, nonlinear fit' e.yaml && W info e.yaml >/dev/null 2>&1; echo $?)" "exit $rc, $(head -n 1 e.yaml)"
 mkdir d2
-W calibrate -O d2 -v "$SAMPLE" 2>&- >out
+"$CAMCAL" calibrate -O d2 -v "$SAMPLE" 2>&- >out
 check "[P12] stderr closed, -O -v: the camera file is YAML only" \
     "$(! grep -q 'nonlinear fit' d2/sample.yaml && W info d2/sample.yaml >/dev/null 2>&1; echo $?)" "$(head -n 1 d2/sample.yaml)"
 
