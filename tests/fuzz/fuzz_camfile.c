@@ -4,6 +4,7 @@
  * that format's seed corpus; a file the reader accepts is written back in
  * its own format and read again, and must give the same camera.
  */
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -16,6 +17,26 @@
 #endif
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
+
+/*
+ * Bit for bit, but for a skewed camera (OpenCV's fisheye K01): the angle
+ * in degrees cannot give back every K01, so there theta and beta, which
+ * carry it, must agree to 1e-12 relative (camcal(5), the fisheye layout).
+ */
+static int close_to(double a, double b)
+{
+	return fabs(a - b) <= 1e-12 * fmax(fabs(a), fabs(b));
+}
+
+static int same_intrinsics(const cc_intrinsics *a, const cc_intrinsics *b)
+{
+	if (memcmp(a, b, sizeof *a) == 0)
+		return 1;
+	return a->theta_deg != 90 && a->alpha == b->alpha &&
+	       a->x0 == b->x0 && a->y0 == b->y0 &&
+	       close_to(a->theta_deg, b->theta_deg) &&
+	       close_to(a->beta, b->beta);
+}
 
 static void roundtrip(const cc_calib *c, cc_format fmt)
 {
@@ -38,7 +59,7 @@ static void roundtrip(const cc_calib *c, cc_format fmt)
 	if (d != NULL && m != NULL) {
 		if (cc_camera_read(m, "again", d, NULL, &err) != CC_OK)
 			__builtin_trap(); /* we must read what we write */
-		if (memcmp(&d->cam.in, &c->cam.in, sizeof c->cam.in) != 0)
+		if (!same_intrinsics(&d->cam.in, &c->cam.in))
 			__builtin_trap();
 		/* and the lens, every coefficient to the bit */
 		if (d->cam.dist.model != c->cam.dist.model ||
