@@ -158,6 +158,38 @@ while read -r name model th f k; do
 	    "$([ $rc -eq 0 ] && le "$w" 1e-9; echo $?)" "$(what)"
 done <lenses
 
+# Lens models that are the identity, or nearly, far from the axis: OpenCV
+# files with every radial term 0 (a ROS rectified camera's D = 0), 8 and
+# 14 zeros, tangential terms only, tilt only, k1 = 1e-300.  The map is
+# one-to-one well past normalised radius 1 (45 degrees): points out to
+# radius 8 project and come back as their unit rays.
+ocv() {
+	printf '%%YAML:1.0\n---\nimage_width: 768\nimage_height: 576\ncamera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: [800, 0, 400, 0, 780, 300, 0, 0, 1]\ndistortion_coefficients: !!opencv-matrix\n  rows: 1\n  cols: %d\n  dt: d\n  data: [%s]\n' \
+	    "$(echo "$2" | awk -F, '{ print NF }')" "$2" >"$1.yaml"
+}
+awk 'BEGIN { for (i = 0; i <= 40; i++) for (j = 0; j < 6; j++) {
+	r = i * 0.2; ph = j * 1.0471975511965976 + 0.3
+	x = r * cos(ph); y = r * sin(ph); n = sqrt(x * x + y * y + 1)
+	printf "%.17g %.17g %.17g\n", x, y, 1 >"flat.P"
+	printf "%.17g %.17g %.17g\n", x / n, y / n, 1 / n >"flat.ray" } }'
+while read -r name k; do
+	ocv "$name" "$k"
+	run project "$name.yaml" flat.P
+	if [ $rc -ne 0 ]; then fail "$name: project" "$(what)"; continue; fi
+	mv out "$name.px"
+	run unproject "$name.yaml" "$name.px"
+	w=$(worst out flat.ray)
+	check "$name: every pixel out to normalised radius 8 has its ray (worst $w)" \
+	    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = "$(wc -l <flat.ray)" ] && le "$w" 1e-12; echo $?)" "$(what)"
+done <<'EOF'
+zero5 0, 0, 0, 0, 0
+zero8 0, 0, 0, 0, 0, 0, 0, 0
+zero14 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0
+tangential 0, 0, 0.001, 0.001, 0
+tilt-only 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.01, -0.015
+k1-1e-300 1e-300, 0, 0, 0, 0
+EOF
+
 # A calibrated camera, beyond the region its points cover: the sample's
 # pixels span about 100-700 x 40-560; a grid over -200..1000 x -200..800
 # goes to world rays (200 units out along each), back to pixels through

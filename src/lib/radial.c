@@ -178,8 +178,10 @@ static int radial_start(const cci_dist *d, const double u[2], double x[2])
 		x[0] = x[1] = 0;
 		return 0;
 	}
+	/* g(hi) > rho strictly: the identity (every radial term 0) has
+	   g(rho) == rho, which is no bracket */
 	if (hi == HUGE_VAL)
-		for (hi = fmax(rho, 1); radial_g(d, hi, &dg) < rho && hi < 1e150;)
+		for (hi = fmax(rho, 1); !(radial_g(d, hi, &dg) > rho) && hi < 1e150;)
 			hi *= 2;
 	/* a fold at a rational pole is its root to the last bit, which may
 	   lie a bit past the pole (g of the wrong sign there): step inside */
