@@ -190,6 +190,34 @@ tilt-only 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.01, -0.015
 k1-1e-300 1e-300, 0, 0, 0, 0
 EOF
 
+# Far from the axis the inverses' test is relative (design 3.9): a brown
+# lens without a fold (g increases on [0, inf)) maps every pixel, out to
+# 1e100 pixels, and a fisheye theta_d = theta + theta^9 every angle to
+# 179 degrees, where theta_d is 1e4 and one ulp of it 2e-12.
+ocv farbrown '-0.19435596922158474, 0.04113836013511888, 0, 0, 0'
+awk 'BEGIN { for (e = 3; e <= 100; e += 0.5) for (y = 0; y < 6; y++) printf "%.17g %d\n", 10 ^ e, y }' >far.px
+run unproject farbrown.yaml far.px
+cp out far.ray
+run project farbrown.yaml far.ray
+w=$(paste -d ' ' far.px out | awk '{ d = ($3 - $1) / $1; e = ($4 - $2) / $1
+	if (d < 0) d = -d; if (e < 0) e = -e; if (d > w) w = d; if (e > w) w = e }
+	END { printf "%.3g\n", w + 0 }')
+check "brown without a fold: pixels out to 1e100 have rays, and project them back (worst $w relative)" \
+    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = "$(wc -l <far.px)" ] && le "$w" 1e-12; echo $?)" "$(what)"
+camera farfish fisheye 90 300 "0, 0, 0, 1"
+awk 'BEGIN { pi = atan2(0, -1); for (i = 0; i <= 179; i++) for (j = 0; j < 4; j++) {
+	th = i * pi / 180; ph = j * pi / 2 + 0.2
+	printf "%.17g %.17g %.17g\n", sin(th) * cos(ph), sin(th) * sin(ph), cos(th) } }' >farfish.ray
+awk -v p="$(cat farfish.pose)" '{ split(p, r, " ")
+	printf "%.17g %.17g %.17g\n", r[1] + r[4] * $1 + r[7] * $2 + r[10] * $3,
+	    r[2] + r[5] * $1 + r[8] * $2 + r[11] * $3, r[3] + r[6] * $1 + r[9] * $2 + r[12] * $3 }' farfish.ray >farfish.P
+run project farfish.yaml farfish.P
+mv out farfish.px
+run unproject farfish.yaml farfish.px
+w=$(worst out farfish.ray)
+check "fisheye theta + theta^9: every angle to 179 degrees has its ray (worst $w)" \
+    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = "$(wc -l <farfish.ray)" ] && le "$w" 1e-12; echo $?)" "$(what)"
+
 # A calibrated camera, beyond the region its points cover: the sample's
 # pixels span about 100-700 x 40-560; a grid over -200..1000 x -200..800
 # goes to world rays (200 units out along each), back to pixels through

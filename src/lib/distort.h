@@ -60,6 +60,14 @@ typedef struct {
 	cci_inv inverse;
 } cci_dist_desc;
 
+/*
+ * The inverses' convergence test (design §3.9): the model's value at the
+ * solution within CCI_INVERSE_TOL max(1, |target|) of the target, in
+ * normalised units (brown's |u|, fisheye's theta_d); relative, because
+ * far out one ulp of |target| is more than an absolute 1e-12.
+ */
+#define CCI_INVERSE_TOL 1e-12
+
 /* Slots of the extra terms. */
 #define CCI_PRISM_SLOTS (0xfu << CCI_S1)
 #define CCI_TILT_SLOTS (3u << CCI_TX)

@@ -119,7 +119,8 @@ static int solve_theta(const cci_dist *d, double target, double *th)
 		t = tn;
 	}
 	*th = t;
-	return fabs(theta_d(d->k, t, NULL) - target) <= 1e-12 ? 0 : -1;
+	return fabs(theta_d(d->k, t, NULL) - target) <=
+	       CCI_INVERSE_TOL * fmax(1, target) ? 0 : -1;
 }
 
 int cci_fisheye_inverse(const cci_dist *d, const double xd[2], double ray[3])

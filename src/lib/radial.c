@@ -165,6 +165,32 @@ static double radial_g(const cci_dist *d, double r, double *dg)
 }
 
 /*
+ * Without a fold g increases on [0, inf): a bracket [lo, hi] of rho,
+ * g(lo) <= rho < g(hi), grown by doubling from max(rho, 1) and, far out
+ * where g(rho) > rho already (a pincushion, or k2 r^5 at 1e9 pixels),
+ * shrunk by halving, so that Newton starts within a factor 2 (from rho
+ * itself a quintic needs a step for each 20% of the distance).  g(hi) >
+ * rho strictly: the identity (every radial term 0) has g(rho) == rho.
+ */
+static void radial_bracket(const cci_dist *d, double rho, double *lo,
+                           double *hi)
+{
+	double dg;
+
+	*hi = fmax(rho, 1);
+	if (radial_g(d, *hi, &dg) <= rho) {
+		while (radial_g(d, *hi, &dg) <= rho && *hi < 1e150)
+			*lo = *hi, *hi *= 2;
+		return;
+	}
+	/* g > rho, or not finite (r^2 overflows past 1e154) */
+	while (*hi > 1 && !(radial_g(d, *hi / 2, &dg) <= rho))
+		*hi /= 2;
+	if (*hi > 1)
+		*lo = *hi / 2;
+}
+
+/*
  * The start of the Newton iteration: the radial part inverted exactly on
  * [0, fold) (it increases there), in the direction of u.  Starting from
  * u itself fails for a strong pincushion, whose u can lie past the fold.
@@ -178,11 +204,8 @@ static int radial_start(const cci_dist *d, const double u[2], double x[2])
 		x[0] = x[1] = 0;
 		return 0;
 	}
-	/* g(hi) > rho strictly: the identity (every radial term 0) has
-	   g(rho) == rho, which is no bracket */
 	if (hi == HUGE_VAL)
-		for (hi = fmax(rho, 1); !(radial_g(d, hi, &dg) > rho) && hi < 1e150;)
-			hi *= 2;
+		radial_bracket(d, rho, &lo, &hi);
 	/* a fold at a rational pole is its root to the last bit, which may
 	   lie a bit past the pole (g of the wrong sign there): step inside */
 	g = radial_g(d, hi, &dg);
@@ -240,7 +263,8 @@ static int newton(const cci_dist *d, const double u[2], double x[2])
 	}
 	if (cci_radial_point(d, x[0], x[1], f, J, NULL) != 0)
 		return -1;
-	return hypot(f[0] - u[0], f[1] - u[1]) <= 1e-12 &&
+	return hypot(f[0] - u[0], f[1] - u[1]) <=
+	       CCI_INVERSE_TOL * fmax(1, hypot(u[0], u[1])) &&
 	       J[0][0] * J[1][1] - J[0][1] * J[1][0] > 0 ? 0 : -1;
 }
 
