@@ -312,7 +312,8 @@ cc_status cc_project(const cc_camera *cam, const double P[3], double p[2]);
 /*
  * The inverse of cc_project without the pose: the unit ray (X, Y, Z) of
  * the camera frame that projects to pixel p, by K^-1 (skew included) and
- * cc_undistort_ray (design §3.9: converged to 1e-12 in normalised units).
+ * cc_undistort_ray (design §3.9: converged to 1e-12 max(1, |x_d|) in
+ * normalised units).
  * A fisheye pixel past 90 degrees gives Z < 0.  CC_ERR_NUMERIC for a
  * pixel that is not finite, past the fold of the model or where the
  * inverse does not converge; CC_ERR_INVAL for a model that does not
@@ -361,7 +362,7 @@ cc_status cc_distort(const cc_distortion *d, const double xn[2],
 /*
  * The inverse: the ideal normalised point xn whose distortion is xd,
  * by a converged Newton iteration (design §3.9): |D(xn) - xd| <= 1e-12
- * in normalised units, on the branch of the model that starts at the
+ * max(1, |xd|) in normalised units, on the branch of the model that starts at the
  * optical axis.  CC_ERR_NUMERIC where there is none: past the fold of
  * the model (cc_dist_fold), where Newton does not converge, and for a
  * fisheye ray at or past 90 degrees (cc_undistort_ray gives it).

@@ -218,6 +218,21 @@ w=$(worst out farfish.ray)
 check "fisheye theta + theta^9: every angle to 179 degrees has its ray (worst $w)" \
     "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = "$(wc -l <farfish.ray)" ] && le "$w" 1e-12; echo $?)" "$(what)"
 
+# A pinhole's pixels far out: the ray (x_d, 1) is scaled before it is
+# normalised, so a pixel at 1e200 (whose squares overflow) still gives a
+# unit ray along x_d, in front (z > 0), never 0 0 0.
+printf '1e100 245\n1e200 245\n-1e300 245\n330 1e306\n' >huge.px
+run unproject none.yaml huge.px
+check "none: pixels out to 1e306 give unit rays along the pixel, z > 0" \
+    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = 4 ] && awk -v s="1 1 -1 0" -v t="0 0 0 1" '
+	BEGIN { split(s, a, " "); split(t, b, " ") }
+	{ n = $1 * $1 + $2 * $2 + $3 * $3; d = n - 1; if (d < 0) d = -d
+	  if (d > 1e-15 || !($3 > 0) || $1 != a[NR] || $2 != b[NR]) bad++ }
+	END { exit bad > 0 }' out; echo $?)" "$(what), $(tr '\n' '|' <out)"
+run unproject --normalized none.yaml huge.px
+check "none: and their normalised points" \
+    "$([ $rc -eq 0 ] && awk 'NR == 2 { exit !($1 > 1.24e197 && $1 < 1.26e197 && $2 == 0) }' out; echo $?)" "$(what)"
+
 # A calibrated camera, beyond the region its points cover: the sample's
 # pixels span about 100-700 x 40-560; a grid over -200..1000 x -200..800
 # goes to world rays (200 units out along each), back to pixels through

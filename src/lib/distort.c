@@ -353,7 +353,11 @@ cc_status cc_undistort_ray(const cc_distortion *cd, const double xd[2],
 
 	if (s != CC_OK)
 		return s;
-	n = sqrt(ray[0] * ray[0] + ray[1] * ray[1] + ray[2] * ray[2]);
+	/* a pinhole's ray (x_d, 1) of a pixel at 1e155 would overflow the
+	   squares, and the ray come out 0 */
+	n = cci_norm3(ray);
+	if (!(n > 0) || !isfinite(n))
+		return CC_ERR_NUMERIC;
 	for (int i = 0; i < 3; i++)
 		ray[i] /= n;
 	return CC_OK;
