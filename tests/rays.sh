@@ -233,6 +233,18 @@ run unproject --normalized none.yaml huge.px
 check "none: and their normalised points" \
     "$([ $rc -eq 0 ] && awk 'NR == 2 { exit !($1 > 1.24e197 && $1 < 1.26e197 && $2 == 0) }' out; echo $?)" "$(what)"
 
+# The fp model's inverse, lambda x_d, overflows first: its ray is then
+# (x_d, 1 / lambda); past where lambda itself overflows there is none.
+printf '1e20 245\n1e50 245\n-1e48 245\n1e100 245\n' >hugefp.px
+run unproject --nan fp.yaml hugefp.px
+check "fp: pixels out to 1e50 give unit rays along the pixel, 1e100 none" \
+    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = 4 ] && awk -v s="1 1 -1" '
+	BEGIN { split(s, a, " ") }
+	NR < 4 { n = $1 * $1 + $2 * $2 + $3 * $3; d = n - 1; if (d < 0) d = -d
+	  if (d > 1e-15 || !($3 >= 0) || $1 != a[NR] || $2 != 0) bad++ }
+	NR == 4 && $0 != "nan nan nan" { bad++ }
+	END { exit bad > 0 }' out; echo $?)" "$(what), $(tr '\n' '|' <out)"
+
 # A calibrated camera, beyond the region its points cover: the sample's
 # pixels span about 100-700 x 40-560; a grid over -200..1000 x -200..800
 # goes to world rays (200 units out along each), back to pixels through

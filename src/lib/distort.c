@@ -128,9 +128,11 @@ static int fp_inverse(const cci_dist *d, const double xd[2], double ray[3])
 	double d2 = xd[0] * xd[0] + xd[1] * xd[1];
 	double lam = 1 + d2 * (k[0] + d2 * (k[1] + d2 * k[2]));
 
-	if (!(sqrt(d2) < fp_fold_distorted(k)))
+	if (!(sqrt(d2) < fp_fold_distorted(k)) || !isfinite(lam))
 		return -1;
 	ray[0] = lam * xd[0], ray[1] = lam * xd[1], ray[2] = 1;
+	if (!isfinite(ray[0]) || !isfinite(ray[1])) /* far out: lam > 0 */
+		ray[0] = xd[0], ray[1] = xd[1], ray[2] = 1 / lam;
 	return 0;
 }
 
