@@ -332,6 +332,12 @@ check "--board-warp on a flat board: the warp within 3 sigma of 0 ($(wk flat_w.y
         exit !(a * a <= 9 * sa * sa && b * b <= 9 * sb * sb) }'; echo $?)" "$(what)"
 run calibrate --board-warp "$ROOT/data/sample.txt"
 check "--board-warp without --board: usage error" "$([ $rc -eq 2 ] && grep -q 'needs --board' err; echo $?)" "$(what)"
+# every corner of a board 2 wide (or tall) is on an edge: 1 - xn^2 = 0
+for b in 2x5 5x2 2x2; do
+	run calibrate --board $b --square 30 --board-warp bow1.txt
+	check "--board $b --board-warp: usage error, the bow touches no corner" \
+	    "$([ $rc -eq 2 ] && [ ! -s out ] && grep -q '2 corners wide or tall' err; echo $?)" "$(what)"
+done
 
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

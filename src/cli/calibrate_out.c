@@ -191,10 +191,15 @@ void calibrate_summary(const char *name, const cc_calib *c,
 	if (c->nonlinear)
 		fprintf(stderr, ", noise %.4f px a coordinate", c->sigma_hat);
 	fputc('\n', stderr);
-	if (c->warp)
-		fprintf(stderr, "  board warp kx %.6g +- %.2g, ky %.6g +- %.2g "
-		        "(at the centre, world units)\n", c->warp_k[0],
-		        c->warp_sigma[0], c->warp_k[1], c->warp_sigma[1]);
+	if (c->warp) {
+		fputs("  board warp", stderr);
+		for (int i = 0; i < 2; i++) { /* sigma < 0: none reported */
+			fprintf(stderr, "%s %.6g", i ? ", ky" : " kx", c->warp_k[i]);
+			if (c->warp_sigma[i] >= 0)
+				fprintf(stderr, " +- %.2g", c->warp_sigma[i]);
+		}
+		fputs(" (at the centre, world units)\n", stderr);
+	}
 	if (c->inliers != NULL && c->nrejected > 0 && c->nviews == 0) {
 		fprintf(stderr, "  rejected %zu points:", c->nrejected);
 		for (size_t i = 0; i < c->ninput; i++)

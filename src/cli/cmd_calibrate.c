@@ -278,6 +278,9 @@ static int inapplicable(const options *o)
 		opt = O_WARP, why = "it needs --board (the warp is the board's)";
 	else if (GIVEN(o, O_WARP) && !o->co.nonlinear)
 		opt = O_WARP, why = "--linear has no refinement";
+	else if (GIVEN(o, O_WARP) && (o->board.cols < 3 || o->board.rows < 3))
+		opt = O_WARP, why = "a board 2 corners wide or tall has no "
+		                    "corner inside for the warp to bow";
 	if (opt == 0)
 		return 0;
 	snprintf(msg, sizeof msg, "--%s does not apply: %s", option_name(opt),
