@@ -335,7 +335,33 @@ check "--view without --world: usage error" "$([ $rc -eq 2 ] && grep -q -- '--wo
 run unproject --normalized --undistort brown.yaml brown.px
 check "two outputs: usage error" "$([ $rc -eq 2 ] && [ ! -s out ]; echo $?)" "$(what)"
 run unproject --world --view 7 joint.yaml v2.txt
-check "--view 7 of 3 views: usage error" "$([ $rc -eq 2 ] && grep -q 'no view' err; echo $?)" "$(what)"
+check "--view 7 of 3 views: an error found in the file (exit 1)" "$([ $rc -eq 1 ] && grep -q 'no view' err; echo $?)" "$(what)"
+# Views named by frame numbers: a string that is one view's name and
+# another's number is refused (exit 1, naming both), project's too; a
+# number that is no view's name, or a name that is no valid number,
+# selects as before.
+{
+	echo '# filename x y level'
+	view 0.3 0.1 | awk '{ print "2", $1, $2, 0 }'
+	view -0.2 0.35 | awk '{ print "1", $1, $2, 0 }'
+	view 0.1 -0.4 | awk '{ print "02", $1, $2, 0 }'
+	view 0.25 -0.2 | awk '{ print "9", $1, $2, 0 }'
+} >frames.vnl
+run calibrate --board 9x6 --square 25 --distortion brown --radial 0 --zero-skew -o frames.yaml frames.vnl
+for v in 1 2 02; do
+	run unproject --world --view $v frames.yaml v1.txt
+	check "unproject --view $v, a view's name and another's number: refused, both named" \
+	    "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q "ambiguous" err && grep -q "view [1-4] is so named, and view [1-4] has that number" err; echo $?)" "$(what)"
+	run project --view $v frames.yaml obj.txt
+	check "project --view $v: refused likewise" "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q ambiguous err; echo $?)" "$(what)"
+done
+run unproject --world --view 3 frames.yaml v3.txt
+cp out f3.out
+run unproject --world --view 9 frames.yaml v3.txt
+check "--view 3 (no view so named) and --view 9 (view 4's name, no view 9): they select" \
+    "$([ $rc -eq 0 ] && [ -s out ] && [ -s f3.out ] && ! cmp -s out f3.out; echo $?)" "$(what)"
+run unproject --world --view ' 3' frames.yaml v3.txt
+check "--view ' 3' is not view 3" "$([ $rc -eq 1 ] && grep -q 'no view' err; echo $?)" "$(what)"
 run convert --format opencv joint.yaml
 printf '%s\n' "$(cat out)" >cv.yaml
 run unproject --world cv.yaml v1.txt

@@ -117,6 +117,44 @@ int cli_long(const char *s, long lo, long hi, long *v)
 	return 0;
 }
 
+/*
+ * --view s as a number: decimal digits only (a name " 7" or "+7" is not
+ * view 7), in 1..n; 0 when it is none.
+ */
+static long view_number(const char *s, int n)
+{
+	long k;
+
+	if (strspn(s, "0123456789") != strlen(s) || cli_long(s, 1, n, &k) != 0)
+		return 0;
+	return k;
+}
+
+long cli_view(const cc_calib *c, const char *s, const char *name)
+{
+	long named = 0, num = view_number(s, c->nviews);
+
+	for (int i = 0; i < c->nviews; i++) {
+		if (strcmp(c->view_names[i], s) != 0)
+			continue;
+		if (named > 0) {
+			cli_msg("%s: views %ld and %d are both named '%s': give "
+			        "the view's number", name, named, i + 1, s);
+			return 0;
+		}
+		named = i + 1;
+	}
+	if (named > 0 && num > 0 && named != num) {
+		cli_msg("%s: --view '%s' is ambiguous: view %ld is so named, and "
+		        "view %ld has that number", name, s, named, num);
+		return 0;
+	}
+	if (named > 0 || num > 0)
+		return named > 0 ? named : num;
+	cli_msg("%s: no view '%s' (the file has %d)", name, s, c->nviews);
+	return 0;
+}
+
 int cli_double(const char *s, double *v)
 {
 	char *end;

@@ -44,6 +44,14 @@ int cli_double(const char *s, double *v);
 /* "WxH" with two positive numbers (integers when ints is set). */
 int cli_size(const char *s, double *w, double *h, int ints);
 
+/*
+ * The view (from 1) that --view s selects in c (camera file name): the
+ * view named s, or the view numbered s; refused when s is both a view's
+ * name and another view's number, or the name of two views.  0 after a
+ * message: the file does not have that view (exit 1).
+ */
+long cli_view(const cc_calib *c, const char *s, const char *name);
+
 /* 1 when s is valid UTF-8 text. */
 int cli_utf8(const char *s);
 /* A copy of s (malloc'd) with the bytes that are not UTF-8 as \xNN. */

@@ -104,27 +104,6 @@ static cc_status project_row(const double *v, int k, long line, void *ctx,
 }
 
 /*
- * The view named view (from 1), 0 for none, -1 after a message when
- * several views have that name (a file given twice to calibrate).
- */
-static long view_named(const cc_calib *c, const char *view, const char *name)
-{
-	long k = 0;
-
-	for (int i = 0; i < c->nviews; i++) {
-		if (strcmp(c->view_names[i], view) != 0)
-			continue;
-		if (k > 0) {
-			cli_msg("%s: views %ld and %d are both named '%s': give "
-			        "the view's number", name, k, i + 1, view);
-			return -1;
-		}
-		k = i + 1;
-	}
-	return k;
-}
-
-/*
  * The pose the points are projected through: the camera's, view N's (or
  * the view named so) of a joint file, or none at all (the points are in
  * the camera frame: --camera-frame, or a file without a pose, as OpenCV's
@@ -142,15 +121,9 @@ static int choose_pose(project_ctx *pc, const char *name)
 	}
 	pc->cam = c->cam;
 	if (pc->view != NULL) {
-		if (cli_long(pc->view, 1, c->nviews, &k) != 0 &&
-		    (k = view_named(c, pc->view, name)) < 0)
+		/* found in the file, after reading it: exit 1 */
+		if ((k = cli_view(c, pc->view, name)) == 0)
 			return EXIT_FAIL;
-		if (k == 0) {
-			/* found in the file, after reading it: exit 1 */
-			cli_msg("%s: no view '%s' (the file has %d)", name, pc->view,
-			        c->nviews);
-			return EXIT_FAIL;
-		}
 		memcpy(pc->cam.R, c->views[k - 1].cam.R, sizeof pc->cam.R);
 		memcpy(pc->cam.t, c->views[k - 1].cam.t, sizeof pc->cam.t);
 		pc->cov_frame = 1;

@@ -132,15 +132,9 @@ static int choose_pose(unproject_ctx *uc, const char *name)
 	if (uc->out != OUT_WORLD)
 		return -1;
 	if (uc->view != NULL) {
-		if (cli_long(uc->view, 1, c->nviews, &k) != 0)
-			for (int i = 0; i < c->nviews && k == 0; i++)
-				if (strcmp(c->view_names[i], uc->view) == 0)
-					k = i + 1;
-		if (k == 0) {
-			cli_msg("%s: no view '%s' (the file has %d)", name, uc->view,
-			        c->nviews);
-			return c->nviews > 0 ? EXIT_USAGE : EXIT_FAIL;
-		}
+		/* found in the file, after reading it: exit 1 (EXIT STATUS) */
+		if ((k = cli_view(c, uc->view, name)) == 0)
+			return EXIT_FAIL;
 		memcpy(uc->cam.R, c->views[k - 1].cam.R, sizeof uc->cam.R);
 		memcpy(uc->cam.t, c->views[k - 1].cam.t, sizeof uc->cam.t);
 	} else if (!c->has_pose) {
@@ -191,6 +185,10 @@ static int parse(int argc, char **argv, unproject_ctx *uc, const char **cam,
 	}
 	if (bad)
 		return EXIT_USAGE;
+	if (uc->view != NULL && uc->view[0] == '\0') {
+		cli_msg("--view: an empty view name");
+		return EXIT_USAGE;
+	}
 	if (uc->view != NULL && uc->out != OUT_WORLD) {
 		cli_msg("unproject: --view is the pose of --world; without it the "
 		        "rays are in the camera frame");
