@@ -246,5 +246,29 @@ for dt in d f i; do
 done
 check "[19] OpenCV dt d, f and i are read, and camcal(5) lists them" "$([ -z "$missing" ]; echo $?)" "missing:$missing"
 
+# Terms exactly 0 are not terms a layout would drop: an OpenCV file of 8,
+# 12 or 14 coefficients whose extra terms are 0 converts to Kalibr's
+# radtan and to ROS as its 5-coefficient form does (k3 = 0); a k4 that is
+# not 0 is still refused.
+ocv() { # NAME COEFFICIENTS
+	printf '%%YAML:1.0\n---\nimage_width: 768\nimage_height: 576\ncamera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: [800, 0, 400, 0, 780, 300, 0, 0, 1]\ndistortion_coefficients: !!opencv-matrix\n  rows: 1\n  cols: %d\n  dt: d\n  data: [%s]\n' \
+	    "$(echo "$2" | awk -F, '{ print NF }')" "$2" >"$1.yaml"
+}
+ocv cv5 '-0.2, 0.05, 0.001, -0.002, 0'
+run convert --format kalibr cv5.yaml
+cp out cv5.kalibr
+for n in 8 12 14; do
+	ocv cv$n "-0.2, 0.05, 0.001, -0.002$(awk -v n=$n 'BEGIN { for (i = 5; i <= n; i++) printf ", 0" }')"
+	run convert --format kalibr cv$n.yaml
+	check "convert --format kalibr of $n coefficients, the extra ones 0: radtan, as of 5" \
+	    "$([ $rc -eq 0 ] && [ -s out ] && cmp -s out cv5.kalibr; echo $?)" "$(what)"
+	run convert --format ros cv$n.yaml
+	check "convert --format ros of $n coefficients, the extra ones 0: written" "$([ $rc -eq 0 ] && [ -s out ]; echo $?)" "$(what)"
+done
+ocv cv8k4 '-0.2, 0.05, 0.001, -0.002, 0, 0.1, 0, 0'
+run convert --format kalibr cv8k4.yaml
+check "convert --format kalibr of a rational camera (k4 0.1): refused" \
+    "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q 'rational model' err; echo $?)" "$(what)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

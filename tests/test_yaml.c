@@ -1202,6 +1202,18 @@ START_TEST(kalibr_round_trips)
 END_TEST
 
 /* What a camchain cannot hold is refused, nothing written. */
+/* c written in Kalibr's layout, as radtan. */
+static void written_radtan(const cc_calib *c)
+{
+	cc_error err;
+	FILE *f = write_tmp(c, CC_FMT_KALIBR, NULL, CC_OK, &err);
+	char *s = slurp(f);
+
+	ck_assert_ptr_nonnull(strstr(s, "distortion_model: radtan"));
+	free(s);
+	fclose(f);
+}
+
 START_TEST(kalibr_refusals)
 {
 	cc_calib c;
@@ -1214,10 +1226,16 @@ START_TEST(kalibr_refusals)
 	refused(&c, CC_FMT_KALIBR, CC_ERR_UNSUPPORTED, "skew (theta = 89.5");
 	c.cam.in.theta_deg = 90;
 	c.cam.dist.flags = CC_DIST_TILT;
+	c.cam.dist.k[13] = 0.01; /* tau_y */
 	refused(&c, CC_FMT_KALIBR, CC_ERR_UNSUPPORTED, "thin-prism or tilt");
+	c.cam.dist.k[13] = 0; /* terms exactly 0 are not dropped terms */
+	written_radtan(&c);
 	c.cam.dist.flags = 0;
 	c.cam.dist.model = CC_DIST_RATIONAL;
+	c.cam.dist.k[6] = 0.1; /* k5 */
 	refused(&c, CC_FMT_KALIBR, CC_ERR_UNSUPPORTED, "rational model");
+	c.cam.dist.k[6] = 0;
+	written_radtan(&c);
 	c.cam.dist.model = CC_DIST_BROWN;
 	c.cam.width = c.cam.height = 0;
 	refused(&c, CC_FMT_KALIBR, CC_ERR_INVAL, "needs the image size");

@@ -168,19 +168,25 @@ unsigned cci_dist_flags_nonzero(const cc_distortion *d)
 
 /*
  * ROS has no slots for thin-prism or tilt terms: a camera whose terms are
- * all 0 there is held exactly by plumb_bob or rational_polynomial.
+ * all 0 there is held exactly by plumb_bob or rational_polynomial; Kalibr
+ * likewise, and by radtan a rational camera whose k3..k6 are 0.
  */
 cc_status cci_format_check(const cc_calib *c, cc_format fmt,
                            cc_error *err)
 {
 	const cc_distortion *d = &c->cam.dist;
 
-	if (fmt == CC_FMT_KALIBR)
+	if (fmt == CC_FMT_KALIBR) {
+		/* terms exactly 0 are not terms radtan would drop: a rational
+		   camera with k4 k5 k6 = 0 is brown's, as k3 = 0 is radtan's */
+		cc_dist_model dm = d->model == CC_DIST_RATIONAL &&
+		                   zero_slots(d, CCI_K4, 3) ? CC_DIST_BROWN
+		                                            : d->model;
 		return kalibr_holds(c->affine, c->cam.in.theta_deg,
-		                    d->model == CC_DIST_FP && d->nrad > 0,
-		                    d->model, d->flags,
-		                    d->model == CC_DIST_BROWN && d->k[CCI_K3] != 0,
-		                    err);
+		                    d->model == CC_DIST_FP && d->nrad > 0, dm,
+		                    cci_dist_flags_nonzero(d),
+		                    dm == CC_DIST_BROWN && d->k[CCI_K3] != 0, err);
+	}
 	return holds(fmt, c->affine, c->cam.in.theta_deg,
 	             d->model == CC_DIST_FP && d->nrad > 0, d->model,
 	             fmt == CC_FMT_ROS ? cci_dist_flags_nonzero(d) : d->flags,

@@ -24,11 +24,15 @@
 #include "reader.h"
 #include "distort.h"
 
-/* The distortion_model word of d (cci_format_check has passed). */
+/*
+ * The distortion_model word of d (cci_format_check has passed: a rational
+ * d has k3..k6 = 0 and its extra terms are 0).
+ */
 static const char *model_word(const cc_distortion *d)
 {
 	return d->model == CC_DIST_FISHEYE ? "equidistant"
-	     : d->model == CC_DIST_BROWN ? "radtan" : "none";
+	     : d->model == CC_DIST_BROWN || d->model == CC_DIST_RATIONAL
+	     ? "radtan" : "none";
 }
 
 cc_status cc_yaml_write_kalibr(FILE *f, const cc_calib *c, cc_error *err)
