@@ -270,5 +270,25 @@ run convert --format kalibr cv8k4.yaml
 check "convert --format kalibr of a rational camera (k4 0.1): refused" \
     "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q 'rational model' err; echo $?)" "$(what)"
 
+# info's fisheye fields of view are signed as its pinhole ones: with the
+# principal point (388, 289) past a 100 x 100 image both edge rays lie on
+# one side, and the field is their difference, not their sum.
+run calibrate --distortion fisheye --zero-skew -o fe.yaml "$SAMPLE"
+run info --image-size 100x100 fe.yaml
+cp out fe.info
+# the edges through the principal point (cx, cy), both past the image
+awk -F': ' '$1 == "cx" { x = $2 } $1 == "cy" { y = $2 }
+	END { printf "0 %s\n100 %s\n%s 0\n%s 100\n", y, y, x, x }' fe.info >edges.px
+run unproject fe.yaml edges.px
+awk '{ a[NR] = atan2(sqrt($1 * $1 + $2 * $2), $3) * 45 / atan2(1, 1) }
+	END { printf "%.17g %.17g\n", a[1] - a[2], a[3] - a[4] }' out >fe.want
+cp fe.info out
+awk -F': ' -v w="$(cat fe.want)" 'BEGIN { split(w, v, " ") }
+	/^horizontal fov/ { d = $2 - v[1]; h = 1 } /^vertical fov/ { e = $2 - v[2]; g = 1 }
+	END { exit !(h && g && d * d < 1e-18 && e * e < 1e-18) }' out
+fov_ok=$?
+check "info: a fisheye's fov with the principal point outside the image is the edges' difference ($(cat fe.want))" \
+    "$([ $rc -eq 0 ] && [ $fov_ok -eq 0 ]; echo $?)" "$(grep fov out | tr '\n' ' ')"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

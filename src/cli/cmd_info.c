@@ -130,9 +130,26 @@ static double off_axis(const cc_camera *cam, double u, double v)
 	return atan2(hypot(ray[0], ray[1]), ray[2]) * (180.0 / PI);
 }
 
-/* Two edges' angles off the axis, summed: a fisheye's field of view. */
-static void print_fisheye_fov(FILE *f, const char *what, double a, double b)
+/*
+ * -1 when the principal point c is past edge p, seen from the other edge
+ * q (an image cropped off-centre, or smaller than the calibration's): the
+ * angle at p then counts against the one at q.
+ */
+static double side(const double p[2], const double q[2], const double c[2])
 {
+	return (c[0] - p[0]) * (q[0] - p[0]) + (c[1] - p[1]) * (q[1] - p[1]) < 0
+	       ? -1 : 1;
+}
+
+/*
+ * Two edges' angles off the axis, signed as cv::calibrationMatrixValues'
+ * atan2 of the principal point's offset: a fisheye's field of view.
+ */
+static void print_fisheye_fov(FILE *f, const char *what, const cc_camera *cam,
+                              const double p[2], const double q[2],
+                              const double c[2])
+{
+	double a = off_axis(cam, p[0], p[1]), b = off_axis(cam, q[0], q[1]);
 	char label[32];
 
 	snprintf(label, sizeof label, "%s fov (deg)", what);
@@ -140,7 +157,8 @@ static void print_fisheye_fov(FILE *f, const char *what, double a, double b)
 		fprintf(f, "%s: past the lens model's fold at the image edge\n",
 		        label);
 	else
-		put_fig(f, label, a + b, NULL, NULL);
+		put_fig(f, label, side(p, q, c) * a + side(q, p, c) * b, NULL,
+		        NULL);
 }
 
 /*
@@ -150,14 +168,13 @@ static void print_fisheye_fov(FILE *f, const char *what, double a, double b)
  */
 static void print_fisheye(FILE *f, const cc_camera *cam, double K[3][3])
 {
-	double w = cam->width, h = cam->height, cx = K[0][2], cy = K[1][2];
+	double w = cam->width, h = cam->height, c[2] = { K[0][2], K[1][2] };
+	double e[6][2] = { { 0, c[1] }, { w, c[1] }, { c[0], 0 }, { c[0], h },
+	                   { 0, 0 }, { w, h } };
 
-	print_fisheye_fov(f, "horizontal", off_axis(cam, 0, cy),
-	                  off_axis(cam, w, cy));
-	print_fisheye_fov(f, "vertical", off_axis(cam, cx, 0),
-	                  off_axis(cam, cx, h));
-	print_fisheye_fov(f, "diagonal", off_axis(cam, 0, 0),
-	                  off_axis(cam, w, h));
+	print_fisheye_fov(f, "horizontal", cam, e[0], e[1], c);
+	print_fisheye_fov(f, "vertical", cam, e[2], e[3], c);
+	print_fisheye_fov(f, "diagonal", cam, e[4], e[5], c);
 }
 
 /* What needs the image size: FOV, principal point offset, sensor. */
