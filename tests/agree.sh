@@ -290,5 +290,28 @@ fov_ok=$?
 check "info: a fisheye's fov with the principal point outside the image is the edges' difference ($(cat fe.want))" \
     "$([ $rc -eq 0 ] && [ $fov_ok -eq 0 ]; echo $?)" "$(grep fov out | tr '\n' ' ')"
 
+# Small things the command line says: the layout's notice only for a run
+# that goes ahead; the option given named; an empty camera name; help on
+# help; Kalibr's equi spelled as a camchain spells it.
+run calibrate --format kalibr --radial 3 "$SAMPLE"
+check "calibrate --format kalibr --radial 3: refused, without a notice that it calibrates" \
+    "$([ $rc -eq 2 ] && grep -q 'k3' err && ! grep -q 'calibrating with' err; echo $?)" "$(what)"
+run calibrate --format ros "$SAMPLE"
+check "calibrate --format ros without --image-size: refused, without the notice" \
+    "$([ $rc -eq 2 ] && grep -q 'image size' err && ! grep -q 'calibrating with' err; echo $?)" "$(what)"
+mkdir -p odir
+run calibrate -O odir --board 9x6 --square 25 "$SAMPLE"
+check "-O with --board: the message names --board, not --joint" \
+    "$([ $rc -eq 2 ] && grep -q -- '--board takes' err && ! grep -q -- '--joint takes' err; echo $?)" "$(what)"
+run calibrate --format ros --image-size 800x600 --camera-name '' "$SAMPLE"
+check "--camera-name '': usage error" "$([ $rc -eq 2 ] && [ ! -s out ] && grep -q 'empty' err; echo $?)" "$(what)"
+run help help
+check "camcal help help: its usage, exit 0" "$([ $rc -eq 0 ] && grep -q 'camcal help \[COMMAND\]' out; echo $?)" "$(what)"
+run calibrate --format kalibr --image-size 800x600 -o kb.yaml "$SAMPLE"
+sed 's/distortion_model: radtan/distortion_model: equi/' kb.yaml >equi.yaml
+run info equi.yaml
+check "a camchain's distortion_model equi: refused, the hint spells it equidistant" \
+    "$([ $rc -eq 1 ] && grep -q "'equi'" err && grep -q 'equidistant)' err && ! grep -q fov err; echo $?)" "$(what)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -293,18 +293,21 @@ static int inapplicable(const options *o)
  * hold (OpenCV's and ROS's: brown; zero skew, except a fisheye camera in
  * OpenCV's layout, whose K carries cv::fisheye's skew alpha), saying so;
  * each option given still wins, and one the layout cannot hold is
- * refused below.
+ * refused below.  Returns what it chose (LAYOUT_DIST, LAYOUT_SKEW), for
+ * layout_note once the run goes ahead.
  */
-static void layout_defaults(options *o)
+enum { LAYOUT_DIST = 1, LAYOUT_SKEW = 2 };
+
+static int layout_defaults(options *o)
 {
 	int dist = !GIVEN(o, O_DIST), skew = !GIVEN(o, O_ZSKEW);
 
 	if (o->format == CC_FMT_CAMCAL || o->co.affine || !o->co.nonlinear)
-		return;
+		return 0;
 	if (!dist && o->dist == CC_DIST_FISHEYE && o->format == CC_FMT_OPENCV)
 		skew = 0; /* the layout holds the fisheye skew */
 	if (!dist && !skew)
-		return;
+		return 0;
 	if (dist)
 		o->dist = CC_DIST_BROWN;
 	if (skew)
@@ -313,6 +316,16 @@ static void layout_defaults(options *o)
 	   k3 at 0), the tangential pair freed */
 	if (dist && o->format == CC_FMT_KALIBR)
 		o->tangential = 1;
+	return (dist ? LAYOUT_DIST : 0) | (skew ? LAYOUT_SKEW : 0);
+}
+
+/* What layout_defaults chose, said once no check refuses the run. */
+static void layout_note(const options *o, int chose)
+{
+	int dist = chose & LAYOUT_DIST, skew = chose & LAYOUT_SKEW;
+
+	if (chose == 0)
+		return;
 	cli_msg("--format %s: calibrating with %s%s%s%s (what the layout "
 	        "holds)", cc_format_name(o->format), dist ? "the brown model"
 	        : "", dist && o->format == CC_FMT_KALIBR ? " (k1 k2 p1 p2, k3 "
@@ -407,6 +420,8 @@ static int policy(const options *o, int nviews)
 		cmd_usage(CMD_CALIBRATE_USAGE, stderr);
 		return EXIT_USAGE;
 	}
+	if (o->camera_name != NULL && o->camera_name[0] == '\0')
+		return usage_error("--camera-name: an empty name");
 	if (o->camera_name != NULL && !cli_utf8(o->camera_name))
 		return usage_error("--camera-name: not UTF-8 text");
 	if (o->camera_name != NULL && strlen(o->camera_name) > 255)
@@ -492,10 +507,14 @@ static int batch_paths(const options *o, int nfiles, char **files)
 /* Which run, with what inputs; the checks that depend on it. */
 static int dispatch(options *o, int argc, char **argv)
 {
-	int rc;
+	int rc, chose;
 
 	if (GIVEN(o, O_BOARD) && !GIVEN(o, O_SQUARE))
 		return usage_error("--board needs --square, the size of a square");
+	if (o->joint && !GIVEN(o, O_JOINT) && (o->outdir != NULL || argc == 0))
+		return usage_error("--board takes one or more input files (a "
+		                   "detector's corners: a corners.vnl, or a file "
+		                   "a view) and no -O");
 	if (o->joint && (o->outdir != NULL || argc == 0))
 		return usage_error("--joint takes one or more input files (one "
 		                   "view each) and no -O");
@@ -512,11 +531,12 @@ static int dispatch(options *o, int argc, char **argv)
 		o->co.warp_extent[0] = (o->board.cols - 1) * o->board.square;
 		o->co.warp_extent[1] = (o->board.rows - 1) * o->board.square;
 	}
-	layout_defaults(o);
+	chose = layout_defaults(o);
 	if ((rc = resolve_distortion(o)) ||
 	    (rc = policy(o, o->joint ? argc : 0)) ||
 	    (rc = paths(o, argc, argv)))
 		return rc;
+	layout_note(o, chose);
 	cli_out_signals();
 	if (o->joint)
 		return calibrate_joint(o, argc, argv);

@@ -48,6 +48,10 @@ static int help(int argc, char **argv)
 		usage_all(stdout);
 		return cmd_flush();
 	}
+	if (strcmp(argv[1], "help") == 0)
+		return cmd_help("       camcal help [COMMAND]\n",
+		                "Print the usage of every command, or of COMMAND "
+		                "with its options.\n");
 	c = find(argv[1]);
 	if (c == NULL) {
 		cli_msg("no such command: %s", argv[1]);

@@ -119,8 +119,10 @@ static cc_status get_distortion(cci_yr *r, yaml_node_t *m, cc_distortion *d,
 	    strcmp(w, "none") != 0)
 		return cci_fail(err, CC_ERR_UNSUPPORTED, r->name,
 		               cci_rd_line(node), "cam0.distortion_model '%s': "
-		               "camcal reads radtan, equidistant and none (not "
-		               "Kalibr's fov)", w);
+		               "camcal reads radtan, equidistant and none%s", w,
+		               strcmp(w, "equi") == 0 ? " (a camchain spells "
+		               "Kalibr's equi model equidistant)" : strcmp(w, "fov")
+		               == 0 ? " (not Kalibr's fov)" : "");
 	if ((s = cci_rd_seq(r, m, "cam0", "distortion_coeffs", k,
 	                    CC_DIST_MAXK, &n, err)))
 		return s;
