@@ -245,6 +245,19 @@ check "fp: pixels out to 1e50 give unit rays along the pixel, 1e100 none" \
 	NR == 4 && $0 != "nan nan nan" { bad++ }
 	END { exit bad > 0 }' out; echo $?)" "$(what), $(tr '\n' '|' <out)"
 
+# Past the radial part's maximum (|u| 0.8034 at r = 1.136 here) the
+# tangential terms carry points of the axis branch further: their pixels
+# have rays (det J > 0 all the way from the axis to them).
+ocv tanfar '-0.1604, -0.0662, -0.005, 0.0084, 0.0114'
+printf '0.75585543 -0.62149003 1\n1.03494395 -0.05026081 1\n0.9 0.1 1\n' >tanfar.P
+awk '{ printf "%.17g %.17g\n", $1, $2 }' tanfar.P >tanfar.n
+run project tanfar.yaml tanfar.P
+mv out tanfar.px
+run unproject --normalized tanfar.yaml tanfar.px
+w=$(worst out tanfar.n)
+check "tangential terms past the radial maximum: the pixels have their rays (worst $w)" \
+    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = 3 ] && le "$w" 1e-12; echo $?)" "$(what)"
+
 # A calibrated camera, beyond the region its points cover: the sample's
 # pixels span about 100-700 x 40-560; a grid over -200..1000 x -200..800
 # goes to world rays (200 units out along each), back to pixels through

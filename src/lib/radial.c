@@ -190,6 +190,17 @@ static void radial_bracket(const cci_dist *d, double rho, double *lo,
 		*lo = *hi / 2;
 }
 
+/* 1 when terms other than the radial ones move points: p1 p2, s1..s4. */
+static int tangential(const cci_dist *d)
+{
+	const double *k = d->k;
+	int prism = (d->flags & CC_DIST_THIN_PRISM) &&
+	            (k[CCI_S1] != 0 || k[CCI_S2] != 0 || k[CCI_S3] != 0 ||
+	             k[CCI_S4] != 0);
+
+	return k[CCI_P1] != 0 || k[CCI_P2] != 0 || prism;
+}
+
 /*
  * The start of the Newton iteration: the radial part inverted exactly on
  * [0, fold) (it increases there), in the direction of u.  Starting from
@@ -211,6 +222,14 @@ static int radial_start(const cci_dist *d, const double u[2], double x[2])
 	g = radial_g(d, hi, &dg);
 	for (int j = 0; j < 4 && !(g > rho); j++)
 		g = radial_g(d, hi = nextafter(hi, 0), &dg);
+	if (!(g > rho) && hi < HUGE_VAL && tangential(d)) {
+		/* past the radial part's maximum, the tangential or prism
+		   terms may still reach u: start just inside the fold, and
+		   newton() decides (converged, det > 0, inside the fold) */
+		r = hi * (1 - 1e-6);
+		x[0] = u[0] * r / rho, x[1] = u[1] * r / rho;
+		return 0;
+	}
 	if (!(g > rho))
 		return -1;
 	r = fmin(rho, hi / 2);
