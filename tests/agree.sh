@@ -246,5 +246,72 @@ for dt in d f i; do
 done
 check "[19] OpenCV dt d, f and i are read, and camcal(5) lists them" "$([ -z "$missing" ]; echo $?)" "missing:$missing"
 
+# Terms exactly 0 are not terms a layout would drop: an OpenCV file of 8,
+# 12 or 14 coefficients whose extra terms are 0 converts to Kalibr's
+# radtan and to ROS as its 5-coefficient form does (k3 = 0); a k4 that is
+# not 0 is still refused.
+ocv() { # NAME COEFFICIENTS
+	printf '%%YAML:1.0\n---\nimage_width: 768\nimage_height: 576\ncamera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: [800, 0, 400, 0, 780, 300, 0, 0, 1]\ndistortion_coefficients: !!opencv-matrix\n  rows: 1\n  cols: %d\n  dt: d\n  data: [%s]\n' \
+	    "$(echo "$2" | awk -F, '{ print NF }')" "$2" >"$1.yaml"
+}
+ocv cv5 '-0.2, 0.05, 0.001, -0.002, 0'
+run convert --format kalibr cv5.yaml
+cp out cv5.kalibr
+for n in 8 12 14; do
+	ocv cv$n "-0.2, 0.05, 0.001, -0.002$(awk -v n=$n 'BEGIN { for (i = 5; i <= n; i++) printf ", 0" }')"
+	run convert --format kalibr cv$n.yaml
+	check "convert --format kalibr of $n coefficients, the extra ones 0: radtan, as of 5" \
+	    "$([ $rc -eq 0 ] && [ -s out ] && cmp -s out cv5.kalibr; echo $?)" "$(what)"
+	run convert --format ros cv$n.yaml
+	check "convert --format ros of $n coefficients, the extra ones 0: written" "$([ $rc -eq 0 ] && [ -s out ]; echo $?)" "$(what)"
+done
+ocv cv8k4 '-0.2, 0.05, 0.001, -0.002, 0, 0.1, 0, 0'
+run convert --format kalibr cv8k4.yaml
+check "convert --format kalibr of a rational camera (k4 0.1): refused" \
+    "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q 'rational model' err; echo $?)" "$(what)"
+
+# info's fisheye fields of view are signed as its pinhole ones: with the
+# principal point (388, 289) past a 100 x 100 image both edge rays lie on
+# one side, and the field is their difference, not their sum.
+run calibrate --distortion fisheye --zero-skew -o fe.yaml "$SAMPLE"
+run info --image-size 100x100 fe.yaml
+cp out fe.info
+# the edges through the principal point (cx, cy), both past the image
+awk -F': ' '$1 == "cx" { x = $2 } $1 == "cy" { y = $2 }
+	END { printf "0 %s\n100 %s\n%s 0\n%s 100\n", y, y, x, x }' fe.info >edges.px
+run unproject fe.yaml edges.px
+awk '{ a[NR] = atan2(sqrt($1 * $1 + $2 * $2), $3) * 45 / atan2(1, 1) }
+	END { printf "%.17g %.17g\n", a[1] - a[2], a[3] - a[4] }' out >fe.want
+cp fe.info out
+awk -F': ' -v w="$(cat fe.want)" 'BEGIN { split(w, v, " ") }
+	/^horizontal fov/ { d = $2 - v[1]; h = 1 } /^vertical fov/ { e = $2 - v[2]; g = 1 }
+	END { exit !(h && g && d * d < 1e-18 && e * e < 1e-18) }' out
+fov_ok=$?
+check "info: a fisheye's fov with the principal point outside the image is the edges' difference ($(cat fe.want))" \
+    "$([ $rc -eq 0 ] && [ $fov_ok -eq 0 ]; echo $?)" "$(grep fov out | tr '\n' ' ')"
+
+# Small things the command line says: the layout's notice only for a run
+# that goes ahead; the option given named; an empty camera name; help on
+# help; Kalibr's equi spelled as a camchain spells it.
+run calibrate --format kalibr --radial 3 "$SAMPLE"
+check "calibrate --format kalibr --radial 3: refused, without a notice that it calibrates" \
+    "$([ $rc -eq 2 ] && grep -q 'k3' err && ! grep -q 'calibrating with' err; echo $?)" "$(what)"
+run calibrate --format ros "$SAMPLE"
+check "calibrate --format ros without --image-size: refused, without the notice" \
+    "$([ $rc -eq 2 ] && grep -q 'image size' err && ! grep -q 'calibrating with' err; echo $?)" "$(what)"
+mkdir -p odir
+run calibrate -O odir --board 9x6 --square 25 "$SAMPLE"
+check "-O with --board: the message names --board, not --joint" \
+    "$([ $rc -eq 2 ] && grep -q -- '--board takes' err && ! grep -q -- '--joint takes' err; echo $?)" "$(what)"
+run calibrate --format ros --image-size 800x600 --camera-name '' "$SAMPLE"
+check "--camera-name '': usage error" "$([ $rc -eq 2 ] && [ ! -s out ] && grep -q 'empty' err; echo $?)" "$(what)"
+run help help
+check "camcal help help: its usage, exit 0" "$([ $rc -eq 0 ] && grep -q 'camcal help \[COMMAND\]' out; echo $?)" "$(what)"
+run calibrate --format kalibr --image-size 800x600 -o kb.yaml "$SAMPLE"
+sed 's/distortion_model: radtan/distortion_model: equi/' kb.yaml >equi.yaml
+run info equi.yaml
+check "a camchain's distortion_model equi: refused, the hint spells it equidistant" \
+    "$([ $rc -eq 1 ] && grep -q "'equi'" err && grep -q 'equidistant)' err && ! grep -q fov err; echo $?)" "$(what)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

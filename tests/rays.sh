@@ -158,6 +158,106 @@ while read -r name model th f k; do
 	    "$([ $rc -eq 0 ] && le "$w" 1e-9; echo $?)" "$(what)"
 done <lenses
 
+# Lens models that are the identity, or nearly, far from the axis: OpenCV
+# files with every radial term 0 (a ROS rectified camera's D = 0), 8 and
+# 14 zeros, tangential terms only, tilt only, k1 = 1e-300.  The map is
+# one-to-one well past normalised radius 1 (45 degrees): points out to
+# radius 8 project and come back as their unit rays.
+ocv() {
+	printf '%%YAML:1.0\n---\nimage_width: 768\nimage_height: 576\ncamera_matrix: !!opencv-matrix\n  rows: 3\n  cols: 3\n  dt: d\n  data: [800, 0, 400, 0, 780, 300, 0, 0, 1]\ndistortion_coefficients: !!opencv-matrix\n  rows: 1\n  cols: %d\n  dt: d\n  data: [%s]\n' \
+	    "$(echo "$2" | awk -F, '{ print NF }')" "$2" >"$1.yaml"
+}
+awk 'BEGIN { for (i = 0; i <= 40; i++) for (j = 0; j < 6; j++) {
+	r = i * 0.2; ph = j * 1.0471975511965976 + 0.3
+	x = r * cos(ph); y = r * sin(ph); n = sqrt(x * x + y * y + 1)
+	printf "%.17g %.17g %.17g\n", x, y, 1 >"flat.P"
+	printf "%.17g %.17g %.17g\n", x / n, y / n, 1 / n >"flat.ray" } }'
+while read -r name k; do
+	ocv "$name" "$k"
+	run project "$name.yaml" flat.P
+	if [ $rc -ne 0 ]; then fail "$name: project" "$(what)"; continue; fi
+	mv out "$name.px"
+	run unproject "$name.yaml" "$name.px"
+	w=$(worst out flat.ray)
+	check "$name: every pixel out to normalised radius 8 has its ray (worst $w)" \
+	    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = "$(wc -l <flat.ray)" ] && le "$w" 1e-12; echo $?)" "$(what)"
+done <<'EOF'
+zero5 0, 0, 0, 0, 0
+zero8 0, 0, 0, 0, 0, 0, 0, 0
+zero14 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0
+tangential 0, 0, 0.001, 0.001, 0
+tilt-only 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.01, -0.015
+k1-1e-300 1e-300, 0, 0, 0, 0
+EOF
+
+# Far from the axis the inverses' test is relative (design 3.9): a brown
+# lens without a fold (g increases on [0, inf)) maps every pixel, out to
+# 1e100 pixels, and a fisheye theta_d = theta + theta^9 every angle to
+# 179 degrees, where theta_d is 1e4 and one ulp of it 2e-12.
+ocv farbrown '-0.19435596922158474, 0.04113836013511888, 0, 0, 0'
+awk 'BEGIN { for (e = 3; e <= 100; e += 0.5) for (y = 0; y < 6; y++) printf "%.17g %d\n", 10 ^ e, y }' >far.px
+run unproject farbrown.yaml far.px
+cp out far.ray
+run project farbrown.yaml far.ray
+w=$(paste -d ' ' far.px out | awk '{ d = ($3 - $1) / $1; e = ($4 - $2) / $1
+	if (d < 0) d = -d; if (e < 0) e = -e; if (d > w) w = d; if (e > w) w = e }
+	END { printf "%.3g\n", w + 0 }')
+check "brown without a fold: pixels out to 1e100 have rays, and project them back (worst $w relative)" \
+    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = "$(wc -l <far.px)" ] && le "$w" 1e-12; echo $?)" "$(what)"
+camera farfish fisheye 90 300 "0, 0, 0, 1"
+awk 'BEGIN { pi = atan2(0, -1); for (i = 0; i <= 179; i++) for (j = 0; j < 4; j++) {
+	th = i * pi / 180; ph = j * pi / 2 + 0.2
+	printf "%.17g %.17g %.17g\n", sin(th) * cos(ph), sin(th) * sin(ph), cos(th) } }' >farfish.ray
+awk -v p="$(cat farfish.pose)" '{ split(p, r, " ")
+	printf "%.17g %.17g %.17g\n", r[1] + r[4] * $1 + r[7] * $2 + r[10] * $3,
+	    r[2] + r[5] * $1 + r[8] * $2 + r[11] * $3, r[3] + r[6] * $1 + r[9] * $2 + r[12] * $3 }' farfish.ray >farfish.P
+run project farfish.yaml farfish.P
+mv out farfish.px
+run unproject farfish.yaml farfish.px
+w=$(worst out farfish.ray)
+check "fisheye theta + theta^9: every angle to 179 degrees has its ray (worst $w)" \
+    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = "$(wc -l <farfish.ray)" ] && le "$w" 1e-12; echo $?)" "$(what)"
+
+# A pinhole's pixels far out: the ray (x_d, 1) is scaled before it is
+# normalised, so a pixel at 1e200 (whose squares overflow) still gives a
+# unit ray along x_d, in front (z > 0), never 0 0 0.
+printf '1e100 245\n1e200 245\n-1e300 245\n330 1e306\n' >huge.px
+run unproject none.yaml huge.px
+check "none: pixels out to 1e306 give unit rays along the pixel, z > 0" \
+    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = 4 ] && awk -v s="1 1 -1 0" -v t="0 0 0 1" '
+	BEGIN { split(s, a, " "); split(t, b, " ") }
+	{ n = $1 * $1 + $2 * $2 + $3 * $3; d = n - 1; if (d < 0) d = -d
+	  if (d > 1e-15 || !($3 > 0) || $1 != a[NR] || $2 != b[NR]) bad++ }
+	END { exit bad > 0 }' out; echo $?)" "$(what), $(tr '\n' '|' <out)"
+run unproject --normalized none.yaml huge.px
+check "none: and their normalised points" \
+    "$([ $rc -eq 0 ] && awk 'NR == 2 { exit !($1 > 1.24e197 && $1 < 1.26e197 && $2 == 0) }' out; echo $?)" "$(what)"
+
+# The fp model's inverse, lambda x_d, overflows first: its ray is then
+# (x_d, 1 / lambda); past where lambda itself overflows there is none.
+printf '1e20 245\n1e50 245\n-1e48 245\n1e100 245\n' >hugefp.px
+run unproject --nan fp.yaml hugefp.px
+check "fp: pixels out to 1e50 give unit rays along the pixel, 1e100 none" \
+    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = 4 ] && awk -v s="1 1 -1" '
+	BEGIN { split(s, a, " ") }
+	NR < 4 { n = $1 * $1 + $2 * $2 + $3 * $3; d = n - 1; if (d < 0) d = -d
+	  if (d > 1e-15 || !($3 >= 0) || $1 != a[NR] || $2 != 0) bad++ }
+	NR == 4 && $0 != "nan nan nan" { bad++ }
+	END { exit bad > 0 }' out; echo $?)" "$(what), $(tr '\n' '|' <out)"
+
+# Past the radial part's maximum (|u| 0.8034 at r = 1.136 here) the
+# tangential terms carry points of the axis branch further: their pixels
+# have rays (det J > 0 all the way from the axis to them).
+ocv tanfar '-0.1604, -0.0662, -0.005, 0.0084, 0.0114'
+printf '0.75585543 -0.62149003 1\n1.03494395 -0.05026081 1\n0.9 0.1 1\n' >tanfar.P
+awk '{ printf "%.17g %.17g\n", $1, $2 }' tanfar.P >tanfar.n
+run project tanfar.yaml tanfar.P
+mv out tanfar.px
+run unproject --normalized tanfar.yaml tanfar.px
+w=$(worst out tanfar.n)
+check "tangential terms past the radial maximum: the pixels have their rays (worst $w)" \
+    "$([ $rc -eq 0 ] && [ "$(wc -l <out)" = 3 ] && le "$w" 1e-12; echo $?)" "$(what)"
+
 # A calibrated camera, beyond the region its points cover: the sample's
 # pixels span about 100-700 x 40-560; a grid over -200..1000 x -200..800
 # goes to world rays (200 units out along each), back to pixels through
@@ -248,7 +348,33 @@ check "--view without --world: usage error" "$([ $rc -eq 2 ] && grep -q -- '--wo
 run unproject --normalized --undistort brown.yaml brown.px
 check "two outputs: usage error" "$([ $rc -eq 2 ] && [ ! -s out ]; echo $?)" "$(what)"
 run unproject --world --view 7 joint.yaml v2.txt
-check "--view 7 of 3 views: usage error" "$([ $rc -eq 2 ] && grep -q 'no view' err; echo $?)" "$(what)"
+check "--view 7 of 3 views: an error found in the file (exit 1)" "$([ $rc -eq 1 ] && grep -q 'no view' err; echo $?)" "$(what)"
+# Views named by frame numbers: a string that is one view's name and
+# another's number is refused (exit 1, naming both), project's too; a
+# number that is no view's name, or a name that is no valid number,
+# selects as before.
+{
+	echo '# filename x y level'
+	view 0.3 0.1 | awk '{ print "2", $1, $2, 0 }'
+	view -0.2 0.35 | awk '{ print "1", $1, $2, 0 }'
+	view 0.1 -0.4 | awk '{ print "02", $1, $2, 0 }'
+	view 0.25 -0.2 | awk '{ print "9", $1, $2, 0 }'
+} >frames.vnl
+run calibrate --board 9x6 --square 25 --distortion brown --radial 0 --zero-skew -o frames.yaml frames.vnl
+for v in 1 2 02; do
+	run unproject --world --view $v frames.yaml v1.txt
+	check "unproject --view $v, a view's name and another's number: refused, both named" \
+	    "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q "ambiguous" err && grep -q "view [1-4] is so named, and view [1-4] has that number" err; echo $?)" "$(what)"
+	run project --view $v frames.yaml obj.txt
+	check "project --view $v: refused likewise" "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q ambiguous err; echo $?)" "$(what)"
+done
+run unproject --world --view 3 frames.yaml v3.txt
+cp out f3.out
+run unproject --world --view 9 frames.yaml v3.txt
+check "--view 3 (no view so named) and --view 9 (view 4's name, no view 9): they select" \
+    "$([ $rc -eq 0 ] && [ -s out ] && [ -s f3.out ] && ! cmp -s out f3.out; echo $?)" "$(what)"
+run unproject --world --view ' 3' frames.yaml v3.txt
+check "--view ' 3' is not view 3" "$([ $rc -eq 1 ] && grep -q 'no view' err; echo $?)" "$(what)"
 run convert --format opencv joint.yaml
 printf '%s\n' "$(cat out)" >cv.yaml
 run unproject --world cv.yaml v1.txt

@@ -165,6 +165,43 @@ static double radial_g(const cci_dist *d, double r, double *dg)
 }
 
 /*
+ * Without a fold g increases on [0, inf): a bracket [lo, hi] of rho,
+ * g(lo) <= rho < g(hi), grown by doubling from max(rho, 1) and, far out
+ * where g(rho) > rho already (a pincushion, or k2 r^5 at 1e9 pixels),
+ * shrunk by halving, so that Newton starts within a factor 2 (from rho
+ * itself a quintic needs a step for each 20% of the distance).  g(hi) >
+ * rho strictly: the identity (every radial term 0) has g(rho) == rho.
+ */
+static void radial_bracket(const cci_dist *d, double rho, double *lo,
+                           double *hi)
+{
+	double dg;
+
+	*hi = fmax(rho, 1);
+	if (radial_g(d, *hi, &dg) <= rho) {
+		while (radial_g(d, *hi, &dg) <= rho && *hi < 1e150)
+			*lo = *hi, *hi *= 2;
+		return;
+	}
+	/* g > rho, or not finite (r^2 overflows past 1e154) */
+	while (*hi > 1 && !(radial_g(d, *hi / 2, &dg) <= rho))
+		*hi /= 2;
+	if (*hi > 1)
+		*lo = *hi / 2;
+}
+
+/* 1 when terms other than the radial ones move points: p1 p2, s1..s4. */
+static int tangential(const cci_dist *d)
+{
+	const double *k = d->k;
+	int prism = (d->flags & CC_DIST_THIN_PRISM) &&
+	            (k[CCI_S1] != 0 || k[CCI_S2] != 0 || k[CCI_S3] != 0 ||
+	             k[CCI_S4] != 0);
+
+	return k[CCI_P1] != 0 || k[CCI_P2] != 0 || prism;
+}
+
+/*
  * The start of the Newton iteration: the radial part inverted exactly on
  * [0, fold) (it increases there), in the direction of u.  Starting from
  * u itself fails for a strong pincushion, whose u can lie past the fold.
@@ -179,13 +216,20 @@ static int radial_start(const cci_dist *d, const double u[2], double x[2])
 		return 0;
 	}
 	if (hi == HUGE_VAL)
-		for (hi = fmax(rho, 1); radial_g(d, hi, &dg) < rho && hi < 1e150;)
-			hi *= 2;
+		radial_bracket(d, rho, &lo, &hi);
 	/* a fold at a rational pole is its root to the last bit, which may
 	   lie a bit past the pole (g of the wrong sign there): step inside */
 	g = radial_g(d, hi, &dg);
 	for (int j = 0; j < 4 && !(g > rho); j++)
 		g = radial_g(d, hi = nextafter(hi, 0), &dg);
+	if (!(g > rho) && hi < HUGE_VAL && tangential(d)) {
+		/* past the radial part's maximum, the tangential or prism
+		   terms may still reach u: start just inside the fold, and
+		   newton() decides (converged, det > 0, inside the fold) */
+		r = hi * (1 - 1e-6);
+		x[0] = u[0] * r / rho, x[1] = u[1] * r / rho;
+		return 0;
+	}
 	if (!(g > rho))
 		return -1;
 	r = fmin(rho, hi / 2);
@@ -238,7 +282,8 @@ static int newton(const cci_dist *d, const double u[2], double x[2])
 	}
 	if (cci_radial_point(d, x[0], x[1], f, J, NULL) != 0)
 		return -1;
-	return hypot(f[0] - u[0], f[1] - u[1]) <= 1e-12 &&
+	return hypot(f[0] - u[0], f[1] - u[1]) <=
+	       CCI_INVERSE_TOL * fmax(1, hypot(u[0], u[1])) &&
 	       J[0][0] * J[1][1] - J[0][1] * J[1][0] > 0 ? 0 : -1;
 }
 
