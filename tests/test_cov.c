@@ -295,6 +295,13 @@ START_TEST(test_validate_repair)
 	memcpy(D, C, sizeof C);
 	D[1] += 1e-3;
 	ck_assert_int_eq(cci_cov_validate(D, 3, &bi, &bj, &eig), 1);
+	memcpy(D, C, sizeof C);   /* a zero variance, its covariances kept */
+	D[4] = 0;
+	ck_assert_int_eq(cci_cov_validate(D, 3, &bi, &bj, &eig), 4);
+	ck_assert_int_eq(bi, 1);
+	ck_assert(bj == 0 || bj == 2);
+	D[1] = D[3] = D[5] = D[7] = 0;  /* with them zero it is a covariance */
+	ck_assert_int_eq(cci_cov_validate(D, 3, &bi, &bj, &eig), 0);
 	ck_assert_int_eq(cci_cov_make_psd(C, 3), 0);
 	ck_assert_int_eq(cci_cov_validate(C, 3, &bi, &bj, &eig), 0);
 	for (int i = 0; i < 3; i++)

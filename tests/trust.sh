@@ -482,5 +482,17 @@ run info edited.yaml
 check "covariance: a matrix that is not positive semidefinite is refused, naming the file" \
     "$([ $rc -eq 1 ] && grep -q "edited.yaml:[0-9]*: .*positive semidefinite" err; echo $?)" "$(what)"
 
+# Var(alpha) = 0 with alpha's covariances kept: the 2 x 2 minors are
+# negative, so it is no covariance, though its correlation matrix (a zero
+# variance's row left out) is; project --sigma printed nan and a rho
+# beyond 1 from it
+awk '/^covariance:/ { cov = 1 } cov && /^  - \[/ { r++
+	if (r == 1) sub(/^  - \[[^,]*,/, "  - [0,") }
+	{ print }' good.yaml >edited.yaml
+printf '0 0 0\n' >origin.txt
+run project --sigma edited.yaml origin.txt
+check "covariance: a zero variance with non-zero covariances is refused, naming the file" \
+    "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q "edited.yaml:[0-9]*: .*positive semidefinite: the variance \[0\]\[0\] is 0" err; echo $?)" "$(what)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -114,6 +114,12 @@ cc_status cci_read_covariance(cci_yr *r, yaml_node_t *root, cc_calib *c,
 		               cci_rd_at(r, m, "matrix"), "'covariance.matrix' has "
 		               "a negative variance: [%d][%d] = %.17g", bi, bi,
 		               cv.C[bi * cv.n + bi]);
+	if (rc == 4)
+		return cci_fail(err, CC_ERR_FORMAT, r->name,
+		               cci_rd_at(r, m, "matrix"), "'covariance.matrix' is "
+		               "not positive semidefinite: the variance [%d][%d] "
+		               "is 0 but the covariance [%d][%d] = %.17g", bi, bi,
+		               bi, bj, cv.C[bi * cv.n + bj]);
 	if (rc != 0)
 		return cci_fail(err, CC_ERR_FORMAT, r->name,
 		               cci_rd_at(r, m, "matrix"), "'covariance.matrix' is "

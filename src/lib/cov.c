@@ -159,7 +159,8 @@ cc_status cc_project_cov(const cc_calib *c, const double P[3],
 /*
  * Whether C (n x n, row-major) can be a covariance: symmetric to a
  * relative 1e-9 of sqrt(C_ii C_jj) (the %.17g rounding is far below),
- * a non-negative diagonal, and the correlation matrix's smallest
+ * a non-negative diagonal, a row and column of zeros where the variance
+ * is zero, and the correlation matrix's smallest
  * eigenvalue at least -1e-8 (unit aspect makes it exactly singular,
  * which rounding may push a few ulps below 0).
  */
@@ -184,6 +185,16 @@ int cci_cov_validate(const double *C, int n, int *bi, int *bj, double *eig)
 			      1e-9 * d[i] * d[j])) {
 				*bi = i, *bj = j;
 				return 1;
+			}
+	/* a zero variance with a non-zero covariance: the 2 x 2 minor
+	   C_ii C_jj - C_ij^2 is negative, which the correlation matrix (its
+	   row for i is left the unit vector) would not show */
+	for (int i = 0; i < n; i++)
+		for (int j = 0; j < n; j++)
+			if (j != i && (d[i] == 0 || d[j] == 0) &&
+			    C[i * n + j] != 0) {
+				*bi = d[i] == 0 ? i : j, *bj = d[i] == 0 ? j : i;
+				return 4;
 			}
 	for (int i = 0; i < n; i++)
 		for (int j = 0; j < n; j++) {

@@ -20,7 +20,9 @@ int cci_cov_arrow_solve(double *H, int nf, int ns, double *B, int nrhs);
  * Whether C (n x n, row-major) can be a covariance (design §4.13): 0;
  * 1 not symmetric at (*bi, *bj); 2 a negative or non-finite diagonal at
  * *bi; 3 not positive semidefinite, *eig the smallest eigenvalue of the
- * correlation matrix; -1 a size out of range.
+ * correlation matrix; 4 the variance at *bi is zero but the covariance
+ * at (*bi, *bj) is not (not positive semidefinite either); -1 a size
+ * out of range.
  */
 int cci_cov_validate(const double *C, int n, int *bi, int *bj, double *eig);
 

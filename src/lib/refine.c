@@ -468,9 +468,10 @@ static void stored_cov(const problem *pr, const double *p,
 	/* the file's reader refuses what is not a covariance (§4.13):
 	   rounding in a nearly singular problem must not make one */
 	{
-		int bi, bj;
+		int bi, bj, v;
 		double eig;
-		if (cci_cov_validate(cv->C, nr, &bi, &bj, &eig) == 3 &&
+		v = cci_cov_validate(cv->C, nr, &bi, &bj, &eig);
+		if ((v == 3 || v == 4) &&
 		    (cci_cov_make_psd(cv->C, nr) != 0 ||
 		     cci_cov_validate(cv->C, nr, &bi, &bj, &eig) != 0))
 			cv->n = 0;
