@@ -153,7 +153,21 @@ printf 'X Y\n1 2 30\n' >two.txt
 run project cam.yaml two.txt
 check "[14] project: two names over three columns: refused at file:1" \
     "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q 'two.txt:1: the header names 2 columns' err; echo $?)" "$(what)"
-for h in "X Y Z x y" "x_mm y_mm z_mm u_px v_px" '"X","Y","Z","u","v"' "a b c d e"; do
+# pixels first under other names of theirs, or world names over the
+# pixel columns: the world names alone tell (they were not judged unless
+# all five names were known)
+awk '{ print $4, $5, $1, $2, $3 }' pts.txt >pxfirst.txt
+for h in "px py X Y Z" "col row X Y Z" "pixel_x pixel_y X Y Z" \
+    "image_x image_y world_x world_y world_z" "x(px) y(px) X Y Z" \
+    "u v x y z" "X Y Z Y X" "a b c Y X" "a b c x_mm y_mm"; do
+	{ echo "$h"; cat pxfirst.txt; } >named.txt
+	run calibrate named.txt
+	check "[14] the header '$h' over pixels-first columns: refused at file:1" \
+	    "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q "^camcal: named.txt:1: the header '$h' orders the columns otherwise" err; echo $?)" "$(what)"
+done
+for h in "X Y Z x y" "x_mm y_mm z_mm u_px v_px" '"X","Y","Z","u","v"' "a b c d e" \
+    "X Y Z px py" "X Y Z col row" "world_x world_y world_z pixel_x pixel_y" \
+    "x y z x y" "x y z px py" '"World X","World Y",Z,x(px),y[px]'; do
 	{ echo "$h"; cat pts.txt; } >named.txt
 	run calibrate named.txt
 	check "[14] the header '$h' over X Y Z x y: accepted" "$([ $rc -eq 0 ]; echo $?)" "$(what)"

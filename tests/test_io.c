@@ -119,7 +119,7 @@ START_TEST(test_header_rule)
 		"X,Y,Z,x,y\n", "X Y Z x y\n", "\"X\",\"Y\",\"Z\",\"x\",\"y\"\n",
 		"x_mm y_mm z_mm u_px v_px\n", "X\tY\tZ\tx\ty\r\n",
 		"\"World X\", \"World Y\", Z, x(px), y[px],\n",
-		"_a b.c d-e f/g h[1]\n", "index infos nano y z\n",
+		"_a b.c d-e f/g h[1]\n", "index infos nano p q\n",
 	};
 	char t[256];
 

@@ -333,50 +333,111 @@ static char *not_header(char *s)
 }
 
 /*
- * What a header says of its columns: how many it names, and for names
- * camcal's own documentation uses (X Y Z x y, x_mm ... u_px v_px) the
- * coordinate each names, so that a reordering ("u v X Y Z", pixels first)
- * is refused rather than read as world points.
+ * What a header says of its columns: how many it names, and for names of
+ * the coordinates (X Y Z x y, x_mm ... u_px v_px, px py, col row,
+ * world_x, pixel_x ...) the coordinate each names and whether it is
+ * surely a world's or a pixel's, so that pixels first ("u v X Y Z",
+ * "px py X Y Z") are refused rather than read as world points.
  */
 enum { AX_NONE = -1, AX_X, AX_Y, AX_Z, AX_PX, AX_PY };
+
+/* How sure a name's kind (world or pixel) is: lower-case x and y are
+   the pixels' unless other names say otherwise */
+enum { KIND_GUESS, KIND_CONTEXT, KIND_SURE };
 
 typedef struct {
 	long line;               /* its line number; 0: no header */
 	int count;               /* the names */
 	int axis[CC_TABLE_MAXCOL]; /* each name's coordinate, or AX_NONE */
+	int kind[CC_TABLE_MAXCOL]; /* how sure: KIND_* */
 	char text[96];           /* its first bytes, for messages */
 } header;
 
-/* The coordinate a name of n bytes at s (quotes included) stands for. */
-static int name_axis(const char *s, size_t n, int uv)
+/* The words that say a name is a world's or a pixel's coordinate. */
+static int word_is(const char *w, size_t n, const char *const *list)
 {
-	size_t len;
+	for (; *list != NULL; list++)
+		if (strlen(*list) == n) {
+			size_t i = 0;
+			while (i < n && (w[i] | 0x20) == (*list)[i])
+				i++;
+			if (i == n)
+				return 1;
+		}
+	return 0;
+}
 
+static const char *const world_words[] = { "world", "w", "obj", "object",
+	"model", "mm", "cm", "m", "km", "in", "inch", "ft", "meter", "meters",
+	"metre", "metres", NULL };
+static const char *const pixel_words[] = { "px", "pix", "pixel", "pixels",
+	"image", "img", "im", "pel", NULL };
+
+/*
+ * The coordinate a name of n bytes at s (quotes included) stands for,
+ * and in *kind how sure it is a world's or a pixel's.  The name's words
+ * (split at _ . - ( ) [ ] / and spaces) are one letter, the axis, and
+ * others that may say world or pixel: "X", "x_mm", "x(px)", "world_x",
+ * "pixel x"; "px" "py" "col" "row" (and "column") are a pixel's x and y.
+ */
+static int name_axis(const char *s, size_t n, int *kind)
+{
+	const char *w[8];
+	size_t wl[8];
+	int m = 0, world = 0, pixel = 0, ax = AX_NONE, at = -1;
+
+	*kind = KIND_GUESS;
 	if (*s == '"')
 		s++, n -= 2;
-	len = strcspn(s, "_.([ /");
-	if (len > n)
-		len = n;
-	if (len != 1)
-		return AX_NONE;
-	switch (*s) {
-	case 'u': case 'U': return AX_PX;
-	case 'v': case 'V': return AX_PY;
-	case 'z': case 'Z': return AX_Z;
-	case 'X': return AX_X;
-	case 'Y': return AX_Y;
-	case 'x': return uv ? AX_X : AX_PX; /* "x y z u v": x is the world's */
-	case 'y': return uv ? AX_Y : AX_PY;
-	default: return AX_NONE;
+	for (size_t i = 0; i < n && m < 8; ) {
+		size_t j = i;
+		while (j < n && (ascii_alpha(s[j]) || (s[j] >= '0' && s[j] <= '9')))
+			j++;
+		if (j > i)
+			w[m] = s + i, wl[m++] = j - i;
+		i = j + 1;
 	}
+	if (m == 0)
+		return AX_NONE;
+	if (word_is(w[0], wl[0], (const char *const[]){ "px", "col", "column",
+	                                                NULL }) ||
+	    word_is(w[0], wl[0], (const char *const[]){ "py", "row", NULL })) {
+		*kind = KIND_SURE;
+		return (w[0][1] | 0x20) == 'y' || (w[0][0] | 0x20) == 'r' ? AX_PY
+		                                                        : AX_PX;
+	}
+	for (int i = 0; i < m; i++) {
+		if (wl[i] == 1 && at < 0 && strchr("xyzuvXYZUV", w[i][0]) != NULL)
+			at = i;
+		else if (word_is(w[i], wl[i], world_words))
+			world = 1;
+		else if (word_is(w[i], wl[i], pixel_words))
+			pixel = 1;
+	}
+	/* the letter first, or after a word of its kind */
+	if (at < 0 || (at > 0 && world == pixel))
+		return AX_NONE;
+	switch (w[at][0]) {
+	case 'u': case 'U': ax = AX_PX, pixel = 1, world = 0; break;
+	case 'v': case 'V': ax = AX_PY, pixel = 1, world = 0; break;
+	case 'z': case 'Z': ax = AX_Z, world = 1, pixel = 0; break;
+	case 'X': case 'x': ax = AX_X; break;
+	default: ax = AX_Y; break; /* 'Y', 'y' */
+	}
+	if (w[at][0] == 'X' || w[at][0] == 'Y')
+		world |= !pixel;
+	if (world == pixel)
+		return ax; /* lower-case x or y: guessed by the others */
+	*kind = KIND_SURE;
+	if (pixel)
+		return ax == AX_X ? AX_PX : ax == AX_Y ? AX_PY : ax;
+	return ax;
 }
 
 /* Record the header line s (past its blanks; not_header(s) is NULL). */
 static void header_read(char *s, long line, header *h)
 {
-	size_t len[CC_TABLE_MAXCOL];
-	char *at[CC_TABLE_MAXCOL];
-	int uv = 0;
+	int pixel = 0, world = 0;
 
 	memset(h, 0, sizeof *h);
 	h->line = line;
@@ -391,23 +452,33 @@ static void header_read(char *s, long line, header *h)
 		if (n == 0)
 			break; /* not reached: not_header(s) said every field is one */
 		if (h->count < CC_TABLE_MAXCOL) {
-			at[h->count] = s, len[h->count] = n;
-			/* with uv set, only u and v name pixels */
-			uv |= name_axis(s, n, 1) == AX_PX ||
-			      name_axis(s, n, 1) == AX_PY;
+			int i = h->count, a = name_axis(s, n, &h->kind[i]);
+			h->axis[i] = a;
+			pixel |= h->kind[i] == KIND_SURE && a >= AX_PX;
+			world |= h->kind[i] == KIND_SURE && (a == AX_X || a == AX_Y);
 		}
 		h->count++;
 		s += n;
 		skip_sep(&s);
 	}
+	/* lower-case x y are the world's when sure pixel names are present
+	   ("x y z u v"), else the pixels' ("X Y Z x y"; "x y" by default) */
 	for (int i = 0; i < h->count && i < CC_TABLE_MAXCOL; i++)
-		h->axis[i] = name_axis(at[i], len[i], uv);
+		if (h->kind[i] == KIND_GUESS && h->axis[i] != AX_NONE &&
+		    h->axis[i] != AX_Z) {
+			if (!pixel)
+				h->axis[i] += AX_PX - AX_X;
+			if (pixel || world)
+				h->kind[i] = KIND_CONTEXT;
+		}
 }
 
 /*
  * The header against the first data line's k columns: it must name each
  * of them, and names of coordinates must come in the order read (world
- * X Y Z, then pixel x y; x y alone for a board's corners).
+ * X Y Z, then pixel x y; x y alone for a board's corners): over five
+ * columns no name that is surely a pixel's may stand among the first
+ * three, nor a world's among the last two.
  */
 static cc_status header_check(const header *h, const char *name, int k,
                               long data_line, cc_error *err)
@@ -417,7 +488,7 @@ static cc_status header_check(const header *h, const char *name, int k,
 	static const int two[] = { AX_PX, AX_PY };
 	const int *want = k == 5 ? five : k == 3 ? three : k == 2 ? two : NULL;
 	unsigned seen = 0, need = 0;
-	int inorder = 1;
+	int inorder = 1, known = 1, bad = -1;
 
 	if (h->line == 0)
 		return CC_OK;
@@ -429,19 +500,30 @@ static cc_status header_check(const header *h, const char *name, int k,
 	if (want == NULL)
 		return CC_OK;
 	for (int i = 0; i < k; i++) {
-		if (h->axis[i] == AX_NONE)
-			return CC_OK; /* names camcal does not know: not judged */
+		if (h->axis[i] == AX_NONE) {
+			known = 0; /* a name camcal does not know: not judged */
+			continue;
+		}
+		if (k == 5 && bad < 0 && h->kind[i] != KIND_GUESS &&
+		    (h->axis[i] >= AX_PX) != (i >= 3))
+			bad = i;
 		seen |= 1u << h->axis[i];
 		need |= 1u << want[i];
 		inorder &= h->axis[i] == want[i];
 	}
-	if (seen != need || inorder)
+	if (bad < 0 && (!known || seen != need || inorder))
 		return CC_OK;
+	if (bad < 0)
+		return cci_fail(err, CC_ERR_PARSE, name, h->line, "the header '%s' "
+		               "orders the columns otherwise than camcal reads "
+		               "them (%s): reorder the columns, e.g. with awk",
+		               h->text, k == 5 ? "X Y Z x y: world, then pixel"
+		                               : k == 3 ? "X Y Z" : "x y");
 	return cci_fail(err, CC_ERR_PARSE, name, h->line, "the header '%s' "
 	               "orders the columns otherwise than camcal reads them "
-	               "(%s): reorder the columns, e.g. with awk", h->text,
-	               k == 5 ? "X Y Z x y: world, then pixel"
-	                      : k == 3 ? "X Y Z" : "x y");
+	               "(X Y Z x y: world, then pixel; column %d is named as "
+	               "a %s coordinate): reorder the columns, e.g. with awk",
+	               h->text, bad + 1, bad >= 3 ? "world" : "pixel");
 }
 
 /* ------------------------------------------------------------------ */
