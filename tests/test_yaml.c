@@ -1080,6 +1080,7 @@ static void lens_calib(const lens_case *L, uint64_t seed, cc_calib *c)
 	for (int j = L->count; j < CC_DIST_MAXK; j++)
 		c->sigma[CC_P_D0 + j] = -1;
 	c->cam.dist.nrad = 3, c->cam.dist.tangential = L->dm != CC_DIST_FISHEYE;
+	c->cov.n = 0; /* the sigmas above are made up: not its diagonal */
 }
 
 /* The model and every coefficient come back to the last bit. */

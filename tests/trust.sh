@@ -494,5 +494,19 @@ run project --sigma edited.yaml origin.txt
 check "covariance: a zero variance with non-zero covariances is refused, naming the file" \
     "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q "edited.yaml:[0-9]*: .*positive semidefinite: the variance \[0\]\[0\] is 0" err; echo $?)" "$(what)"
 
+# the uncertainty is the covariance's diagonal: info printed the edited
+# 1-sigma, project --sigma used the covariance's
+awk '/^uncertainty:/ { u = 1 } /^[^ ]/ && !/^uncertainty:/ { u = 0 }
+	u && /^  alpha:/ { $0 = "  alpha: 100" } { print }' good.yaml >edited.yaml
+run info edited.yaml
+check "uncertainty: a 1-sigma that is not the covariance's is refused, naming its line" \
+    "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q "edited.yaml:[0-9]*: 'uncertainty.alpha' is 100, but" err; echo $?)" "$(what)"
+run calibrate --distortion brown -o brown.yaml "$SAMPLE"
+awk '/^uncertainty:/ { u = 1 } /^[^ ]/ && !/^uncertainty:/ { u = 0 }
+	{ print } u && /^  k2:/ { print "  k3: 0.5" }' brown.yaml >edited.yaml
+run info edited.yaml
+check "uncertainty: a 1-sigma for a fixed coefficient is refused, naming its line" \
+    "$([ $rc -eq 1 ] && [ ! -s out ] && grep -q "edited.yaml:[0-9]*: 'uncertainty.k3' is given, but 'covariance' has no row" err; echo $?)" "$(what)"
+
 echo "$PASS passed, $FAILN failed"
 [ "$FAILN" -eq 0 ]

@@ -86,6 +86,52 @@ static cc_status get_names(cci_yr *r, yaml_node_t *m, const cc_calib *c,
 	return CC_OK;
 }
 
+/*
+ * The file's uncertainty, when it has one, is the covariance's diagonal
+ * (camcal(5)): a 1-sigma that disagrees with it by more than a relative
+ * 1e-4 (the two are formed from the same solve, so they agree far
+ * closer), or one for a parameter the covariance has no row for, is
+ * refused, so that info and project --sigma never tell two stories.
+ */
+static cc_status check_sigma(cci_yr *r, yaml_node_t *root,
+                             const cc_calib *c, const cc_covariance *cv,
+                             cc_error *err)
+{
+	static const char *const in_names[] = { "alpha", "beta", "theta_deg",
+	                                        "x0", "y0" };
+	yaml_node_t *u = cci_yr_get(r, root, "uncertainty");
+	int nd = cc_dist_count(&c->cam.dist);
+
+	if (u == NULL || u->type != YAML_MAPPING_NODE)
+		return CC_OK;
+	for (int q = 0; q < CC_P_D0 + nd && q < CC_P_COUNT; q++) {
+		const char *key = q < CC_P_D0 ? in_names[q]
+		                              : cc_param_name(c->cam.dist.model, q);
+		double k = q == CC_P_THETA ? 180 / CC_PI : 1, d;
+		int a = 0;
+
+		if (!(c->sigma[q] >= 0) || cci_yr_get(r, u, key) == NULL)
+			continue;
+		while (a < cv->n && cv->idx[a] != q)
+			a++;
+		if (a == cv->n)
+			return cci_fail(err, CC_ERR_FORMAT, r->name,
+			               cci_rd_at(r, u, key), "'uncertainty.%s' is "
+			               "given, but 'covariance' has no row for %s "
+			               "(a fixed parameter has no 1-sigma)", key,
+			               cc_param_name(c->cam.dist.model, q));
+		d = sqrt(cv->C[a * cv->n + a]);
+		if (!(fabs(c->sigma[q] - d) <= 1e-4 * d))
+			return cci_fail(err, CC_ERR_FORMAT, r->name,
+			               cci_rd_at(r, u, key), "'uncertainty.%s' is "
+			               "%.17g, but the square root of its variance in "
+			               "'covariance' is %.17g: the uncertainty is the "
+			               "covariance's diagonal", key, c->sigma[q] * k,
+			               d * k);
+	}
+	return CC_OK;
+}
+
 cc_status cci_read_covariance(cci_yr *r, yaml_node_t *root, cc_calib *c,
                               cc_error *err)
 {
@@ -125,6 +171,8 @@ cc_status cci_read_covariance(cci_yr *r, yaml_node_t *root, cc_calib *c,
 		               cci_rd_at(r, m, "matrix"), "'covariance.matrix' is "
 		               "not positive semidefinite (its correlation matrix "
 		               "has the eigenvalue %.3g)", eig);
+	if ((s = check_sigma(r, root, c, &cv, err)))
+		return s;
 	c->cov = cv;
 	return CC_OK;
 }
