@@ -1477,6 +1477,15 @@ expect_err "diff of two image sizes: refused, naming --image-size" 1 'image-size
 run diff --image-size 800x600 "$T/dA.yaml" "$T/dD.yaml"
 N="diff --image-size: one image for both"
 if [ "$rc" -eq 0 ] && grep -q 'over 800 x 600 px' "$T/out"; then ok "$N"; else fail "$N" "$(what)"; fi
+# one node with a ray through both (k1 = -3 folds all but the centre):
+# one ray leaves the turn about it free, so a fitted rotation and an rms
+# of 0 would be arbitrary
+dcam "$T/dE.yaml" 300 300 320 240 -3
+run diff --grid 3 "$T/dE.yaml" "$T/dA.yaml"
+expect_err "diff: one comparable node: the rotation is not determined, exit 1" 1 'rotation between the cameras is not determined'
+run diff --grid 3 --no-rotation "$T/dE.yaml" "$T/dA.yaml"
+N="diff --no-rotation: one comparable node is compared"
+if [ "$rc" -eq 0 ] && grep -q '^pixels compared: 1 (8 without' "$T/out"; then ok "$N"; else fail "$N" "$(what)"; fi
 run diff "$T/dA.yaml"
 expect_err "diff with one camera: usage error" 2 'two CAMERA'
 run diff --plot "$T/dA.yaml" "$T/dA.yaml" "$T/dB.yaml"

@@ -29,7 +29,9 @@ static int unit_ray(const cc_camera *cam, double u, double v, double r[3])
 /*
  * Wahba's problem: the rotation R minimising sum |b - R a|^2 over the
  * nodes' ray pairs, R = V diag(1, 1, det V U^T) U^T from the SVD
- * U S V^T of H = sum a b^T (Kabsch).  -1 when LAPACK fails.
+ * U S V^T of H = sum a b^T (Kabsch).  -1 when LAPACK fails; -2 when H
+ * has rank 1 (one ray, or rays all along one line): the turn about
+ * that line is then free and R arbitrary.
  */
 static int fit_rotation(double H[3][3], double R[3][3])
 {
@@ -40,6 +42,8 @@ static int fit_rotation(double H[3][3], double R[3][3])
 			A[i + 3 * j] = H[i][j];
 	if (cci_svd(3, 3, A, 3, s, U, 3, Vt, 3) != 0)
 		return -1;
+	if (!(s[1] > 1e-9 * s[0]))
+		return -2;
 	/* R = V D U^T: R[i][j] = sum_k Vt[k][i] D_k U[j][k] */
 	for (int pass = 0; pass < 2; pass++) {
 		d = pass == 0 ? 1 : -1;
@@ -78,7 +82,7 @@ cc_status cc_camera_diff(const cc_camera *a, const cc_camera *b, int n,
 	double (*ra)[3] = malloc((size_t)n * (size_t)n * sizeof *ra);
 	double H[3][3] = { { 0 } }, sum = 0;
 	cc_camera b0 = *b;
-	int w = a->width, h = a->height;
+	int w = a->width, h = a->height, rc, pairs = 0;
 
 	memset(out, 0, sizeof *out);
 	if (ra == NULL)
@@ -102,12 +106,21 @@ cc_status cc_camera_diff(const cc_camera *a, const cc_camera *b, int n,
 		}
 		if (unit_ray(b, u, v, rb) != 0)
 			continue;
+		pairs++;
 		for (int i = 0; i < 3; i++)
 			for (int j = 0; j < 3; j++)
 				H[i][j] += ra[k][i] * rb[j];
 	}
-	if (fit && fit_rotation(H, out->R) != 0) {
+	if (fit && (rc = fit_rotation(H, out->R)) != 0) {
 		free(ra);
+		if (rc == -2)
+			return cci_fail(err, CC_ERR_NUMERIC, NULL, 0, "%s: the "
+			               "rotation between the cameras is not determined "
+			               "(a finer grid may help, or no rotation fitted)",
+			               pairs == 0 ? "no pixel of the grid projects "
+			               "through both cameras" : "fewer than two pixels "
+			               "of the grid, in different directions, have a "
+			               "ray through both cameras");
 		return cci_fail(err, CC_ERR_NUMERIC, NULL, 0,
 		               "the rotation between the cameras could not be fitted");
 	}
