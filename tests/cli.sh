@@ -1477,6 +1477,7 @@ expect_err "diff of two image sizes: refused, naming --image-size" 1 'image-size
 run diff --image-size 800x600 "$T/dA.yaml" "$T/dD.yaml"
 N="diff --image-size: one image for both"
 if [ "$rc" -eq 0 ] && grep -q 'over 800 x 600 px' "$T/out"; then ok "$N"; else fail "$N" "$(what)"; fi
+run calibrate --image-size 640x480 -o "$T/rp0.yaml" "$SAMPLE"
 # one node with a ray through both (k1 = -3 folds all but the centre):
 # one ray leaves the turn about it free, so a fitted rotation and an rms
 # of 0 would be arbitrary
@@ -1486,6 +1487,16 @@ expect_err "diff: one comparable node: the rotation is not determined, exit 1" 1
 run diff --grid 3 --no-rotation "$T/dE.yaml" "$T/dA.yaml"
 N="diff --no-rotation: one comparable node is compared"
 if [ "$rc" -eq 0 ] && grep -q '^pixels compared: 1 (8 without' "$T/out"; then ok "$N"; else fail "$N" "$(what)"; fi
+# a closed standard output fails the run; the plot is then left as it was
+echo old >"$T/old.svg"
+$CAMCAL_WRAP "$CAMCAL" diff --plot "$T/old.svg" "$T/dA.yaml" "$T/dB.yaml" >&- 2>"$T/err"
+rc=$?
+N="diff --plot with stdout closed: exit 1, the plot file as it was"
+if [ "$rc" -eq 1 ] && [ "$(cat "$T/old.svg")" = old ]; then ok "$N"; else fail "$N" "exit $rc, $(head -c 20 "$T/old.svg")"; fi
+$CAMCAL_WRAP "$CAMCAL" info --sigma-map --grid 3 --plot "$T/old.svg" "$T/rp0.yaml" >&- 2>"$T/err"
+rc=$?
+N="info --sigma-map --plot with stdout closed: exit 1, the plot file as it was"
+if [ "$rc" -eq 1 ] && [ "$(cat "$T/old.svg")" = old ]; then ok "$N"; else fail "$N" "exit $rc, $(head -c 20 "$T/old.svg") $(head -n 1 "$T/err")"; fi
 run diff "$T/dA.yaml"
 expect_err "diff with one camera: usage error" 2 'two CAMERA'
 run diff --plot "$T/dA.yaml" "$T/dA.yaml" "$T/dB.yaml"

@@ -179,16 +179,21 @@ int cmd_diff(int argc, char **argv)
 		                    cli_display_name(argv[optind + 1])) == 0)
 			rc = compare(a, b, &da, out.f, da.plot ? plot.f : NULL);
 	}
-	if (da.plot != NULL && (rc != EXIT_OK || cli_out_commit(&plot) != 0)) {
-		if (rc == EXIT_OK)
-			rc = EXIT_FAIL;
-		else
+	/* the plot is renamed into place only after standard output is
+	   written: a failed stdout leaves it as it was */
+	if (rc == EXIT_OK) {
+		cli_out *v[2];
+		int n = 0;
+		if (da.plot != NULL)
+			v[n++] = &plot;
+		v[n++] = &out;
+		rc = cli_out_commit_all(v, n) == 0 ? EXIT_OK : EXIT_FAIL;
+	} else {
+		if (da.plot != NULL)
 			cli_out_abort(&plot);
+		if (opened)
+			cli_out_abort(&out);
 	}
-	if (rc == EXIT_OK)
-		rc = cli_out_commit(&out) == 0 ? EXIT_OK : EXIT_FAIL;
-	else if (opened)
-		cli_out_abort(&out);
 	if (a != NULL)
 		cli_free_camera(a);
 	if (b != NULL)

@@ -483,14 +483,21 @@ int cmd_info(int argc, char **argv)
 			rc = EXIT_OK;
 		}
 	}
-	if (rc == EXIT_OK && ia.plot != NULL && cli_out_commit(&plot) != 0)
-		rc = EXIT_FAIL;
-	else if (rc != EXIT_OK && ia.plot != NULL)
-		cli_out_abort(&plot);
-	if (rc == EXIT_OK)
-		rc = cli_out_commit(&out) == 0 ? EXIT_OK : EXIT_FAIL;
-	else if (opened)
-		cli_out_abort(&out);
+	/* the plot is renamed into place only after standard output is
+	   written: a failed stdout leaves it as it was */
+	if (rc == EXIT_OK) {
+		cli_out *v[2];
+		int n = 0;
+		if (ia.plot != NULL)
+			v[n++] = &plot;
+		v[n++] = &out;
+		rc = cli_out_commit_all(v, n) == 0 ? EXIT_OK : EXIT_FAIL;
+	} else {
+		if (ia.plot != NULL)
+			cli_out_abort(&plot);
+		if (opened)
+			cli_out_abort(&out);
+	}
 	if (cal != NULL)
 		cli_free_camera(cal);
 	free(ia.points);
