@@ -1478,6 +1478,17 @@ run diff --image-size 800x600 "$T/dA.yaml" "$T/dD.yaml"
 N="diff --image-size: one image for both"
 if [ "$rc" -eq 0 ] && grep -q 'over 800 x 600 px' "$T/out"; then ok "$N"; else fail "$N" "$(what)"; fi
 run calibrate --image-size 640x480 -o "$T/rp0.yaml" "$SAMPLE"
+# rounding left rho = 1.0000000000000002 far off the axis, and the major
+# semi-axis overflowed (through squares of squares) where sx, sy did not
+run calibrate --image-size 768x576 --distortion brown -o "$T/sg.yaml" "$SAMPLE"
+echo "1e6 1e6 1" >"$T/far.txt"
+run project --sigma --camera-frame "$T/sg.yaml" "$T/far.txt"
+N="project --sigma: rho within [-1, 1] far off the axis"
+if [ "$rc" -eq 0 ] && awk '{ exit !(NF == 5 && $5 >= -1 && $5 <= 1) }' "$T/out"; then ok "$N"; else fail "$N" "$(what) $(cat "$T/out")"; fi
+run info --sigma-map --grid 2 --depth 1e-150 "$T/sg.yaml"
+N="info --sigma-map: the major semi-axis finite where sx, sy are (depth 1e-150)"
+if [ "$rc" -eq 0 ] && awk '!/^#/ { n++; if ($3 == "inf" || $3 + 0 < $4 + 0 || $3 + 0 < $5 + 0) bad = 1 } END { exit !(n == 4 && !bad) }' "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(sed -n 3p "$T/out")"; fi
 # one node with a ray through both (k1 = -3 folds all but the centre):
 # one ray leaves the turn about it free, so a fitted rotation and an rms
 # of 0 would be arbitrary

@@ -12,6 +12,7 @@
 
 #include "cli.h"
 #include "cmd.h"
+#include "imagemap.h"
 #include "output.h"
 
 enum { O_NAN = 256, O_CFRAME, O_VIEW, O_SIGMA };
@@ -60,7 +61,7 @@ static cc_status sigma_of(const project_ctx *pc, const double *v,
 	if (s != CC_OK)
 		return s;
 	sd[0] = sqrt(S[0]), sd[1] = sqrt(S[2]);
-	sd[2] = sd[0] > 0 && sd[1] > 0 ? S[1] / (sd[0] * sd[1]) : 0;
+	sd[2] = map_rho(S, sd[0], sd[1]);
 	return CC_OK;
 }
 

@@ -39,12 +39,21 @@ double map_default_depth(const cc_calib *c)
 	return z > 0 ? z : 1;
 }
 
-/* The ellipse's major semi-axis, sqrt of S's larger eigenvalue. */
+/* The ellipse's major semi-axis, sqrt of S's larger eigenvalue (hypot:
+   d^2 would overflow long before S does). */
 static double major(const double S[3])
 {
-	double m = (S[0] + S[2]) / 2, d = (S[0] - S[2]) / 2;
+	double m = S[0] / 2 + S[2] / 2, d = S[0] / 2 - S[2] / 2;
 
-	return sqrt(m + sqrt(d * d + S[1] * S[1]));
+	return sqrt(m + hypot(d, S[1]));
+}
+
+double map_rho(const double S[3], double sx, double sy)
+{
+	double r = sx > 0 && sy > 0 ? S[1] / sx / sy : 0;
+
+	/* rounding may leave |rho| an ulp or two above 1 */
+	return r > 1 ? 1 : r < -1 ? -1 : r;
 }
 
 int map_sigma(const cc_calib *c, const map_opts *mo, FILE *table,
@@ -73,7 +82,7 @@ int map_sigma(const cc_calib *c, const map_opts *mo, FILE *table,
 			val[j * n + i] = major(S);
 			fprintf(table, "%.17g %.17g %.17g %.17g %.17g %.17g\n", u, v,
 			        val[j * n + i], sx, sy,
-			        sx > 0 && sy > 0 ? S[1] / (sx * sy) : 0);
+			        map_rho(S, sx, sy));
 		}
 	return ferror(table) ? -1 : 0;
 }

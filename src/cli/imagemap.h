@@ -29,6 +29,10 @@ int map_ray(const cc_camera *cam, double u, double v, double z, double X[3]);
  * camera without a pose, whose map does not depend on it.
  */
 double map_default_depth(const cc_calib *c);
+
+/* The correlation of a 1-sigma ellipse S (xx, xy, yy) with sx, sy the
+   roots of its diagonal: in [-1, 1], 0 when either is 0. */
+double map_rho(const double S[3], double sx, double sy);
 /*
  * The 1-sigma map: a table on `table` (two comment lines, then u v sigma
  * sx sy rho per node, row after row) and the major semi-axes in val
