@@ -1489,6 +1489,12 @@ run info --sigma-map --grid 2 --depth 1e-150 "$T/sg.yaml"
 N="info --sigma-map: the major semi-axis finite where sx, sy are (depth 1e-150)"
 if [ "$rc" -eq 0 ] && awk '!/^#/ { n++; if ($3 == "inf" || $3 + 0 < $4 + 0 || $3 + 0 < $5 + 0) bad = 1 } END { exit !(n == 4 && !bad) }' "$T/out"
 then ok "$N"; else fail "$N" "$(what) $(sed -n 3p "$T/out")"; fi
+# --reject: a warning of the first, outlier-laden fit is not the kept camera's
+awk '/^#/ || NF < 5 { next } { n++; if (n % 100 == 3) { $4 += 2000; $5 += 1500 } print }' "$SAMPLE" >"$T/far6.txt"
+run calibrate -v --reject 3 --max-iter 5000 -o "$T/w3.yaml" "$T/far6.txt"
+N="calibrate -v --reject: no 'no uncertainty' warning for a camera that has its uncertainty"
+if [ "$rc" -eq 0 ] && grep -q '^covariance:' "$T/w3.yaml" && ! grep -q 'no uncertainty' "$T/err" && grep -q '^  warnings: none$' "$T/err"
+then ok "$N"; else fail "$N" "$(what) $(grep warn "$T/err" | tr '\n' '|')"; fi
 # one node with a ray through both (k1 = -3 folds all but the centre):
 # one ray leaves the turn about it free, so a fitted rotation and an rms
 # of 0 would be arbitrary

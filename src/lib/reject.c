@@ -57,6 +57,7 @@ cc_status cci_reject_run(const cci_reject *r, int *passes, cc_error *err)
 	unsigned char *last = malloc(n + 1);
 	cc_status s = CC_OK;
 	int pass, settled = 0;
+	size_t w0 = err != NULL ? strnlen(err->warn, sizeof err->warn) : 0;
 
 	if (e == NULL || last == NULL) {
 		free(e);
@@ -65,6 +66,9 @@ cc_status cci_reject_run(const cci_reject *r, int *passes, cc_error *err)
 	}
 	/* each pass judges every point: a rejected point may come back */
 	for (pass = 0; pass < CCI_REJECT_PASSES && !settled; pass++) {
+		/* the warnings are the kept fit's, not an earlier pass's */
+		if (err != NULL && w0 < sizeof err->warn)
+			err->warn[w0] = '\0';
 		if ((s = r->fit(r->ctx, r->mask, err)) != CC_OK)
 			break;
 		memcpy(last, r->mask, n);
