@@ -1489,6 +1489,16 @@ run info --sigma-map --grid 2 --depth 1e-150 "$T/sg.yaml"
 N="info --sigma-map: the major semi-axis finite where sx, sy are (depth 1e-150)"
 if [ "$rc" -eq 0 ] && awk '!/^#/ { n++; if ($3 == "inf" || $3 + 0 < $4 + 0 || $3 + 0 < $5 + 0) bad = 1 } END { exit !(n == 4 && !bad) }' "$T/out"
 then ok "$N"; else fail "$N" "$(what) $(sed -n 3p "$T/out")"; fi
+# -v counts every warning the run printed: the command line's own too
+run calibrate -v --image-size 640x480 -o "$T/w1.yaml" "$SAMPLE"
+N="calibrate -v: a warning of the command line's (--image-size) is counted"
+if [ "$rc" -eq 0 ] && grep -q 'warning: .*beyond the 640x480 image' "$T/err" && grep -q '^  warnings: 1, above$' "$T/err"
+then ok "$N"; else fail "$N" "$(grep warn "$T/err" | tr '\n' '|')"; fi
+awk 'NR % 2' "$SAMPLE" >"$T/half.txt"
+run calibrate -v --joint -o "$T/w2.yaml" "$SAMPLE" "$T/half.txt" "$SAMPLE"
+N="calibrate -v --joint: a view repeated and named twice: both warnings counted"
+if [ "$rc" -eq 0 ] && [ "$(grep -c '^camcal: warning:' "$T/err")" -eq 2 ] && grep -q '^  warnings: 2, above$' "$T/err"
+then ok "$N"; else fail "$N" "$(grep warn "$T/err" | tr '\n' '|')"; fi
 # --reject: a warning of the first, outlier-laden fit is not the kept camera's
 awk '/^#/ || NF < 5 { next } { n++; if (n % 100 == 3) { $4 += 2000; $5 += 1500 } print }' "$SAMPLE" >"$T/far6.txt"
 run calibrate -v --reject 3 --max-iter 5000 -o "$T/w3.yaml" "$T/far6.txt"

@@ -16,16 +16,6 @@
 
 /* The kept-point mask reject and RANSAC fill, n bytes (NULL otherwise). */
 
-/* The warnings cli_warnings printed (lines of err->warn). */
-static int warn_count(const cc_error *err)
-{
-	int n = 0;
-
-	for (const char *s = err->warn; *s; s++)
-		n += *s == '\n' || s[1] == '\0';
-	return n;
-}
-
 static unsigned char *kept_mask(const options *o, size_t n, int *fail)
 {
 	unsigned char *m;
@@ -135,7 +125,7 @@ static int run_one(const options *o, const char *path, progress *pr,
 	cc_calib_opts co = o->co;
 	cc_error err;
 	cc_status s;
-	int fail;
+	int fail, nwarn0 = cli_nwarn;
 
 	memset(&err, 0, sizeof err);
 	pts->n = 0;
@@ -164,7 +154,7 @@ static int run_one(const options *o, const char *path, progress *pr,
 	c->cam.width = o->width;
 	c->cam.height = o->height;
 	if (o->verbose)
-		calibrate_summary(name, c, NULL, warn_count(&err));
+		calibrate_summary(name, c, NULL, cli_nwarn - nwarn0);
 	return 0;
 }
 
@@ -280,6 +270,7 @@ static void check_names(const viewset *v)
 			}
 	if (count == 0)
 		return;
+	cli_nwarn++;
 	fprintf(stderr, "%s: warning: %d of %d views %s the name of an "
 	        "earlier one (the first: view %d = view %d, ", cli_prog, count,
 	        v->n, count == 1 ? "has" : "have", first + 1, of + 1);
@@ -296,7 +287,7 @@ static int joint_calibrate(const options *o, int nfiles, char **files,
 	cc_error err;
 	size_t total;
 	cc_status s;
-	int fail;
+	int fail, nwarn0 = cli_nwarn;
 
 	memset(&err, 0, sizeof err);
 	if (joint_load(o, nfiles, files, m, &total) != 0)
@@ -323,7 +314,8 @@ static int joint_calibrate(const options *o, int nfiles, char **files,
 		cc_board_warp(m->c->warp_extent, m->c->warp_k, m->v.pts[k].p,
 		              m->v.pts[k].n);
 	if (o->verbose)
-		calibrate_summary("joint", m->c, m->v.names, warn_count(&err));
+		calibrate_summary("joint", m->c, m->v.names,
+		                  cli_nwarn - nwarn0);
 	return 0;
 }
 

@@ -16,6 +16,7 @@
 
 const char *cli_prog = "camcal";
 int cli_line_pending;
+int cli_nwarn;
 
 /* A progress line on the terminal is cleared before a message. */
 static void clear_pending(void)
@@ -48,6 +49,7 @@ void cli_msg(const char *fmt, ...)
 		text = big;
 	}
 	clear_pending();
+	cli_nwarn += strncmp(n < 0 ? fmt : text, "warning:", 8) == 0;
 	fprintf(stderr, "%s: ", cli_prog);
 	cli_put_escaped(stderr, n < 0 ? fmt : text);
 	fputc('\n', stderr);
@@ -63,6 +65,7 @@ void cli_warnings(const cc_error *e)
 		size_t len = nl ? (size_t)(nl - s) : strlen(s);
 		char *line = strndup(s, len);
 		clear_pending();
+		cli_nwarn++;
 		fprintf(stderr, "%s: warning: ", cli_prog);
 		if (line != NULL)
 			cli_put_escaped(stderr, line);

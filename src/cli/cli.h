@@ -17,6 +17,9 @@ extern const char *cli_prog; /* "camcal" */
 /* Set while a progress line without its newline is on the terminal:
    the next message clears it first. */
 extern int cli_line_pending;
+/* The warnings printed so far ("camcal: warning: ..." lines), for -v's
+   count of those a run printed. */
+extern int cli_nwarn;
 /* "camcal: ..." on stderr. */
 void cli_msg(const char *fmt, ...)
 #if defined(__GNUC__)

@@ -48,6 +48,7 @@ static cc_status vnl_view(const char *image, const cc_corr *pts, size_t n,
 	if (pts == NULL) {
 		/* reported, at most a few names: a long video has many */
 		if (v->skipped++ < 5) {
+			cli_nwarn++;
 			fprintf(stderr, "%s: warning: no board in ", cli_prog);
 			cli_put_escaped(stderr, image);
 			fputc('\n', stderr);
