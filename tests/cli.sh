@@ -1526,6 +1526,12 @@ N="info --sigma-map --plot with stdout closed: exit 1, the plot file as it was"
 if [ "$rc" -eq 1 ] && [ "$(cat "$T/old.svg")" = old ]; then ok "$N"; else fail "$N" "exit $rc, $(head -c 20 "$T/old.svg") $(head -n 1 "$T/err")"; fi
 run diff "$T/dA.yaml"
 expect_err "diff with one camera: usage error" 2 'two CAMERA'
+$CAMCAL_WRAP "$CAMCAL" diff - - <"$T/dA.yaml" >"$T/out" 2>"$T/err"
+rc=$?
+expect_err "diff - -: both cameras standard input, a usage error" 2 'cannot both be standard input'
+$CAMCAL_WRAP "$CAMCAL" diff /dev/stdin - <"$T/dA.yaml" >"$T/out" 2>"$T/err"
+rc=$?
+expect_err "diff /dev/stdin -: both cameras standard input, a usage error" 2 'cannot both be standard input'
 run diff --plot "$T/dA.yaml" "$T/dA.yaml" "$T/dB.yaml"
 expect_err "diff --plot onto an input: refused" 2 'input'
 

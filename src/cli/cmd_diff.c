@@ -65,6 +65,11 @@ static int parse_diff(int argc, char **argv, diff_args *da)
 		cli_msg("diff: two CAMERA files, please");
 		return cmd_usage_error(CMD_DIFF_USAGE);
 	}
+	if (cli_is_stdin(argv[optind]) && cli_is_stdin(argv[optind + 1])) {
+		cli_msg("diff: the two cameras cannot both be standard input "
+		        "(it is read once)");
+		return EXIT_USAGE;
+	}
 	if (da->plot != NULL) {
 		const char *outs[1] = { da->plot }, *names[1] = { "--plot" };
 		if (cli_out_paths(outs, names, 1,
