@@ -65,6 +65,14 @@ check "four noise-free 'x y' views: K recovered to 1e-6 px" \
 check "--board implies --joint: one view a file, named by the file" \
     "$(grep -c '^- name: v[1-4].txt' out | grep -qx 4; echo $?)" "$(grep 'name:' out | tr '\n' ' ')"
 
+# an "x y" file with a header line of its own (as unproject reads one):
+# the header, not a corners.vnl line
+{ echo "x y"; cat v1.txt; } >h1.txt
+{ echo "u,v"; cat v2.txt; } >h2.txt
+run calibrate --board 9x6 --square 25 --distortion brown --radial 0 --zero-skew h1.txt h2.txt v3.txt v4.txt
+check "'x y' views with a header line ('x y', 'u,v'): the same camera" \
+    "$([ $rc -eq 0 ] && near "$(kval out 0 0)" 800 1e-6 && near "$(kval out 1 1)" 790 1e-6; echo $?)" "$(what)"
+
 {
 	echo '# filename x y level'
 	for i in 1 2 3 4; do awk -v n="img$i.png" '{ print n, $1, $2, 0 }' v$i.txt; done

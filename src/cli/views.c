@@ -64,9 +64,27 @@ static cc_status vnl_view(const char *image, const cc_corr *pts, size_t n,
 	return CC_OK;
 }
 
+/* A line of exactly two fields that both begin as names do ("x y",
+   "u,v"): an x-y file's header, not a corners.vnl line. */
+static int xy_header(const char *p)
+{
+	int n = 0;
+
+	while (*p != '\0' && *p != '\n' && *p != '\r') {
+		if (!((*p >= 'A' && *p <= 'Z') || (*p >= 'a' && *p <= 'z') ||
+		      *p == '_' || *p == '"'))
+			return 0;
+		n++;
+		p += strcspn(p, " \t,\r\n");
+		p += strspn(p, " \t,");
+	}
+	return n == 2;
+}
+
 /*
  * A corners.vnl rather than "x y" lines: mrgingham's header, or a first
- * data line whose first field is not a number.
+ * data line whose first field is not a number (and that is not an x-y
+ * file's two-name header).
  */
 static int is_vnl(const char *path, FILE *f)
 {
@@ -85,7 +103,7 @@ static int is_vnl(const char *path, FILE *f)
 		if (*p == '#' || *p == '\n' || *p == '\r' || *p == '\0')
 			continue;
 		vnl = !(*p == '-' || *p == '+' || *p == '.' ||
-		        (*p >= '0' && *p <= '9'));
+		        (*p >= '0' && *p <= '9')) && !xy_header(p);
 		break;
 	}
 	if (at < 0 || fseek(f, at, SEEK_SET) != 0)
