@@ -1507,8 +1507,61 @@ expect_err "diff of two image sizes: refused, naming --image-size" 1 'image-size
 run diff --image-size 800x600 "$T/dA.yaml" "$T/dD.yaml"
 N="diff --image-size: one image for both"
 if [ "$rc" -eq 0 ] && grep -q 'over 800 x 600 px' "$T/out"; then ok "$N"; else fail "$N" "$(what)"; fi
+run calibrate --image-size 640x480 -o "$T/rp0.yaml" "$SAMPLE"
+# rounding left rho = 1.0000000000000002 far off the axis, and the major
+# semi-axis overflowed (through squares of squares) where sx, sy did not
+run calibrate --image-size 768x576 --distortion brown -o "$T/sg.yaml" "$SAMPLE"
+echo "1e6 1e6 1" >"$T/far.txt"
+run project --sigma --camera-frame "$T/sg.yaml" "$T/far.txt"
+N="project --sigma: rho within [-1, 1] far off the axis"
+if [ "$rc" -eq 0 ] && awk '{ exit !(NF == 5 && $5 >= -1 && $5 <= 1) }' "$T/out"; then ok "$N"; else fail "$N" "$(what) $(cat "$T/out")"; fi
+run info --sigma-map --grid 2 --depth 1e-150 "$T/sg.yaml"
+N="info --sigma-map: the major semi-axis finite where sx, sy are (depth 1e-150)"
+if [ "$rc" -eq 0 ] && awk '!/^#/ { n++; if ($3 == "inf" || $3 + 0 < $4 + 0 || $3 + 0 < $5 + 0) bad = 1 } END { exit !(n == 4 && !bad) }' "$T/out"
+then ok "$N"; else fail "$N" "$(what) $(sed -n 3p "$T/out")"; fi
+# -v counts every warning the run printed: the command line's own too
+run calibrate -v --image-size 640x480 -o "$T/w1.yaml" "$SAMPLE"
+N="calibrate -v: a warning of the command line's (--image-size) is counted"
+if [ "$rc" -eq 0 ] && grep -q 'warning: .*beyond the 640x480 image' "$T/err" && grep -q '^  warnings: 1, above$' "$T/err"
+then ok "$N"; else fail "$N" "$(grep warn "$T/err" | tr '\n' '|')"; fi
+awk 'NR % 2' "$SAMPLE" >"$T/half.txt"
+run calibrate -v --joint -o "$T/w2.yaml" "$SAMPLE" "$T/half.txt" "$SAMPLE"
+N="calibrate -v --joint: a view repeated and named twice: both warnings counted"
+if [ "$rc" -eq 0 ] && [ "$(grep -c '^camcal: warning:' "$T/err")" -eq 2 ] && grep -q '^  warnings: 2, above$' "$T/err"
+then ok "$N"; else fail "$N" "$(grep warn "$T/err" | tr '\n' '|')"; fi
+# --reject: a warning of the first, outlier-laden fit is not the kept camera's
+awk '/^#/ || NF < 5 { next } { n++; if (n % 100 == 3) { $4 += 2000; $5 += 1500 } print }' "$SAMPLE" >"$T/far6.txt"
+run calibrate -v --reject 3 --max-iter 5000 -o "$T/w3.yaml" "$T/far6.txt"
+N="calibrate -v --reject: no 'no uncertainty' warning for a camera that has its uncertainty"
+if [ "$rc" -eq 0 ] && grep -q '^covariance:' "$T/w3.yaml" && ! grep -q 'no uncertainty' "$T/err" && grep -q '^  warnings: none$' "$T/err"
+then ok "$N"; else fail "$N" "$(what) $(grep warn "$T/err" | tr '\n' '|')"; fi
+# one node with a ray through both (k1 = -3 folds all but the centre):
+# one ray leaves the turn about it free, so a fitted rotation and an rms
+# of 0 would be arbitrary
+dcam "$T/dE.yaml" 300 300 320 240 -3
+run diff --grid 3 "$T/dE.yaml" "$T/dA.yaml"
+expect_err "diff: one comparable node: the rotation is not determined, exit 1" 1 'rotation between the cameras is not determined'
+run diff --grid 3 --no-rotation "$T/dE.yaml" "$T/dA.yaml"
+N="diff --no-rotation: one comparable node is compared"
+if [ "$rc" -eq 0 ] && grep -q '^pixels compared: 1 (8 without' "$T/out"; then ok "$N"; else fail "$N" "$(what)"; fi
+# a closed standard output fails the run; the plot is then left as it was
+echo old >"$T/old.svg"
+$CAMCAL_WRAP "$CAMCAL" diff --plot "$T/old.svg" "$T/dA.yaml" "$T/dB.yaml" >&- 2>"$T/err"
+rc=$?
+N="diff --plot with stdout closed: exit 1, the plot file as it was"
+if [ "$rc" -eq 1 ] && [ "$(cat "$T/old.svg")" = old ]; then ok "$N"; else fail "$N" "exit $rc, $(head -c 20 "$T/old.svg")"; fi
+$CAMCAL_WRAP "$CAMCAL" info --sigma-map --grid 3 --plot "$T/old.svg" "$T/rp0.yaml" >&- 2>"$T/err"
+rc=$?
+N="info --sigma-map --plot with stdout closed: exit 1, the plot file as it was"
+if [ "$rc" -eq 1 ] && [ "$(cat "$T/old.svg")" = old ]; then ok "$N"; else fail "$N" "exit $rc, $(head -c 20 "$T/old.svg") $(head -n 1 "$T/err")"; fi
 run diff "$T/dA.yaml"
 expect_err "diff with one camera: usage error" 2 'two CAMERA'
+$CAMCAL_WRAP "$CAMCAL" diff - - <"$T/dA.yaml" >"$T/out" 2>"$T/err"
+rc=$?
+expect_err "diff - -: both cameras standard input, a usage error" 2 'cannot both be standard input'
+$CAMCAL_WRAP "$CAMCAL" diff /dev/stdin - <"$T/dA.yaml" >"$T/out" 2>"$T/err"
+rc=$?
+expect_err "diff /dev/stdin -: both cameras standard input, a usage error" 2 'cannot both be standard input'
 run diff --plot "$T/dA.yaml" "$T/dA.yaml" "$T/dB.yaml"
 expect_err "diff --plot onto an input: refused" 2 'input'
 
