@@ -1512,13 +1512,39 @@ run calibrate --image-size 640x480 -o "$T/rp0.yaml" "$SAMPLE"
 # semi-axis overflowed (through squares of squares) where sx, sy did not
 run calibrate --image-size 768x576 --distortion brown -o "$T/sg.yaml" "$SAMPLE"
 echo "1e6 1e6 1" >"$T/far.txt"
+# that point is far past the brown lens's fold: refused, not a pixel
 run project --sigma --camera-frame "$T/sg.yaml" "$T/far.txt"
-N="project --sigma: rho within [-1, 1] far off the axis"
-if [ "$rc" -eq 0 ] && awk '{ exit !(NF == 5 && $5 >= -1 && $5 <= 1) }' "$T/out"; then ok "$N"; else fail "$N" "$(what) $(cat "$T/out")"; fi
+expect_err "project --sigma of a point past the lens's fold: refused" 1 'past the fold'
+run calibrate --image-size 768x576 --distortion brown --radial 0 -o "$T/sg0.yaml" "$SAMPLE"
+printf '1e6 1e6 1\n1e8 1e8 1\n' >"$T/far.txt"
+run project --sigma --camera-frame "$T/sg0.yaml" "$T/far.txt"
+N="project --sigma: rho within [-1, 1] far off the axis (a lens without a fold)"
+if [ "$rc" -eq 0 ] && awk '{ if (!(NF == 5 && $5 >= -1 && $5 <= 1)) bad = 1 } END { exit bad }' "$T/out"; then ok "$N"; else fail "$N" "$(what) $(cat "$T/out")"; fi
 run info --sigma-map --grid 2 --depth 1e-150 "$T/sg.yaml"
 N="info --sigma-map: the major semi-axis finite where sx, sy are (depth 1e-150)"
 if [ "$rc" -eq 0 ] && awk '!/^#/ { n++; if ($3 == "inf" || $3 + 0 < $4 + 0 || $3 + 0 < $5 + 0) bad = 1 } END { exit !(n == 4 && !bad) }' "$T/out"
 then ok "$N"; else fail "$N" "$(what) $(sed -n 3p "$T/out")"; fi
+# past the radial fold a brown lens maps a point back inwards: refused
+cat >"$T/k1.yaml" <<'EOF2'
+%YAML:1.0
+---
+image_width: 768
+image_height: 576
+camera_matrix: !!opencv-matrix
+  rows: 3
+  cols: 3
+  dt: d
+  data: [800, 0, 384, 0, 800, 288, 0, 0, 1]
+distortion_coefficients: !!opencv-matrix
+  rows: 1
+  cols: 5
+  dt: d
+  data: [-0.3, 0, 0, 0, 0]
+EOF2
+printf '1.0 0 1\n2.0 0 1\n' >"$T/fold.txt"
+run project --nan "$T/k1.yaml" "$T/fold.txt"
+N="project: a point past the brown fold (r 2 > 1.054) is nan, one inside it projects"
+if [ "$rc" -eq 0 ] && [ "$(sed -n 2p "$T/out")" = "nan nan" ] && [ "$(sed -n 1p "$T/out")" = "944 288" ]; then ok "$N"; else fail "$N" "$(what) $(cat "$T/out")"; fi
 # -v counts every warning the run printed: the command line's own too
 run calibrate -v --image-size 640x480 -o "$T/w1.yaml" "$SAMPLE"
 N="calibrate -v: a warning of the command line's (--image-size) is counted"

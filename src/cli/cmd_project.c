@@ -39,7 +39,28 @@ typedef struct {
 	int cov_frame;   /* --sigma through a view's or no pose: the points
 	                    go to cc_project_cov in the camera frame */
 	unsigned long long unprojected; /* an endless stream passes 2^31 */
+	double fold;     /* fp, brown, rational: the radial fold's radius
+	                    (cc_dist_fold), HUGE_VAL when none */
 } project_ctx;
+
+/*
+ * Past the radial part's fold a pinhole lens model maps a point back
+ * inwards, to a pixel that also belongs to a point inside the fold: that
+ * pixel is not where the point is seen.  (A fisheye refuses such points
+ * in cc_project itself.)
+ */
+static int past_fold(const project_ctx *pc, const double X[3])
+{
+	const cc_camera *c = &pc->cam;
+	double Xc[3];
+
+	if (pc->fold == HUGE_VAL)
+		return 0;
+	for (int i = 0; i < 3; i++)
+		Xc[i] = c->R[i][0] * X[0] + c->R[i][1] * X[1] +
+		        c->R[i][2] * X[2] + c->t[i];
+	return Xc[2] > 0 && hypot(Xc[0], Xc[1]) > pc->fold * Xc[2];
+}
 
 /*
  * The pixel of v and its 1-sigma ellipse: sd = (sx, sy, rho).  Through a
@@ -84,12 +105,13 @@ static cc_status project_row(const double *v, int k, long line, void *ctx,
 		ok = cc_project(&pc->cam, v, p) == CC_OK;
 	/* a point on the camera plane projects to infinity */
 	ok = ok && isfinite(p[0]) && isfinite(p[1]);
+	ok = ok && (pc->c->affine || !past_fold(pc, v));
 	if (!ok && !pc->nan)
 		return cli_fail(err, CC_ERR_NUMERIC, pc->name, line,
 		                "the point cannot be projected: behind the "
-		                "camera, on its plane, or where its distortion "
-		                "cannot be inverted (--nan writes nan nan and "
-		                "goes on)");
+		                "camera, on its plane, past the fold of its lens "
+		                "model, or where its distortion cannot be "
+		                "inverted (--nan writes nan nan and goes on)");
 	if (!ok) {
 		pc->unprojected++;
 		printf(pc->sigma ? "nan nan nan nan nan\n" : "nan nan\n");
@@ -233,6 +255,10 @@ int cmd_project(int argc, char **argv)
 		cli_free_camera((cc_calib *)pc.c);
 		return rc;
 	}
+	pc.fold = HUGE_VAL;
+	if (!pc.c->affine && pc.c->cam.dist.model != CC_DIST_FISHEYE &&
+	    cc_dist_fold(&pc.c->cam.dist, &pc.fold) != CC_OK)
+		pc.fold = HUGE_VAL;
 	pc.name = cli_display_name(in);
 	f = strcmp(in, "-") == 0 ? stdin : fopen(in, "r");
 	rc = EXIT_FAIL;
