@@ -141,12 +141,15 @@ static int load_board(viewset *v, const char *path, FILE *f,
 
 int views_load(viewset *v, const char *path, const cc_board *board)
 {
-	FILE *f = strcmp(path, "-") == 0 ? stdin : fopen(path, "r");
+	FILE *f = stdin;
 	cc_error err;
 	cc_points *p;
 	cc_status s;
 	int rc;
 
+	if (strcmp(path, "-") != 0) /* a FIFO's open may be interrupted */
+		while ((f = fopen(path, "r")) == NULL && errno == EINTR)
+			;
 	if (f == NULL) {
 		cli_msg("%s: cannot open: %s", path, strerror(errno));
 		return -1;

@@ -114,7 +114,9 @@ cc_status cc_camera_load(const char *path, cc_calib *c, cc_format *fmt,
 
 	if (path == NULL || strcmp(path, "-") == 0)
 		return cc_camera_read(stdin, "<stdin>", c, fmt, err);
-	f = fopen(path, "rb");
+	/* opening a FIFO waits for its writer: a signal may cut it short */
+	while ((f = fopen(path, "rb")) == NULL && errno == EINTR)
+		;
 	if (f == NULL)
 		return cci_fail(err, CC_ERR_IO, path, 0, "cannot open: %s",
 		               strerror(errno));

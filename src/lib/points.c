@@ -818,7 +818,9 @@ cc_status cc_points_load(const char *path, cc_points *pts, cc_error *err)
 
 	if (path == NULL || strcmp(path, "-") == 0)
 		return cc_points_read(stdin, "<stdin>", pts, err);
-	f = fopen(path, "r");
+	/* opening a FIFO waits for its writer: a signal may cut it short */
+	while ((f = fopen(path, "r")) == NULL && errno == EINTR)
+		;
 	if (f == NULL)
 		return cci_fail(err, CC_ERR_IO, path, 0, "%s", strerror(errno));
 	s = cc_points_read(f, path, pts, err);
