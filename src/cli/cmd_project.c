@@ -220,19 +220,7 @@ static int parse(int argc, char **argv, project_ctx *pc, const char **cam,
 	}
 	*cam = argv[optind];
 	*in = argc - optind == 2 ? argv[optind + 1] : "-";
-	if (cli_is_stdin(*cam) && cli_is_stdin(*in)) {
-		cli_msg("the camera and the points cannot both be standard input");
-		return EXIT_USAGE;
-	}
-	{
-		const char *const names[1] = { "standard output" };
-		const char *const outs[1] = { "-" };
-		const char *const ins[2] = { *cam, *in };
-		int rc = cli_out_paths(outs, names, 1, ins, 2);
-		if (rc != 0)
-			return rc;
-	}
-	return -1;
+	return cli_filter_paths(*cam, *in, "points");
 }
 
 int cmd_project(int argc, char **argv)

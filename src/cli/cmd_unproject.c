@@ -199,19 +199,7 @@ static int parse(int argc, char **argv, unproject_ctx *uc, const char **cam,
 		return cmd_usage_error(CMD_UNPROJECT_USAGE);
 	*cam = argv[optind];
 	*in = argc - optind == 2 ? argv[optind + 1] : "-";
-	if (cli_is_stdin(*cam) && cli_is_stdin(*in)) {
-		cli_msg("the camera and the pixels cannot both be standard input");
-		return EXIT_USAGE;
-	}
-	{
-		const char *const names[1] = { "standard output" };
-		const char *const outs[1] = { "-" };
-		const char *const ins[2] = { *cam, *in };
-		int rc = cli_out_paths(outs, names, 1, ins, 2);
-		if (rc != 0)
-			return rc;
-	}
-	return -1;
+	return cli_filter_paths(*cam, *in, "pixels");
 }
 
 int cmd_unproject(int argc, char **argv)

@@ -643,3 +643,19 @@ void cli_out_abort(cli_out *o)
 	memset(o, 0, sizeof *o);
 	o->fd = -1;
 }
+
+int cli_filter_paths(const char *cam, const char *in, const char *what)
+{
+	const char *const names[1] = { "standard output" };
+	const char *const outs[1] = { "-" };
+	const char *const ins[2] = { cam, in };
+	int rc;
+
+	if (cli_is_stdin(cam) && cli_is_stdin(in)) {
+		cli_msg("the camera and the %s cannot both be standard input",
+		        what);
+		return EXIT_USAGE;
+	}
+	rc = cli_out_paths(outs, names, 1, ins, 2);
+	return rc != 0 ? rc : -1;
+}

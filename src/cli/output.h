@@ -58,6 +58,14 @@ int cli_out_check(const char *opt, const char *path);
 int cli_out_paths(const char *const *outs, const char *const *names,
                   int nout, const char *const *ins, int nin);
 
+/*
+ * A filter's operands (project, unproject): the camera and the input
+ * (what names its lines in the message) not both standard input, and
+ * standard output neither of them.  -1 when fine, else EXIT_USAGE after
+ * a message.
+ */
+int cli_filter_paths(const char *cam, const char *in, const char *what);
+
 /* Reopen closed standard descriptors on /dev/null, unusable; at start. */
 void cli_std_guard(void);
 
