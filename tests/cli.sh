@@ -1557,7 +1557,9 @@ if [ "$rc" -eq 0 ] && [ "$(grep -c '^camcal: warning:' "$T/err")" -eq 2 ] && gre
 then ok "$N"; else fail "$N" "$(grep warn "$T/err" | tr '\n' '|')"; fi
 # --reject: a warning of the first, outlier-laden fit is not the kept camera's
 awk '/^#/ || NF < 5 { next } { n++; if (n % 100 == 3) { $4 += 2000; $5 += 1500 } print }' "$SAMPLE" >"$T/far6.txt"
-run calibrate -v --reject 3 --max-iter 5000 -o "$T/w3.yaml" "$T/far6.txt"
+# (its first pass, on the set the outlier-laden linear fit keeps, takes
+# more than the 200 iterations allowed: only the kept set must converge)
+run calibrate -v --reject 3 -o "$T/w3.yaml" "$T/far6.txt"
 N="calibrate -v --reject: no 'no uncertainty' warning for a camera that has its uncertainty"
 if [ "$rc" -eq 0 ] && grep -q '^covariance:' "$T/w3.yaml" && ! grep -q 'no uncertainty' "$T/err" && grep -q '^  warnings: none$' "$T/err"
 then ok "$N"; else fail "$N" "$(what) $(grep warn "$T/err" | tr '\n' '|')"; fi

@@ -107,11 +107,23 @@ cc_status cci_reject_run(cci_reject *r, int *passes, cc_error *err)
 		/* the warnings are the kept fit's, not an earlier pass's */
 		if (err != NULL && w0 < sizeof err->warn)
 			err->warn[w0] = '\0';
-		if ((s = r->fit(r->ctx, r->mask, err)) != CC_OK)
+		s = r->fit(r->ctx, r->mask, err);
+		if (s != CC_OK && s != CC_ERR_NOCONV)
 			break;
 		memcpy(last, r->mask, n);
 		r->errors(r->ctx, e);
 		settled = !cci_reject_judge(r, e, e + n);
+		/*
+		 * A pass whose set the judge then changes need not converge:
+		 * its camera only ranks the points (the first set, judged on
+		 * an outlier-laden linear fit, can be far from the kept one).
+		 * The camera of the set that settles must converge.
+		 */
+		if (s == CC_ERR_NOCONV) {
+			if (settled || pass + 1 == CCI_REJECT_PASSES)
+				break;
+			s = CC_OK;
+		}
 	}
 	if (s == CC_OK && r->k > 0 && r->k < 2)
 		cci_warn(err, "rejecting beyond %g times the robust scale drops "
