@@ -998,4 +998,143 @@ cc_status cc_svg_write_map(FILE *f, const cc_camera *cam, int n,
                            size_t npts, const char *title, const char *unit,
                            cc_error *err);
 
+/* ------------------------------------------------------------------ */
+/* Several cameras on one rig (rig.c, rectify.c, rig files)            */
+
+/* Most cameras of a rig, and the longest camera name. */
+#define CC_RIG_MAXCAMS 16
+#define CC_RIG_NAMELEN 64
+
+/*
+ * One camera's input: its views of the target, one per instant of the
+ * rig (views[i].n == 0 where it did not see the target then), its
+ * options (model, fixed terms, the solver's limits; no outlier
+ * rejection, robust loss, RANSAC or warp) and its image size (0 x 0 when
+ * unknown).
+ */
+typedef struct {
+	const char *name;
+	const cc_view_data *views;
+	cc_calib_opts opts;
+	int width, height;
+} cc_rig_input;
+
+/*
+ * Stereo rectification of two cameras, as OpenCV's stereoRectify defines
+ * it.  R1, R2 turn each camera's frame into its rectified frame; P1, P2
+ * are the rectified cameras (P2[0][3] = -fx B, or P2[1][3] for a
+ * vertical pair); Q maps (x, y, disparity, 1) to homogeneous 3D points
+ * of the first rectified frame.  E and F are the pair's essential and
+ * fundamental matrices (x2^T F x1 = 0, F[2][2] = 1 when it is not 0).
+ */
+typedef struct {
+	double R1[3][3], R2[3][3];
+	double P1[3][4], P2[3][4];
+	double Q[4][4];
+	double E[3][3], F[3][3];
+	double alpha;      /* as asked: -1 no scaling, 0 only valid pixels,
+	                      1 all pixels kept, between: in between */
+	int width, height; /* the rectified images' size */
+	int vertical;      /* 1: one camera above the other */
+} cc_stereo_rect;
+
+/* One camera of a calibrated rig. */
+typedef struct {
+	char name[CC_RIG_NAMELEN];
+	/*
+	 * Intrinsics, distortion and image size; R, t carry this camera's
+	 * frame from the reference camera's (camera 0): x = R x_ref + t
+	 * (I and 0 for the reference itself).
+	 */
+	cc_camera cam;
+	double sigma[CC_P_COUNT]; /* 1 sigma (theta in radians); < 0 fixed */
+	double sigma_fy;
+	/* 1 sigma of R (the rotation r of R' = exp([r]x) R, radians) and
+	   of t, as CC_P_RX..CC_P_TZ; < 0 for the reference */
+	double sigma_pose[6];
+	double baseline;       /* |c|, its centre's distance from the
+	                          reference's, in the target's units */
+	double sigma_baseline; /* its 1 sigma; < 0 for the reference */
+	/* its intrinsics, distortion and pose rows (R, t above), without
+	   the correlations with the other cameras */
+	cc_covariance cov;
+	cc_reproj fit;         /* its errors over its views */
+	int nviews;            /* instants it saw */
+	int planar;            /* its views are planar (a board) */
+} cc_rig_camera;
+
+typedef struct {
+	int ncams;
+	cc_rig_camera cams[CC_RIG_MAXCAMS];
+	int ninstants;
+	cc_lm_info lm;
+	double sigma_hat;   /* per coordinate, pixels */
+	cc_reproj final;    /* over every camera's points */
+	int nfree;
+	size_t used;        /* points used, over all cameras */
+	int rectified;      /* rect holds cameras 0 and 1's rectification */
+	cc_stereo_rect rect;
+} cc_rig;
+
+/*
+ * Calibrate a rig of ncams cameras (2 to CC_RIG_MAXCAMS) that saw one
+ * target at ninstants instants: one set of intrinsics and distortion per
+ * camera, one pose of the target per instant, one fixed transform per
+ * camera from the reference (in[0]), refined together by one LM that
+ * eliminates the instants' poses by Schur complement.  Each camera
+ * starts from its own joint calibration, each transform from the median
+ * of the instants' relative poses.  Every camera must share an instant
+ * with the reference.  board (NULL, or ninstants entries) receives the
+ * target's pose at each instant in the reference frame, x_ref = R P + t,
+ * as a 3 x 4 [R | t] (zeros for an instant no camera saw).
+ */
+cc_status cc_calibrate_rig(const cc_rig_input *in, int ncams, int ninstants,
+                           cc_rig *out, double (*board)[3][4],
+                           cc_error *err);
+
+/*
+ * Rectify two cameras: c1 and c2 give the intrinsics, the distortion
+ * and the image size (c1's; c2's must be the same or unknown); R, T
+ * carry camera 2's frame from camera 1's (x2 = R x1 + T).  alpha as in
+ * cc_stereo_rect; width x height the rectified images' size (0 x 0: the
+ * input's).  CC_ERR_INVAL without an image size, for alpha outside -1
+ * or [0, 1], or T = 0.
+ */
+cc_status cc_stereo_rectify(const cc_camera *c1, const cc_camera *c2,
+                            const double R[3][3], const double T[3],
+                            double alpha, int width, int height,
+                            cc_stereo_rect *out, cc_error *err);
+
+/*
+ * A rig's camera as a calibration result (intrinsics, distortion, the
+ * pose from the reference frame, sigma, covariance, fit), for the
+ * commands that take one camera.  k < r->ncams.
+ */
+void cc_rig_camera_calib(const cc_rig *r, int k, cc_calib *c);
+/* The camera called name, or -1. */
+int cc_rig_find(const cc_rig *r, const char *name);
+
+/*
+ * Write a rig: the camcal layout holds every camera, its transform from
+ * the reference, sigma and covariance, and the rectification; opencv
+ * writes OpenCV's stereo file (two cameras: M1 D1 M2 D2 R T E F, and R1
+ * R2 P1 P2 Q when rectified); kalibr a camchain, cam0..camN with
+ * T_cn_cnm1; ros the camera_info of camera cam alone, with its
+ * rectification and projection (P2 with Tx = -fx B).  cam is used by
+ * ros only.
+ */
+cc_status cc_rig_write(FILE *f, const cc_rig *r, cc_format fmt, int cam,
+                       cc_error *err);
+/*
+ * Read a rig file of the camcal, opencv (stereo) or kalibr (camchain)
+ * layouts; CC_ERR_FORMAT (naming file, line and key) for a file that is
+ * not one, or malformed.  What the layout does not hold is zero or -1
+ * (sigma).
+ */
+cc_status cc_rig_read(FILE *f, const char *name, cc_rig *r, cc_format *fmt,
+                      cc_error *err);
+/* As cc_rig_read on the file at path; "-" is standard input. */
+cc_status cc_rig_load(const char *path, cc_rig *r, cc_format *fmt,
+                      cc_error *err);
+
 #endif
