@@ -115,7 +115,7 @@ LIB_SRC = src/lib/status.c src/lib/points.c src/lib/text.c src/lib/corr.c \
           src/lib/ransac.c src/lib/reject.c src/lib/affine.c \
           src/lib/planar.c src/lib/fisheye_init.c src/lib/calib.c \
           src/lib/joint.c src/lib/board.c src/lib/weak.c src/lib/cov.c \
-          src/lib/diff.c
+          src/lib/diff.c src/lib/rig.c
 FMT_SRC = src/format/format.c src/format/emit.c src/format/reader.c \
           src/format/camcal_yaml.c src/format/camcal_views.c src/format/camcal_cov.c \
           src/format/opencv_yaml.c \
@@ -135,7 +135,7 @@ CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)
 TESTS   = test_io test_dlt test_decompose test_model test_distort test_lm \
           test_calib test_ransac test_weak test_affine test_planar \
           test_joint test_warp test_yaml test_nist test_api test_sizes \
-          test_cov
+          test_cov test_rig
 TEST_BIN = $(TESTS:%=$(B)/tests/%)
 
 # Each layer sees what is below it, and the command line only include/.

@@ -117,20 +117,17 @@ static int residual(const problem *pr, const double *p,
 	return cci_model_residual_warp(mv, pr->extent, p + pr->iw, c, r, J, Jw);
 }
 
-/*
- * Add a view's sums, gathered over its live columns in A (upper, m x m,
- * leading dimension LDA) and g, into J^T J and J^T r.  Two columns
- * tied to one parameter (unit aspect) meet on its diagonal twice.
- */
-static void scatter(int m, const int *idx, const double *cf, const double *A,
-                    const double *g, int nf, double *JtJ, double *Jtr)
+/* Declared in refine.h. */
+void cci_scatter_sums(int m, const int *idx, const double *cf,
+                      const double *A, int lda, const double *g, int nf,
+                      double *JtJ, double *Jtr)
 {
 	for (int b = 0; b < m; b++) {
 		Jtr[idx[b]] += cf[b] * g[b];
 		for (int a = 0; a <= b; a++) {
 			int lo = idx[a] < idx[b] ? idx[a] : idx[b];
 			int hi = idx[a] < idx[b] ? idx[b] : idx[a];
-			double v = cf[a] * cf[b] * A[a + LDA * b];
+			double v = cf[a] * cf[b] * A[a + (size_t)lda * b];
 			JtJ[lo + (size_t)nf * hi] += v;
 			if (a != b && lo == hi)
 				JtJ[lo + (size_t)nf * hi] += v;
@@ -192,7 +189,7 @@ static int view_normal(const problem *pr, int v, const double *p,
 		}
 	}
 	if (JtJ != NULL)
-		scatter(m, idx, cf, A, g, nf, JtJ, Jtr);
+		cci_scatter_sums(m, idx, cf, A, LDA, g, nf, JtJ, Jtr);
 	return 0;
 }
 
@@ -218,16 +215,15 @@ static int normal_eq(const double *p, double *sse, double *JtJ, double *Jtr,
 	return isfinite(cost) ? 0 : -1;
 }
 
-/* The shared parameters: which are free, their start in p. */
-static void setup_shared(problem *pr, const cc_intrinsics *in,
-                         const double *dist0, const cc_calib_opts *o,
-                         double *p)
+int cci_shared_setup(const cc_intrinsics *in, const double *dist0,
+                     const cc_calib_opts *o, int map[CC_P_COUNT],
+                     double coef[CC_P_COUNT], double b[CC_P_COUNT],
+                     double *p)
 {
-	double *b = pr->base;
 	unsigned dfree = cci_dist_free_slots(o); /* the model's table */
 	int nf = 0;
 
-	memset(b, 0, sizeof pr->base);
+	memset(b, 0, CC_P_COUNT * sizeof *b);
 	if (dist0 != NULL)
 		memcpy(b + CC_P_D0, dist0, CC_ND * sizeof *b);
 	b[CC_P_ALPHA] = in->alpha, b[CC_P_BETA] = in->beta;
@@ -245,19 +241,29 @@ static void setup_shared(problem *pr, const cc_intrinsics *in,
 		            ((i == CC_P_X0 || i == CC_P_Y0) &&
 		             (o->fix & CC_FIX_CENTER)) ||
 		            (i >= CC_P_D0 && !(dfree >> (i - CC_P_D0) & 1));
-		pr->coef[i] = 1;
-		pr->map[i] = -1;
+		coef[i] = 1;
+		map[i] = -1;
 		if (fixed)
 			continue;
 		if (i == CC_P_BETA && (o->fix & CC_FIX_RATIO)) {
 			/* beta = +-alpha: the same free parameter */
-			pr->map[CC_P_BETA] = pr->map[CC_P_ALPHA];
-			pr->coef[CC_P_BETA] = b[CC_P_BETA] < 0 ? -1 : 1;
+			map[CC_P_BETA] = map[CC_P_ALPHA];
+			coef[CC_P_BETA] = b[CC_P_BETA] < 0 ? -1 : 1;
 			continue;
 		}
 		p[nf] = b[i];
-		pr->map[i] = nf++;
+		map[i] = nf++;
 	}
+	return nf;
+}
+
+/* The shared parameters: which are free, their start in p. */
+static void setup_shared(problem *pr, const cc_intrinsics *in,
+                         const double *dist0, const cc_calib_opts *o,
+                         double *p)
+{
+	int nf = cci_shared_setup(in, dist0, o, pr->map, pr->coef, pr->base, p);
+
 	if (pr->warp) { /* a flat board to start */
 		pr->iw = nf;
 		p[nf++] = 0;

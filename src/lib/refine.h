@@ -71,6 +71,28 @@ typedef struct {
 cc_status cci_refine(cci_view *views, int nviews, const cc_calib_opts *o,
                     cci_refine_result *res, cc_error *err);
 
+/*
+ * The shared parameters of options o from intrinsics in and distortion
+ * dist0 (NULL: zero): map[i] is the free index of full entry i (CC_P_*)
+ * or -1 when fixed, coef[i] its coefficient (unit aspect: beta = -+alpha
+ * shares alpha's index), base[i] the fixed values; the free values go to
+ * p (at most CC_P_COUNT).  Returns how many are free.
+ */
+int cci_shared_setup(const cc_intrinsics *in, const double *dist0,
+                     const cc_calib_opts *o, int map[CC_P_COUNT],
+                     double coef[CC_P_COUNT], double base[CC_P_COUNT],
+                     double *p);
+
+/*
+ * Add a view's sums, gathered over its m live columns in A (upper, m x m,
+ * leading dimension lda) and g, into the nf x nf J^T J (upper) and J^T r:
+ * column b is parameter idx[b] times cf[b].  Two columns tied to one
+ * parameter (unit aspect) meet on its diagonal twice.
+ */
+void cci_scatter_sums(int m, const int *idx, const double *cf,
+                      const double *A, int lda, const double *g, int nf,
+                      double *JtJ, double *Jtr);
+
 /* The refinement's record in a calibration result (method nonlinear). */
 void cci_refine_copy(const cci_refine_result *rr, cc_calib *out);
 
