@@ -127,7 +127,8 @@ CLI_SRC = src/cli/main.c src/cli/cli.c src/cli/output.c \
           src/cli/cmd_unproject.c \
           src/cli/cmd_board.c \
           src/cli/cmd_decompose.c src/cli/cmd_convert.c src/cli/cmd_info.c \
-          src/cli/imagemap.c src/cli/cmd_diff.c src/cli/report.c
+          src/cli/imagemap.c src/cli/cmd_diff.c src/cli/report.c \
+          src/cli/calibrate_rig.c
 
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/%.o) $(FMT_SRC:src/%.c=$(B)/%.o)
 CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)
@@ -204,6 +205,10 @@ $(B)/tests/test_nist: $(B)/tests/test_nist.o $(B)/tests/nist.o $(B)/libinternal.
 $(B)/tests/lensprobe: $(B)/tests/lensprobe.o $(B)/libcamcal.a
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
+# The rig test's synthetic views (public API only).
+$(B)/tests/riggen: $(B)/tests/riggen.o $(B)/libcamcal.a
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
 $(B)/tests/test_%: $(B)/tests/test_%.o $(B)/tests/testutil.o $(B)/libinternal.a
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(CHECK_LIBS) $(LDLIBS)
 
@@ -220,9 +225,11 @@ check: deps
 ifeq ($(RUN),)
 TEST_CAMCAL = ./$(B)/camcal
 TEST_PROBE = ./$(B)/tests/lensprobe
+TEST_RIGGEN = ./$(B)/tests/riggen
 else
 TEST_CAMCAL = ./$(B)/camcal-run
 TEST_PROBE = ./$(B)/tests/lensprobe-run
+TEST_RIGGEN = ./$(B)/tests/riggen-run
 endif
 
 $(B)/camcal-run: $(B)/config
@@ -235,8 +242,13 @@ $(B)/tests/lensprobe-run: $(B)/config
 	printf '#!/bin/sh\nexec %s "%s" "$$@"\n' '$(RUN)' '$(CURDIR)/$(B)/tests/lensprobe' >$@
 	chmod +x $@
 
+$(B)/tests/riggen-run: $(B)/config
+	@mkdir -p $(@D)
+	printf '#!/bin/sh\nexec %s "%s" "$$@"\n' '$(RUN)' '$(CURDIR)/$(B)/tests/riggen' >$@
+	chmod +x $@
+
 test-run: $(B)/camcal $(B)/libcamcal.a $(TEST_BIN) $(TEST_CAMCAL) \
-          $(B)/tests/lensprobe $(TEST_PROBE)
+          $(B)/tests/lensprobe $(TEST_PROBE) $(B)/tests/riggen $(TEST_RIGGEN)
 	@set -e; for t in $(TEST_BIN); do echo "== $$t"; $(CK_ENV) CK_DEFAULT_TIMEOUT=120 CK_TIMEOUT_MULTIPLIER=3 $(SUITE_TIMEOUT) $(RUN) ./$$t; done
 	@echo "== tests/symbols.sh"; CC='$(CC)' NM='$(NM)' sh tests/symbols.sh $(B)/libcamcal.a include/camcal.h
 	@echo "== tests/cli.sh"; sh tests/cli.sh $(TEST_CAMCAL)
@@ -247,6 +259,7 @@ test-run: $(B)/camcal $(B)/libcamcal.a $(TEST_BIN) $(TEST_CAMCAL) \
 	@echo "== tests/board.sh"; sh tests/board.sh $(TEST_CAMCAL)
 	@echo "== tests/rays.sh"; sh tests/rays.sh $(TEST_CAMCAL)
 	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh $(TEST_CAMCAL) $(TEST_PROBE)
+	@echo "== tests/rig.sh"; sh tests/rig.sh $(TEST_CAMCAL) $(TEST_RIGGEN)
 	@echo "== tests/install.sh"; if [ "$(INSTALL_TEST)" = no ]; then \
 	    echo "skipped: the install test builds its own (unsanitized) library"; \
 	else $(INSTALL_ENV) CC='$(CC)' CAMCAL_RUN='$(RUN)' sh tests/install.sh; fi

@@ -26,6 +26,15 @@ typedef struct {
 	unsigned dflags;     /* --thin-prism, --tilt */
 	const char *fix;     /* --fix LIST */
 	int max_iter;        /* --max-iter N, 0: the model's default */
+	/* --rig: the cameras in order, each with its views (NULL: --skip,
+	   an instant it did not see); operands in argv order */
+	int rig, ncams;
+	struct rig_camera {
+		const char *name;
+		const char **files;
+		int nfiles;
+	} cams[CC_RIG_MAXCAMS];
+	double alpha;        /* --alpha A: the rectification's, -1 default */
 } options;
 
 /* The outputs of one calibration, all opened before it, all committed
@@ -57,6 +66,7 @@ void calibrate_summary(const char *name, const cc_calib *c,
 int calibrate_single(const options *o, const char *path);
 int calibrate_joint(const options *o, int nfiles, char **files);
 int calibrate_batch(const options *o, int nfiles, char **files);
+int calibrate_rig(const options *o);
 
 /* DIR/NAME.yaml for input path (NAME its base name without extension). */
 char *batch_path(const char *dir, const char *path);

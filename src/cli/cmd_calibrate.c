@@ -24,7 +24,7 @@ enum {
 	O_UASP, O_FIXC, O_MAXIT, O_XTOL, O_FTOL, O_GTOL, O_FORMAT, O_SIZE,
 	O_NAME, O_RESID, O_PLOT, O_MODEL, O_JOINT, O_REJECT, O_LOSS, O_LSCALE,
 	O_RANSAC, O_SEED, O_RTHR, O_BOARD, O_SQUARE, O_PRISM, O_TILT, O_FIXD,
-	O_WARP
+	O_WARP, O_RIG, O_CAMERA, O_SKIP, O_ALPHA
 };
 
 #define GIVEN(o, opt) (((o)->given >> ((opt) - O_FIRST)) & 1ul)
@@ -65,6 +65,10 @@ static const struct option longopts[] = {
 	{ "board", required_argument, NULL, O_BOARD },
 	{ "square", required_argument, NULL, O_SQUARE },
 	{ "board-warp", no_argument, NULL, O_WARP },
+	{ "rig", no_argument, NULL, O_RIG },
+	{ "camera", required_argument, NULL, O_CAMERA },
+	{ "skip", no_argument, NULL, O_SKIP },
+	{ "alpha", required_argument, NULL, O_ALPHA },
 	{ NULL, 0, NULL, 0 }
 };
 
@@ -110,7 +114,7 @@ static int robust_option(options *o, int c, const char *arg)
 {
 	static const char *const models[] = { "perspective", "affine" };
 	static const char *const losses[] = { "none", "huber", "cauchy" };
-	int v, rc;
+	int v = 0, rc;
 	long l;
 
 	switch (c) {
@@ -181,6 +185,47 @@ static int model_option(options *o, int c, const char *arg)
 	return robust_option(o, c, arg);
 }
 
+/* --camera NAME: the next operands are its views. */
+static int rig_camera(options *o, const char *name)
+{
+	if (o->ncams == CC_RIG_MAXCAMS) {
+		cli_msg("--camera: a rig has at most %d cameras", CC_RIG_MAXCAMS);
+		return EXIT_USAGE;
+	}
+	if (name[0] == '\0' || strlen(name) >= CC_RIG_NAMELEN ||
+	    !cli_utf8(name) || strpbrk(name, "/\\:\n\t\r\"'") != NULL)
+		return bad_arg("--camera", name, "a name of 1 to 63 bytes of "
+		               "UTF-8 text, without / \\ : quotes or control "
+		               "characters");
+	for (int k = 0; k < o->ncams; k++)
+		if (strcmp(o->cams[k].name, name) == 0)
+			return bad_arg("--camera", name, "each camera once");
+	o->cams[o->ncams++].name = name;
+	return 0;
+}
+
+/* An operand of --rig: a view of the current camera (NULL: --skip). */
+static int rig_file(options *o, const char *path, const char *what)
+{
+	struct rig_camera *c = &o->cams[o->ncams > 0 ? o->ncams - 1 : 0];
+	const char **f;
+
+	if (o->ncams == 0) {
+		cli_msg("%s before any --camera NAME: --rig takes --camera NAME "
+		        "FILE... for each camera", what);
+		cmd_usage(CMD_CALIBRATE_USAGE, stderr);
+		return EXIT_USAGE;
+	}
+	if ((f = realloc(c->files, ((size_t)c->nfiles + 1) * sizeof *f)) ==
+	    NULL) {
+		cli_msg("out of memory");
+		return EXIT_FAIL;
+	}
+	c->files = f;
+	c->files[c->nfiles++] = path;
+	return 0;
+}
+
 /* One option; returns 0, or the exit status to leave with. */
 static int option(options *o, int c, const char *arg)
 {
@@ -217,6 +262,14 @@ static int option(options *o, int c, const char *arg)
 	case O_WARP: return 0; /* the extent once the board is known */
 	case O_RESID: o->residuals = arg; return 0;
 	case O_PLOT: o->plot = arg; return 0;
+	case O_RIG: o->rig = 1; return 0;
+	case O_CAMERA: return rig_camera(o, arg);
+	case O_SKIP: return rig_file(o, NULL, "--skip");
+	case O_ALPHA:
+		if (cli_double(arg, &w) != 0 || !(w == -1 || (w >= 0 && w <= 1)))
+			return bad_arg("--alpha", arg, "-1, or 0 to 1");
+		o->alpha = w;
+		return 0;
 	}
 	return model_option(o, c, arg);
 }
@@ -504,6 +557,85 @@ static int batch_paths(const options *o, int nfiles, char **files)
 	return rc;
 }
 
+/* --rig: cameras with views, and the options that apply to a rig. */
+static int rig_checks(const options *o, int argc)
+{
+	static const int robust[] = { O_REJECT, O_LOSS, O_LSCALE, O_RANSAC,
+		O_SEED, O_RTHR, O_LINEAR, O_MODEL, O_JOINT, O_RESID, O_PLOT,
+		O_NAME, 0 };
+	int opt;
+	char msg[200];
+
+	if (!o->rig) {
+		opt = GIVEN(o, O_CAMERA) ? O_CAMERA : GIVEN(o, O_SKIP) ? O_SKIP
+		    : GIVEN(o, O_ALPHA) ? O_ALPHA : 0;
+		if (opt == 0)
+			return 0;
+		snprintf(msg, sizeof msg, "--%s does not apply: it needs --rig",
+		         option_name(opt));
+		return usage_error(msg);
+	}
+	if ((opt = any_given(o, robust)) != 0) {
+		snprintf(msg, sizeof msg, "--%s does not apply: a rig is refined "
+		         "plainly, one camera file for all cameras",
+		         option_name(opt));
+		return usage_error(msg);
+	}
+	if (argc > 0)
+		return usage_error("--rig: every FILE follows the --camera NAME "
+		                   "whose view it is");
+	if (o->ncams < 2)
+		return usage_error("--rig needs two cameras or more: --camera "
+		                   "NAME FILE... each");
+	if (GIVEN(o, O_ALPHA) && (o->ncams != 2 || o->width == 0))
+		return usage_error("--alpha does not apply: the rectification "
+		                   "is of two cameras whose --image-size is given");
+	for (int k = 0; k < o->ncams; k++) {
+		int seen = 0;
+		for (int j = 0; j < o->cams[k].nfiles; j++)
+			seen |= o->cams[k].files[j] != NULL;
+		if (!seen) {
+			snprintf(msg, sizeof msg, "--camera %s: no view (FILE...)",
+			         o->cams[k].name);
+			return usage_error(msg);
+		}
+	}
+	return 0;
+}
+
+/* A rig's outputs: -o FILE, or -O DIR with one ROS file per camera. */
+static int rig_paths(const options *o)
+{
+	int nin = 0, rc;
+	const char **in;
+	const char *out = o->output ? o->output : "-";
+	static const char *const name[1] = { "-o" };
+
+	if (o->format == CC_FMT_ROS && (o->outdir == NULL || o->output))
+		return usage_error("--rig --format ros writes one file per "
+		                   "camera: -O DIR (DIR/NAME.yaml), not -o");
+	if (o->format != CC_FMT_ROS && o->outdir != NULL)
+		return usage_error("-O DIR goes with --rig --format ros; the "
+		                   "other layouts hold every camera in one file "
+		                   "(-o FILE)");
+	if (o->format == CC_FMT_OPENCV && o->ncams != 2)
+		return usage_error("--format opencv holds a stereo pair: two "
+		                   "cameras (use camcal or kalibr for more)");
+	for (int k = 0; k < o->ncams; k++)
+		nin += o->cams[k].nfiles;
+	if ((in = calloc((size_t)nin + 1, sizeof *in)) == NULL)
+		return cli_msg("out of memory"), EXIT_FAIL;
+	nin = 0;
+	for (int k = 0; k < o->ncams; k++)
+		for (int j = 0; j < o->cams[k].nfiles; j++)
+			if (o->cams[k].files[j] != NULL)
+				in[nin++] = o->cams[k].files[j];
+	rc = o->outdir != NULL ? cli_out_check("-O", o->outdir)
+	                       : cli_out_paths(&out, name, 1, in, nin);
+	free(in);
+	return rc;
+}
+
 /* Which run, with what inputs; the checks that depend on it. */
 static int dispatch(options *o, int argc, char **argv)
 {
@@ -511,6 +643,21 @@ static int dispatch(options *o, int argc, char **argv)
 
 	if (GIVEN(o, O_BOARD) && !GIVEN(o, O_SQUARE))
 		return usage_error("--board needs --square, the size of a square");
+	if ((rc = rig_checks(o, argc)) != 0)
+		return rc;
+	if (o->rig) {
+		if (GIVEN(o, O_WARP))
+			return usage_error("--board-warp does not apply: a rig's "
+			                   "board is flat");
+		o->joint = 0;
+		chose = layout_defaults(o);
+		if ((rc = resolve_distortion(o)) || (rc = policy(o, 2)) ||
+		    (rc = rig_paths(o)))
+			return rc;
+		layout_note(o, chose);
+		cli_out_signals();
+		return calibrate_rig(o);
+	}
 	if (o->joint && !GIVEN(o, O_JOINT) && (o->outdir != NULL || argc == 0))
 		return usage_error("--board takes one or more input files (a "
 		                   "detector's corners: a corners.vnl, or a file "
@@ -546,21 +693,53 @@ static int dispatch(options *o, int argc, char **argv)
 	return calibrate_single(o, argc == 1 ? argv[0] : "-");
 }
 
+static void free_options(options *o)
+{
+	for (int k = 0; k < o->ncams; k++)
+		free(o->cams[k].files);
+}
+
+/*
+ * The operands in order ("-" first in the option string): with --camera
+ * given, each belongs to the camera named last; the others are the
+ * inputs, collected into ops.
+ */
+static int operand(options *o, char *arg, char **ops, int *nops)
+{
+	if (o->ncams > 0)
+		return rig_file(o, arg, arg);
+	ops[(*nops)++] = arg;
+	return 0;
+}
+
 int cmd_calibrate(int argc, char **argv)
 {
 	options o;
-	int c, rc;
+	int c, rc = 0, nops = 0;
+	char **ops = calloc((size_t)argc + 1, sizeof *ops);
 
+	if (ops == NULL)
+		return cli_msg("out of memory"), EXIT_FAIL;
 	memset(&o, 0, sizeof o);
 	o.co = cc_calib_default_opts();
 	o.dist = o.co.dist;
 	o.radial = -1;
+	o.alpha = -1;
 	optind = 1;
-	while ((c = getopt_long(argc, argv, "hvo:O:", longopts, NULL)) != -1) {
+	while (rc == 0 &&
+	       (c = getopt_long(argc, argv, "-hvo:O:", longopts, NULL)) != -1) {
 		if (c == 'h')
-			return cmd_help(CMD_CALIBRATE_USAGE, CMD_CALIBRATE_OPTIONS);
-		if ((rc = option(&o, c, optarg)) != 0)
-			return rc;
+			rc = cmd_help(CMD_CALIBRATE_USAGE, CMD_CALIBRATE_OPTIONS);
+		else if (c == 1)
+			rc = operand(&o, optarg, ops, &nops);
+		else
+			rc = option(&o, c, optarg);
 	}
-	return dispatch(&o, argc - optind, argv + optind);
+	for (int k = optind; rc == 0 && k < argc; k++) /* after "--" */
+		rc = operand(&o, argv[k], ops, &nops);
+	if (rc == 0)
+		rc = dispatch(&o, nops, ops);
+	free_options(&o);
+	free(ops);
+	return rc;
 }

@@ -53,6 +53,8 @@ static cc_status vnl_view(const char *image, const cc_corr *pts, size_t n,
 			cli_put_escaped(stderr, image);
 			fputc('\n', stderr);
 		}
+		if (v->keep_empty && add_view(v, image) == NULL)
+			return cli_fail(err, CC_ERR_NOMEM, NULL, 0, "out of memory");
 		return CC_OK;
 	}
 	if ((p = add_view(v, image)) == NULL)
@@ -168,6 +170,11 @@ int views_load(viewset *v, const char *path, const cc_board *board)
 	if (f != stdin)
 		fclose(f);
 	return rc;
+}
+
+int views_skip(viewset *v)
+{
+	return add_view(v, "-") != NULL ? 0 : -1;
 }
 
 void views_free(viewset *v)

@@ -13,6 +13,8 @@ typedef struct {
 	cc_points *pts;  /* each view's correspondences */
 	char **names;    /* each view's name, UTF-8 (bytes escaped) */
 	int skipped;     /* images of a corners.vnl without a board */
+	int keep_empty;  /* set by the caller: such an image is an empty
+	                    view (a rig's instant the camera missed) */
 } viewset;
 
 /*
@@ -20,6 +22,8 @@ typedef struct {
  * (may be NULL) the board's corners it lists.  0, or -1 after a message.
  */
 int views_load(viewset *v, const char *path, const cc_board *board);
+/* Append an empty view (an instant missed); 0, or -1 after a message. */
+int views_skip(viewset *v);
 void views_free(viewset *v);
 
 #endif
