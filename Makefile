@@ -115,7 +115,7 @@ LIB_SRC = src/lib/status.c src/lib/points.c src/lib/text.c src/lib/corr.c \
           src/lib/ransac.c src/lib/reject.c src/lib/affine.c \
           src/lib/planar.c src/lib/fisheye_init.c src/lib/calib.c \
           src/lib/joint.c src/lib/board.c src/lib/weak.c src/lib/cov.c \
-          src/lib/diff.c
+          src/lib/diff.c src/lib/rectify.c
 FMT_SRC = src/format/format.c src/format/emit.c src/format/reader.c \
           src/format/camcal_yaml.c src/format/camcal_views.c src/format/camcal_cov.c \
           src/format/opencv_yaml.c \
@@ -204,6 +204,10 @@ $(B)/tests/test_nist: $(B)/tests/test_nist.o $(B)/tests/nist.o $(B)/libinternal.
 $(B)/tests/lensprobe: $(B)/tests/lensprobe.o $(B)/libcamcal.a
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
+# Its probe of the stereo rectification (public API only).
+$(B)/tests/rectify_dump: $(B)/tests/rectify_dump.o $(B)/libcamcal.a
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
 $(B)/tests/test_%: $(B)/tests/test_%.o $(B)/tests/testutil.o $(B)/libinternal.a
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(CHECK_LIBS) $(LDLIBS)
 
@@ -220,9 +224,11 @@ check: deps
 ifeq ($(RUN),)
 TEST_CAMCAL = ./$(B)/camcal
 TEST_PROBE = ./$(B)/tests/lensprobe
+TEST_RECT = ./$(B)/tests/rectify_dump
 else
 TEST_CAMCAL = ./$(B)/camcal-run
 TEST_PROBE = ./$(B)/tests/lensprobe-run
+TEST_RECT = ./$(B)/tests/rectify_dump-run
 endif
 
 $(B)/camcal-run: $(B)/config
@@ -235,8 +241,13 @@ $(B)/tests/lensprobe-run: $(B)/config
 	printf '#!/bin/sh\nexec %s "%s" "$$@"\n' '$(RUN)' '$(CURDIR)/$(B)/tests/lensprobe' >$@
 	chmod +x $@
 
+$(B)/tests/rectify_dump-run: $(B)/config
+	@mkdir -p $(@D)
+	printf '#!/bin/sh\nexec %s "%s" "$$@"\n' '$(RUN)' '$(CURDIR)/$(B)/tests/rectify_dump' >$@
+	chmod +x $@
+
 test-run: $(B)/camcal $(B)/libcamcal.a $(TEST_BIN) $(TEST_CAMCAL) \
-          $(B)/tests/lensprobe $(TEST_PROBE)
+          $(B)/tests/lensprobe $(TEST_PROBE) $(B)/tests/rectify_dump $(TEST_RECT)
 	@set -e; for t in $(TEST_BIN); do echo "== $$t"; $(CK_ENV) CK_DEFAULT_TIMEOUT=120 CK_TIMEOUT_MULTIPLIER=3 $(SUITE_TIMEOUT) $(RUN) ./$$t; done
 	@echo "== tests/symbols.sh"; CC='$(CC)' NM='$(NM)' sh tests/symbols.sh $(B)/libcamcal.a include/camcal.h
 	@echo "== tests/cli.sh"; sh tests/cli.sh $(TEST_CAMCAL)
@@ -246,7 +257,7 @@ test-run: $(B)/camcal $(B)/libcamcal.a $(TEST_BIN) $(TEST_CAMCAL) \
 	@echo "== tests/agree.sh"; sh tests/agree.sh $(TEST_CAMCAL)
 	@echo "== tests/board.sh"; sh tests/board.sh $(TEST_CAMCAL)
 	@echo "== tests/rays.sh"; sh tests/rays.sh $(TEST_CAMCAL)
-	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh $(TEST_CAMCAL) $(TEST_PROBE)
+	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh $(TEST_CAMCAL) $(TEST_PROBE) $(TEST_RECT)
 	@echo "== tests/install.sh"; if [ "$(INSTALL_TEST)" = no ]; then \
 	    echo "skipped: the install test builds its own (unsanitized) library"; \
 	else $(INSTALL_ENV) CC='$(CC)' CAMCAL_RUN='$(RUN)' sh tests/install.sh; fi

@@ -1,14 +1,17 @@
 #!/bin/sh
-# interop_opencv.sh [CAMCAL [LENSPROBE]] - camcal's OpenCV and ROS camera files
-# against OpenCV itself (python3 with cv2): every number camcal writes is
-# read back by cv2.FileStorage to the last bit, `info` agrees with
-# cv2.calibrationMatrixValues, and a file OpenCV wrote goes through camcal
-# and back unchanged.  Without python3 or cv2 it says why and passes.
+# interop_opencv.sh [CAMCAL [LENSPROBE [RECTIFY_DUMP]]] - camcal's OpenCV and
+# ROS camera files against OpenCV itself (python3 with cv2): every number
+# camcal writes is read back by cv2.FileStorage to the last bit, `info`
+# agrees with cv2.calibrationMatrixValues, and a file OpenCV wrote goes
+# through camcal and back unchanged; with RECTIFY_DUMP, cc_stereo_rectify
+# against cv2.stereoRectify (tests/rectify_opencv.py).  Without python3 or
+# cv2 it says why and passes.
 # Ends with "N passed, N failed"; exits 1 when something failed.
 set -u
 
 CAMCAL=${1:-./camcal}
 PROBE=${2:-}
+RECT=${3:-}
 here=$(dirname "$0")
 sample=$here/../data/sample.txt
 
@@ -100,6 +103,17 @@ if [ -s "$tmp/cam.yaml" ] && [ -s "$tmp/info.txt" ]; then
 	fi
 else
 	bad "no camera files to give to OpenCV"
+fi
+
+if [ -n "$RECT" ]; then
+	"$py" "$here/rectify_opencv.py" "$RECT" >"$tmp/rect" 2>&1
+	rc=$?
+	cat "$tmp/rect"
+	pass=$((pass + $(grep -c '^ok: ' "$tmp/rect")))
+	fail=$((fail + $(grep -c '^FAIL: ' "$tmp/rect")))
+	if [ "$rc" -ne 0 ]; then
+		bad "rectify_opencv.py exited $rc"
+	fi
 fi
 
 echo "$pass passed, $fail failed"
