@@ -135,7 +135,7 @@ CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)
 TESTS   = test_io test_dlt test_decompose test_model test_distort test_lm \
           test_calib test_ransac test_weak test_affine test_planar \
           test_joint test_warp test_yaml test_nist test_api test_sizes \
-          test_cov
+          test_cov test_rectify
 TEST_BIN = $(TESTS:%=$(B)/tests/%)
 
 # Each layer sees what is below it, and the command line only include/.
