@@ -11,7 +11,10 @@
  * grid of the rectangles in single precision and undistorts them by five
  * fixed-point steps, so cx, cy and the alpha scale agree with it only to
  * that precision (the undistortion's, not the float's, where the lens is
- * strong); R1, R2, the focal length at alpha = -1, E and F to rounding.
+ * strong: 1e-4 px and 1.5e-6 relative for a common lens, 5e-6 px and
+ * 1.2e-7 without one); R1, R2, the focal length at alpha = -1, E and F
+ * to rounding.  The grid (x w / 8, y h / 8) and the sides W - cx of the
+ * scale are OpenCV 4.6's (later releases take w - 1 and W - 1).
  */
 #include <math.h>
 #include <string.h>
