@@ -156,7 +156,8 @@ int calibrate_rig(const options *o)
 	}
 	if (m.ncams == 2 && o->width > 0) {
 		cc_rig_camera *b = &m.r->cams[1];
-		s = cc_stereo_rectify(&m.r->cams[0].cam, &b->cam, b->cam.R,
+		s = cc_stereo_rectify(&m.r->cams[0].cam, &b->cam,
+		                      (const double (*)[3])b->cam.R,
 		                      b->cam.t, o->alpha, 0, 0, &m.r->rect, &err);
 		if (s != CC_OK) {
 			cli_error(&err, s, NULL);

@@ -255,7 +255,50 @@ void cli_free_camera(cc_calib *c)
 	free(c);
 }
 
-cc_calib *cli_load_camera(const char *path, cc_format *fmt)
+/* "left, right": the names of r's cameras, for a message. */
+static void rig_names(const cc_rig *r, char *buf, size_t size)
+{
+	size_t used = 0;
+
+	buf[0] = '\0';
+	for (int k = 0; k < r->ncams && used < size; k++)
+		used += (size_t)snprintf(buf + used, size - used, "%s%s",
+		                         k ? ", " : "", r->cams[k].name);
+}
+
+/* Camera name of the rig at path into c; 0, or -1 after a message. */
+static int load_rig_camera(const char *path, const char *name, cc_calib *c,
+                           cc_format *fmt)
+{
+	cc_rig *r = malloc(sizeof *r);
+	cc_error err;
+	cc_status s;
+	char names[512];
+	int k;
+
+	if (r == NULL)
+		return cli_msg("out of memory"), -1;
+	memset(&err, 0, sizeof err);
+	if ((s = cc_rig_load(path, r, fmt, &err)) != CC_OK) {
+		cli_error(&err, s, cli_display_name(path));
+		free(r);
+		return -1;
+	}
+	cli_warnings(&err);
+	if ((k = cc_rig_find(r, name)) < 0) {
+		rig_names(r, names, sizeof names);
+		cli_msg("%s: no camera '%s' in the rig (it has %s)",
+		        cli_display_name(path), name, names);
+		free(r);
+		return -1;
+	}
+	cc_rig_camera_calib(r, k, c);
+	free(r);
+	return 0;
+}
+
+cc_calib *cli_load_camera_named(const char *path, const char *name,
+                                cc_format *fmt)
 {
 	cc_calib *c = malloc(sizeof *c);
 	cc_error err;
@@ -265,15 +308,41 @@ cc_calib *cli_load_camera(const char *path, cc_format *fmt)
 		cli_msg("out of memory");
 		return NULL;
 	}
+	if (name != NULL) {
+		if (load_rig_camera(path, name, c, fmt) != 0) {
+			free(c);
+			return NULL;
+		}
+		return c;
+	}
 	memset(&err, 0, sizeof err);
 	s = cc_camera_load(path, c, fmt, &err);
 	if (s != CC_OK) {
-		cli_error(&err, s, cli_display_name(path));
+		cc_rig *r = NULL;
+		cc_error e2;
+		memset(&e2, 0, sizeof e2);
+		/* a rig's file: say how to pick a camera of it */
+		if (!cli_is_stdin(path) && (r = malloc(sizeof *r)) != NULL &&
+		    cc_rig_load(path, r, NULL, &e2) == CC_OK) {
+			char names[512];
+			rig_names(r, names, sizeof names);
+			cli_msg("%s: a rig of %d cameras (%s): choose one with "
+			        "--camera NAME", cli_display_name(path), r->ncams,
+			        names);
+		} else {
+			cli_error(&err, s, cli_display_name(path));
+		}
+		free(r);
 		free(c);
 		return NULL;
 	}
 	cli_warnings(&err);
 	return c;
+}
+
+cc_calib *cli_load_camera(const char *path, cc_format *fmt)
+{
+	return cli_load_camera_named(path, NULL, fmt);
 }
 
 static const struct option small_longopts[] = {

@@ -76,6 +76,10 @@ const char *cli_display_name(const char *path);
 int cli_is_stdin(const char *path);
 /* Read the camera at path into a new cc_calib; NULL after a message. */
 cc_calib *cli_load_camera(const char *path, cc_format *fmt);
+/* The same, or with name not NULL camera name of the rig file at path
+   (its pose: the camera's frame from the reference camera's). */
+cc_calib *cli_load_camera_named(const char *path, const char *name,
+                                cc_format *fmt);
 /*
  * A filter reading in from a pipe, FIFO or terminal answers each line as
  * it comes: standard output becomes line-buffered (from a file it stays

@@ -28,7 +28,10 @@ typedef struct {
 	"                        [--reject K] [--loss huber|cauchy] [--loss-scale PX]\n" \
 	"                        [--ransac] [--seed N] [--ransac-threshold PX]\n" \
 	"                        [--board COLSxROWS --square S [--board-warp]]\n" \
-	"                        [-o FILE | -O DIR] [FILE ...]\n"
+	"                        [-o FILE | -O DIR] [FILE ...]\n" \
+	"       camcal calibrate --rig [model, solver, board and layout options]\n" \
+	"                        [--alpha A] [-o FILE | -O DIR]\n" \
+	"                        --camera NAME FILE|--skip... --camera NAME ...\n"
 #define CMD_CALIBRATE_OPTIONS \
 	"options (camcal(1) says more):\n" \
 	"  -v                      a summary on stderr\n" \
@@ -58,7 +61,12 @@ typedef struct {
 	"                          detectors write them (x y, or corners.vnl)\n" \
 	"  --board-warp            refine the board's bow (kx, ky) with the camera\n" \
 	"  -o FILE                 the camera file (standard output)\n" \
-	"  -O DIR                  a batch: DIR/NAME.yaml per FILE, a table on stdout\n"
+	"  -O DIR                  a batch: DIR/NAME.yaml per FILE, a table on stdout\n" \
+	"  --rig                   several cameras that saw one target at the same\n" \
+	"                          instants: --camera NAME, then its views in the\n" \
+	"                          order of the instants (--skip: one it missed)\n" \
+	"  --alpha A               the pair's rectification: -1 no scaling, 0 only\n" \
+	"                          valid pixels, 1 all pixels (-1)\n"
 #define CMD_PROJECT_OPTIONS \
 	"options:\n" \
 	"  --nan                   nan nan for a point that cannot be projected\n" \
@@ -66,10 +74,12 @@ typedef struct {
 	"                          are for a file without a pose: OpenCV, ROS)\n" \
 	"  --view N                through view N's pose (or the view so named)\n" \
 	"  --sigma                 each pixel's 1-sigma too: x y sx sy rho, from\n" \
-	"                          the camcal file's covariance (first order)\n"
+	"                          the camcal file's covariance (first order)\n" \
+	"  --camera NAME           that camera of a rig file (the points in the\n" \
+	"                          reference camera's frame)\n"
 #define CMD_UNPROJECT_USAGE \
 	"       camcal unproject [--nan] [--normalized | --undistort |\n" \
-	"                        --world [--view N]] CAMERA [FILE]\n"
+	"                        --world [--view N]] [--camera NAME] CAMERA [FILE]\n"
 #define CMD_UNPROJECT_OPTIONS \
 	"options (the default: the unit ray x y z in the camera frame):\n" \
 	"  --nan                   nan for a pixel without a ray\n" \
@@ -77,12 +87,14 @@ typedef struct {
 	"  --undistort             the undistorted pixel under the same K\n" \
 	"  --world                 the ray in the world: centre, then direction\n" \
 	"  --view N                --world through view N's pose (or the view\n" \
-	"                          so named)\n"
+	"                          so named)\n" \
+	"  --camera NAME           that camera of a rig file (--world: in the\n" \
+	"                          reference camera's frame)\n"
 #define CMD_BOARD_USAGE \
 	"       camcal board COLSxROWS --square S\n"
 #define CMD_PROJECT_USAGE \
-	"       camcal project [--nan] [--sigma] [--camera-frame | --view N] CAMERA\n" \
-	"                      [FILE]\n"
+	"       camcal project [--nan] [--sigma] [--camera-frame | --view N]\n" \
+	"                      [--camera NAME] CAMERA [FILE]\n"
 #define CMD_DECOMPOSE_USAGE \
 	"       camcal decompose [-o FILE] [FILE]\n"
 #define CMD_CONVERT_USAGE \

@@ -15,13 +15,14 @@
 #include "imagemap.h"
 #include "output.h"
 
-enum { O_NAN = 256, O_CFRAME, O_VIEW, O_SIGMA };
+enum { O_NAN = 256, O_CFRAME, O_VIEW, O_SIGMA, O_CAMERA };
 
 static const struct option longopts[] = {
 	{ "help", no_argument, NULL, 'h' },
 	{ "nan", no_argument, NULL, O_NAN },
 	{ "camera-frame", no_argument, NULL, O_CFRAME },
 	{ "view", required_argument, NULL, O_VIEW },
+	{ "camera", required_argument, NULL, O_CAMERA },
 	{ "sigma", no_argument, NULL, O_SIGMA },
 	{ NULL, 0, NULL, 0 }
 };
@@ -33,6 +34,7 @@ typedef struct {
 	const char *name;
 	int cframe;      /* --camera-frame */
 	const char *view; /* --view N or NAME */
+	const char *camera; /* --camera NAME: a rig's */
 	int nan;         /* --nan: "nan nan" for a point that cannot be
 	                    projected, and go on */
 	int sigma;       /* --sigma: x y sx sy rho */
@@ -202,6 +204,8 @@ static int parse(int argc, char **argv, project_ctx *pc, const char **cam,
 			pc->cframe = 1;
 		else if (c == O_VIEW)
 			pc->view = optarg;
+		else if (c == O_CAMERA)
+			pc->camera = optarg;
 		else if (c == O_SIGMA)
 			pc->sigma = 1;
 		else
@@ -212,6 +216,15 @@ static int parse(int argc, char **argv, project_ctx *pc, const char **cam,
 	if (pc->cframe && pc->view != NULL) {
 		cli_msg("--camera-frame and --view conflict: the points are in "
 		        "the camera's frame or in a view's world frame");
+		return EXIT_USAGE;
+	}
+	if (pc->camera != NULL && pc->view != NULL) {
+		cli_msg("--camera and --view conflict: a rig's camera has one "
+		        "pose, from the rig's reference frame");
+		return EXIT_USAGE;
+	}
+	if (pc->camera != NULL && pc->camera[0] == '\0') {
+		cli_msg("--camera: an empty camera name");
 		return EXIT_USAGE;
 	}
 	if (pc->view != NULL && pc->view[0] == '\0') {
@@ -236,7 +249,7 @@ int cmd_project(int argc, char **argv)
 	memset(&pc, 0, sizeof pc);
 	if ((rc = parse(argc, argv, &pc, &campath, &in)) >= 0)
 		return rc;
-	if ((pc.c = cli_load_camera(campath, &fmt)) == NULL)
+	if ((pc.c = cli_load_camera_named(campath, pc.camera, &fmt)) == NULL)
 		return EXIT_FAIL;
 	if ((rc = choose_pose(&pc, cli_display_name(campath))) >= 0 ||
 	    (rc = check_sigma(&pc, cli_display_name(campath), fmt)) >= 0) {

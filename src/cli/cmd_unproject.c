@@ -13,7 +13,7 @@
 #include "cmd.h"
 #include "output.h"
 
-enum { O_NAN = 256, O_NORM, O_UNDIST, O_WORLD, O_VIEW };
+enum { O_NAN = 256, O_NORM, O_UNDIST, O_WORLD, O_VIEW, O_CAMERA };
 
 static const struct option longopts[] = {
 	{ "help", no_argument, NULL, 'h' },
@@ -22,6 +22,7 @@ static const struct option longopts[] = {
 	{ "undistort", no_argument, NULL, O_UNDIST },
 	{ "world", no_argument, NULL, O_WORLD },
 	{ "view", required_argument, NULL, O_VIEW },
+	{ "camera", required_argument, NULL, O_CAMERA },
 	{ NULL, 0, NULL, 0 }
 };
 
@@ -39,6 +40,7 @@ typedef struct {
 	const char *name;
 	out_kind out;
 	const char *view; /* --view N or NAME */
+	const char *camera; /* --camera NAME: a rig's */
 	int nan;          /* --nan: a line of nan for a pixel without a ray,
 	                     and go on */
 	unsigned long long failed; /* an endless stream passes 2^31 */
@@ -181,11 +183,22 @@ static int parse(int argc, char **argv, unproject_ctx *uc, const char **cam,
 			bad |= set_out(uc, OUT_WORLD, &set);
 		else if (c == O_VIEW)
 			uc->view = optarg;
+		else if (c == O_CAMERA)
+			uc->camera = optarg;
 		else
 			return cmd_usage_error(CMD_UNPROJECT_USAGE);
 	}
 	if (bad)
 		return EXIT_USAGE;
+	if (uc->camera != NULL && uc->view != NULL) {
+		cli_msg("--camera and --view conflict: a rig's camera has one "
+		        "pose, from the rig's reference frame");
+		return EXIT_USAGE;
+	}
+	if (uc->camera != NULL && uc->camera[0] == '\0') {
+		cli_msg("--camera: an empty camera name");
+		return EXIT_USAGE;
+	}
 	if (uc->view != NULL && uc->view[0] == '\0') {
 		cli_msg("--view: an empty view name");
 		return EXIT_USAGE;
@@ -214,7 +227,7 @@ int cmd_unproject(int argc, char **argv)
 	memset(&uc, 0, sizeof uc);
 	if ((rc = parse(argc, argv, &uc, &campath, &in)) >= 0)
 		return rc;
-	if ((uc.c = cli_load_camera(campath, NULL)) == NULL)
+	if ((uc.c = cli_load_camera_named(campath, uc.camera, NULL)) == NULL)
 		return EXIT_FAIL;
 	if ((rc = choose_pose(&uc, cli_display_name(campath))) >= 0) {
 		cli_free_camera((cc_calib *)uc.c);
