@@ -120,7 +120,8 @@ FMT_SRC = src/format/format.c src/format/emit.c src/format/reader.c \
           src/format/camcal_yaml.c src/format/camcal_views.c src/format/camcal_cov.c \
           src/format/opencv_yaml.c \
           src/format/ros_yaml.c src/format/kalibr_yaml.c \
-          src/format/camfile.c src/format/svg.c src/format/svg_map.c
+          src/format/camfile.c src/format/svg.c src/format/svg_map.c \
+          src/format/rigfile.c src/format/rig_yaml.c src/format/rig_stereo.c
 CLI_SRC = src/cli/main.c src/cli/cli.c src/cli/output.c \
           src/cli/cmd_calibrate.c src/cli/calibrate_out.c \
           src/cli/calibrate_run.c src/cli/views.c src/cli/cmd_project.c \
@@ -135,7 +136,7 @@ CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)
 TESTS   = test_io test_dlt test_decompose test_model test_distort test_lm \
           test_calib test_ransac test_weak test_affine test_planar \
           test_joint test_warp test_yaml test_nist test_api test_sizes \
-          test_cov
+          test_cov test_rigyaml
 TEST_BIN = $(TESTS:%=$(B)/tests/%)
 
 # Each layer sees what is below it, and the command line only include/.
@@ -204,6 +205,10 @@ $(B)/tests/test_nist: $(B)/tests/test_nist.o $(B)/tests/nist.o $(B)/libinternal.
 $(B)/tests/lensprobe: $(B)/tests/lensprobe.o $(B)/libcamcal.a
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
+# and of the rig files
+$(B)/tests/rigprobe: $(B)/tests/rigprobe.o $(B)/libcamcal.a
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
 $(B)/tests/test_%: $(B)/tests/test_%.o $(B)/tests/testutil.o $(B)/libinternal.a
 	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $^ $(CHECK_LIBS) $(LDLIBS)
 
@@ -220,9 +225,11 @@ check: deps
 ifeq ($(RUN),)
 TEST_CAMCAL = ./$(B)/camcal
 TEST_PROBE = ./$(B)/tests/lensprobe
+TEST_RIGPROBE = ./$(B)/tests/rigprobe
 else
 TEST_CAMCAL = ./$(B)/camcal-run
 TEST_PROBE = ./$(B)/tests/lensprobe-run
+TEST_RIGPROBE = ./$(B)/tests/rigprobe-run
 endif
 
 $(B)/camcal-run: $(B)/config
@@ -235,8 +242,14 @@ $(B)/tests/lensprobe-run: $(B)/config
 	printf '#!/bin/sh\nexec %s "%s" "$$@"\n' '$(RUN)' '$(CURDIR)/$(B)/tests/lensprobe' >$@
 	chmod +x $@
 
+$(B)/tests/rigprobe-run: $(B)/config
+	@mkdir -p $(@D)
+	printf '#!/bin/sh\nexec %s "%s" "$$@"\n' '$(RUN)' '$(CURDIR)/$(B)/tests/rigprobe' >$@
+	chmod +x $@
+
 test-run: $(B)/camcal $(B)/libcamcal.a $(TEST_BIN) $(TEST_CAMCAL) \
-          $(B)/tests/lensprobe $(TEST_PROBE)
+          $(B)/tests/lensprobe $(TEST_PROBE) $(B)/tests/rigprobe \
+          $(TEST_RIGPROBE)
 	@set -e; for t in $(TEST_BIN); do echo "== $$t"; $(CK_ENV) CK_DEFAULT_TIMEOUT=120 CK_TIMEOUT_MULTIPLIER=3 $(SUITE_TIMEOUT) $(RUN) ./$$t; done
 	@echo "== tests/symbols.sh"; CC='$(CC)' NM='$(NM)' sh tests/symbols.sh $(B)/libcamcal.a include/camcal.h
 	@echo "== tests/cli.sh"; sh tests/cli.sh $(TEST_CAMCAL)
@@ -246,7 +259,7 @@ test-run: $(B)/camcal $(B)/libcamcal.a $(TEST_BIN) $(TEST_CAMCAL) \
 	@echo "== tests/agree.sh"; sh tests/agree.sh $(TEST_CAMCAL)
 	@echo "== tests/board.sh"; sh tests/board.sh $(TEST_CAMCAL)
 	@echo "== tests/rays.sh"; sh tests/rays.sh $(TEST_CAMCAL)
-	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh $(TEST_CAMCAL) $(TEST_PROBE)
+	@echo "== tests/interop_opencv.sh"; sh tests/interop_opencv.sh $(TEST_CAMCAL) $(TEST_PROBE) $(TEST_RIGPROBE)
 	@echo "== tests/install.sh"; if [ "$(INSTALL_TEST)" = no ]; then \
 	    echo "skipped: the install test builds its own (unsanitized) library"; \
 	else $(INSTALL_ENV) CC='$(CC)' CAMCAL_RUN='$(RUN)' sh tests/install.sh; fi

@@ -1,5 +1,6 @@
 #!/bin/sh
-# interop_opencv.sh [CAMCAL [LENSPROBE]] - camcal's OpenCV and ROS camera files
+# interop_opencv.sh [CAMCAL [LENSPROBE [RIGPROBE]]] - camcal's OpenCV and ROS
+# camera files, and its OpenCV stereo files (with RIGPROBE),
 # against OpenCV itself (python3 with cv2): every number camcal writes is
 # read back by cv2.FileStorage to the last bit, `info` agrees with
 # cv2.calibrationMatrixValues, and a file OpenCV wrote goes through camcal
@@ -9,6 +10,7 @@ set -u
 
 CAMCAL=${1:-./camcal}
 PROBE=${2:-}
+RIGPROBE=${3:-}
 here=$(dirname "$0")
 sample=$here/../data/sample.txt
 
@@ -100,6 +102,83 @@ if [ -s "$tmp/cam.yaml" ] && [ -s "$tmp/info.txt" ]; then
 	fi
 else
 	bad "no camera files to give to OpenCV"
+fi
+
+# A rig's OpenCV stereo file (tests/rigprobe): cv2.FileStorage reads every
+# matrix camcal wrote to the last bit, and a stereo file cv2 writes (with
+# cv2.stereoRectify's R1 R2 P1 P2 Q) is read by camcal to the last bit.
+if [ -n "$RIGPROBE" ]; then
+	if "$RIGPROBE" write "$tmp/stereo.yaml" >"$tmp/rig.txt" 2>"$tmp/err"; then
+		ok "rigprobe writes an OpenCV stereo file"
+		"$py" - "$RIGPROBE" "$tmp" >"$tmp/py" 2>&1 <<'PYEOF'
+import subprocess, sys
+import cv2
+import numpy as np
+
+probe, tmp = sys.argv[1], sys.argv[2]
+
+
+def check(what, cond, detail=""):
+    print(("ok: " if cond else "FAIL: ") + what + ("" if cond else " " + detail))
+
+
+def table(text):
+    out = {}
+    for line in text.splitlines():
+        k, *v = line.split()
+        out[k] = [float(x) for x in v]
+    return out
+
+
+want = table(open(tmp + "/rig.txt").read())
+fs = cv2.FileStorage(tmp + "/stereo.yaml", cv2.FILE_STORAGE_READ)
+for k, v in want.items():
+    m = fs.getNode(k).mat()
+    got = [] if m is None else m.flatten().tolist()
+    check("cv2 reads the stereo file's %s" % k, got == v, "%r != %r" % (got, v))
+check("cv2 reads image_width and image_height",
+      fs.getNode("image_width").real() == 640 and
+      fs.getNode("image_height").real() == 480)
+fs.release()
+
+M1 = np.array(want["M1"]).reshape(3, 3)
+M2 = np.array(want["M2"]).reshape(3, 3)
+D1 = np.array(want["D1"]).reshape(1, 5)
+D2 = np.array(want["D2"]).reshape(1, 5)
+R, _ = cv2.Rodrigues(np.array([0.013, -0.021, 0.004]))
+T = np.array([[-0.25], [0.003], [0.001]])
+R1, R2, P1, P2, Q, _, _ = cv2.stereoRectify(M1, D1, M2, D2, (640, 480), R, T,
+                                            alpha=0)
+Tx = np.array([[0, -T[2, 0], T[1, 0]], [T[2, 0], 0, -T[0, 0]],
+               [-T[1, 0], T[0, 0], 0]])
+E = Tx @ R
+F = np.linalg.inv(M2).T @ E @ np.linalg.inv(M1)
+F = F / F[2, 2]
+mats = {"M1": M1, "D1": D1, "M2": M2, "D2": D2, "R": R, "T": T, "E": E,
+        "F": F, "R1": R1, "R2": R2, "P1": P1, "P2": P2, "Q": Q}
+fs = cv2.FileStorage(tmp + "/cv.yaml", cv2.FILE_STORAGE_WRITE)
+fs.write("image_width", 640)
+fs.write("image_height", 480)
+for k, m in mats.items():
+    fs.write(k, m)
+fs.release()
+run = subprocess.run([probe, "read", tmp + "/cv.yaml"], capture_output=True,
+                     text=True)
+check("camcal reads cv2's stereo file", run.returncode == 0, run.stderr)
+got = table(run.stdout) if run.returncode == 0 else {}
+for k, m in mats.items():
+    check("camcal reads cv2's %s" % k, got.get(k) == m.flatten().tolist(),
+          "%r != %r" % (got.get(k), m.flatten().tolist()))
+PYEOF
+		rc=$?
+		cat "$tmp/py"
+		pass=$((pass + $(grep -c '^ok: ' "$tmp/py")))
+		fail=$((fail + $(grep -c '^FAIL: ' "$tmp/py")))
+		[ "$rc" -eq 0 ] || bad "the stereo file check exited $rc"
+	else
+		bad "rigprobe writes an OpenCV stereo file"
+		sed 's/^/    /' "$tmp/err"
+	fi
 fi
 
 echo "$pass passed, $fail failed"

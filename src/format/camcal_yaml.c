@@ -35,7 +35,7 @@ static void put_intrinsics(cci_ye *y, const cc_intrinsics *in)
 	cci_ye_map_end(y);
 }
 
-static void put_geometry(cci_ye *y, const cc_camera *cam, int pose)
+void cci_put_geometry(cci_ye *y, const cc_camera *cam, int pose)
 {
 	double K[3][3], M[3][4], w[3], O[3];
 
@@ -84,7 +84,7 @@ static void put_robust(cci_ye *y, const cc_calib *c)
 }
 
 /* The worst points of a fit, [index, error] pairs, when there are any. */
-static void put_worst(cci_ye *y, const cc_reproj *f)
+void cci_put_worst(cci_ye *y, const cc_reproj *f)
 {
 	if (f->nworst <= 0)
 		return;
@@ -120,7 +120,7 @@ static void put_views(cci_ye *y, const cc_calib *c)
 		cci_ye_str(y, "points"), cci_ye_int(y, (long)v->fit.n);
 		cci_ye_str(y, "rms_px"), cci_ye_num(y, v->fit.rms);
 		cci_ye_str(y, "max_px"), cci_ye_num(y, v->fit.max);
-		put_worst(y, &v->fit);
+		cci_put_worst(y, &v->fit);
 		if (v->inliers != NULL) {
 			cci_ye_str(y, "rejected");
 			cci_ye_seq(y, 1);
@@ -152,7 +152,7 @@ static void put_fit(cci_ye *y, const cc_calib *c)
 	cci_ye_str(y, "rms_px"), cci_ye_num(y, c->final.rms);
 	cci_ye_str(y, "max_px"), cci_ye_num(y, c->final.max);
 	if (c->nviews == 0)
-		put_worst(y, &c->final);
+		cci_put_worst(y, &c->final);
 	cci_ye_str(y, "method"), cci_ye_str(y, c->nonlinear ? "nonlinear" : "linear");
 	if (c->nonlinear) {
 		cci_ye_str(y, "iterations"), cci_ye_int(y, c->lm.iterations);
@@ -173,13 +173,11 @@ static void put_sigma(cci_ye *y, const char *name, double s, double scale)
 	cci_ye_num(y, s * scale);
 }
 
-static void put_uncertainty(cci_ye *y, const cc_calib *c)
+void cci_put_sigmas(cci_ye *y, const cc_calib *c)
 {
 	const double *s = c->sigma;
 	const cc_distortion *d = &c->cam.dist;
 
-	cci_ye_str(y, "uncertainty");
-	cci_ye_map(y, 0);
 	put_sigma(y, "alpha", s[CC_P_ALPHA], 1);
 	put_sigma(y, "beta", s[CC_P_BETA], 1);
 	put_sigma(y, "theta_deg", s[CC_P_THETA], 180 / CC_PI);
@@ -191,6 +189,13 @@ static void put_uncertainty(cci_ye *y, const cc_calib *c)
 	put_sigma(y, "cy", s[CC_P_Y0], 1);
 	for (int j = 0; j < cc_dist_count(d); j++)
 		put_sigma(y, cc_dist_coef_name(d->model, j), s[CC_P_D0 + j], 1);
+}
+
+static void put_uncertainty(cci_ye *y, const cc_calib *c)
+{
+	cci_ye_str(y, "uncertainty");
+	cci_ye_map(y, 0);
+	cci_put_sigmas(y, c);
 	cci_ye_map_end(y);
 }
 
@@ -263,7 +268,7 @@ static void put_affine(cci_ye *y, const cc_calib *c)
 
 static void put_perspective(cci_ye *y, const cc_calib *c)
 {
-	put_geometry(y, &c->cam, c->has_pose);
+	cci_put_geometry(y, &c->cam, c->has_pose);
 	put_fit(y, c);
 	if (c->nonlinear)
 		put_uncertainty(y, c);
@@ -710,6 +715,20 @@ static cc_status get_affine(cci_yr *r, yaml_node_t *root, cc_calib *c,
 		return s;
 	a->rms = c->final.rms, a->max = c->final.max;
 	return cci_rd_name(r, root, c, err);
+}
+
+cc_status cci_read_camcal_camera(cci_yr *r, yaml_node_t *m, cc_calib *c,
+                                 cc_error *err)
+{
+	cc_status s;
+
+	if ((s = get_intrinsics(r, m, c, err)) ||
+	    (s = get_pose(r, m, c, err)) ||
+	    (s = get_distortion(r, m, c, err)) ||
+	    (s = get_extras(r, m, c, err)) ||
+	    (s = cci_check_derived(r, m, c, err)))
+		return s;
+	return get_uncertainty(r, m, c, err);
 }
 
 cc_status cci_read_camcal(cci_yr *r, yaml_node_t *root, cc_calib *c,

@@ -34,6 +34,22 @@ void cci_ye_vec(cci_ye *y, const double *v, int n);
 /* A block sequence of r flow rows of c numbers, row-major input. */
 void cci_ye_mat(cci_ye *y, const double *m, int r, int c);
 
+/* Parts of the camcal layout's writer (camcal_yaml.c), for the rig's:
+   K, intrinsics, the pose (when pose), distortion and mirrored; a fit's
+   worst points; the entries of uncertainty (the 1-sigma >= 0). */
+void cci_put_geometry(cci_ye *y, const cc_camera *cam, int pose);
+void cci_put_worst(cci_ye *y, const cc_reproj *f);
+void cci_put_sigmas(cci_ye *y, const cc_calib *c);
+
+/* An OpenCV !!opencv-matrix of rows x cols doubles, row-major
+   (opencv_yaml.c). */
+void cci_put_cvmat(cci_ye *y, const char *key, const double *v, int rows,
+                   int cols);
+
+/* A camchain camera's keys (kalibr_yaml.c): camera_model .. resolution;
+   the caller has checked that the layout holds cam. */
+void cci_put_kalibr_cam(cci_ye *y, const cc_camera *cam);
+
 /* The camcal layout's covariance block, when c has one (camcal_cov.c). */
 void cci_put_covariance(cci_ye *y, const cc_calib *c);
 

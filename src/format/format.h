@@ -23,4 +23,12 @@ cc_status cci_format_check(const cc_calib *c, cc_format fmt, cc_error *err);
  */
 unsigned cci_dist_flags_nonzero(const cc_distortion *d);
 
+/*
+ * The ROS camera_info of c (cc_yaml_write_ros) with the rectification
+ * rect (3 x 3) and projection proj (3 x 4), row-major; NULL: I, [K | 0].
+ */
+cc_status cci_write_ros(FILE *f, const cc_calib *c, const char *camera_name,
+                        const double *rect, const double *proj,
+                        cc_error *err);
+
 #endif

@@ -35,11 +35,27 @@ static const char *model_word(const cc_distortion *d)
 	     ? "radtan" : "none";
 }
 
+void cci_put_kalibr_cam(cci_ye *y, const cc_camera *cam)
+{
+	const char *m = model_word(&cam->dist);
+	double K[3][3], in[4];
+
+	cc_camera_K(&cam->in, K);
+	in[0] = K[0][0], in[1] = K[1][1], in[2] = K[0][2], in[3] = K[1][2];
+	cci_ye_str(y, "camera_model"), cci_ye_str(y, "pinhole");
+	cci_ye_str(y, "intrinsics"), cci_ye_vec(y, in, 4);
+	cci_ye_str(y, "distortion_model"), cci_ye_str(y, m);
+	cci_ye_str(y, "distortion_coeffs");
+	cci_ye_vec(y, cam->dist.k, strcmp(m, "none") == 0 ? 0 : 4);
+	cci_ye_str(y, "resolution");
+	cci_ye_seq(y, 1);
+	cci_ye_int(y, cam->width), cci_ye_int(y, cam->height);
+	cci_ye_seq_end(y);
+}
+
 cc_status cc_yaml_write_kalibr(FILE *f, const cc_calib *c, cc_error *err)
 {
 	const cc_camera *cam = &c->cam;
-	const char *m = model_word(&cam->dist);
-	double K[3][3], in[4];
 	cc_status s;
 	cci_ye y;
 
@@ -50,21 +66,11 @@ cc_status cc_yaml_write_kalibr(FILE *f, const cc_calib *c, cc_error *err)
 		               "the Kalibr camchain format needs the image size "
 		               "(resolution), which this camera does not have"),
 		               CC_WHY_IMAGE_SIZE);
-	cc_camera_K(&cam->in, K);
-	in[0] = K[0][0], in[1] = K[1][1], in[2] = K[0][2], in[3] = K[1][2];
 	if (cci_ye_begin(&y, f, 0) != 0)
 		return cci_fail(err, CC_ERR_NOMEM, NULL, 0, "YAML emitter failed");
 	cci_ye_str(&y, "cam0");
 	cci_ye_map(&y, 0);
-	cci_ye_str(&y, "camera_model"), cci_ye_str(&y, "pinhole");
-	cci_ye_str(&y, "intrinsics"), cci_ye_vec(&y, in, 4);
-	cci_ye_str(&y, "distortion_model"), cci_ye_str(&y, m);
-	cci_ye_str(&y, "distortion_coeffs");
-	cci_ye_vec(&y, cam->dist.k, strcmp(m, "none") == 0 ? 0 : 4);
-	cci_ye_str(&y, "resolution");
-	cci_ye_seq(&y, 1);
-	cci_ye_int(&y, cam->width), cci_ye_int(&y, cam->height);
-	cci_ye_seq_end(&y);
+	cci_put_kalibr_cam(&y, cam);
 	cci_ye_map_end(&y);
 	if (cci_ye_end(&y) != 0)
 		return cci_fail(err, CC_ERR_IO, NULL, 0, "write error: %s",
@@ -100,9 +106,9 @@ const char *cci_kalibr_cam_key(cci_yr *r, yaml_node_t *root)
 	return NULL;
 }
 
-/* distortion_model and distortion_coeffs of cam0 (m). */
-static cc_status get_distortion(cci_yr *r, yaml_node_t *m, cc_distortion *d,
-                                cc_error *err)
+/* distortion_model and distortion_coeffs of camera key (m). */
+static cc_status get_distortion(cci_yr *r, yaml_node_t *m, const char *key,
+                                cc_distortion *d, cc_error *err)
 {
 	yaml_node_t *node;
 	const char *w;
@@ -111,27 +117,27 @@ static cc_status get_distortion(cci_yr *r, yaml_node_t *m, cc_distortion *d,
 	long at;
 	cc_status s;
 
-	if ((s = cci_rd_get(r, m, "cam0", "distortion_model", YAML_SCALAR_NODE,
+	if ((s = cci_rd_get(r, m, key, "distortion_model", YAML_SCALAR_NODE,
 	                    1, &node, err)))
 		return s;
 	w = cci_yr_text(node);
 	if (strcmp(w, "radtan") != 0 && strcmp(w, "equidistant") != 0 &&
 	    strcmp(w, "none") != 0)
 		return cci_fail(err, CC_ERR_UNSUPPORTED, r->name,
-		               cci_rd_line(node), "cam0.distortion_model '%s': "
-		               "camcal reads radtan, equidistant and none%s", w,
+		               cci_rd_line(node), "%s.distortion_model '%s': "
+		               "camcal reads radtan, equidistant and none%s", key, w,
 		               strcmp(w, "equi") == 0 ? " (a camchain spells "
 		               "Kalibr's equi model equidistant)" : strcmp(w, "fov")
 		               == 0 ? " (not Kalibr's fov)" : "");
-	if ((s = cci_rd_seq(r, m, "cam0", "distortion_coeffs", k,
+	if ((s = cci_rd_seq(r, m, key, "distortion_coeffs", k,
 	                    CC_DIST_MAXK, &n, err)))
 		return s;
 	at = cci_rd_at(r, m, "distortion_coeffs");
 	want = strcmp(w, "none") == 0 ? 0 : 4;
 	if (n != want)
 		return cci_fail(err, CC_ERR_FORMAT, r->name, at,
-		               "'cam0.distortion_coeffs' has %d numbers: %s has "
-		               "%d (%s)", n, w, want, want == 0 ? "none" :
+		               "'%s.distortion_coeffs' has %d numbers: %s has "
+		               "%d (%s)", key, n, w, want, want == 0 ? "none" :
 		               w[0] == 'r' ? "k1 k2 r1 r2" : "k1 k2 k3 k4");
 	if (want == 0) {
 		memset(d, 0, sizeof *d);
@@ -142,32 +148,32 @@ static cc_status get_distortion(cci_yr *r, yaml_node_t *m, cc_distortion *d,
 	return cci_rd_dist_as(r, at, CC_DIST_BROWN, k, 5, d, err); /* k3 0 */
 }
 
-/* camera_model, intrinsics, resolution of cam0 (m). */
-static cc_status get_camera(cci_yr *r, yaml_node_t *m, cc_calib *c,
-                            cc_error *err)
+/* camera_model, intrinsics, resolution of camera key (m). */
+static cc_status get_camera(cci_yr *r, yaml_node_t *m, const char *key,
+                            cc_calib *c, cc_error *err)
 {
 	yaml_node_t *node;
 	double in[4], res[2], k9[9];
 	cc_status s;
 
-	if ((s = cci_rd_get(r, m, "cam0", "camera_model", YAML_SCALAR_NODE, 1,
+	if ((s = cci_rd_get(r, m, key, "camera_model", YAML_SCALAR_NODE, 1,
 	                    &node, err)))
 		return s;
 	if (strcmp(cci_yr_text(node), "pinhole") != 0)
 		return cci_fail(err, CC_ERR_UNSUPPORTED, r->name,
-		               cci_rd_line(node), "cam0.camera_model '%s': camcal "
-		               "reads pinhole (not Kalibr's omni, ds or eucm)",
+		               cci_rd_line(node), "%s.camera_model '%s': camcal "
+		               "reads pinhole (not Kalibr's omni, ds or eucm)", key,
 		               cci_yr_text(node));
-	if ((s = cci_rd_vec(r, m, "cam0", "intrinsics", in, 4, err)) ||
-	    (s = cci_rd_vec(r, m, "cam0", "resolution", res, 2, err)))
+	if ((s = cci_rd_vec(r, m, key, "intrinsics", in, 4, err)) ||
+	    (s = cci_rd_vec(r, m, key, "resolution", res, 2, err)))
 		return s;
 	for (int i = 0; i < 2; i++)
 		if (!(res[i] >= 1 && res[i] <= CC_MAX_SIDE) ||
 		    res[i] != (double)(long)res[i])
 			return cci_fail(err, CC_ERR_FORMAT, r->name,
 			               cci_rd_at(r, m, "resolution"),
-			               "'cam0.resolution' must be two whole numbers "
-			               "of pixels, 1 to %d", CC_MAX_SIDE);
+			               "'%s.resolution' must be two whole numbers "
+			               "of pixels, 1 to %d", key, CC_MAX_SIDE);
 	k9[0] = in[0], k9[1] = 0, k9[2] = in[2];
 	k9[3] = 0, k9[4] = in[1], k9[5] = in[3];
 	k9[6] = 0, k9[7] = 0, k9[8] = 1;
@@ -194,8 +200,16 @@ cc_status cci_read_kalibr(cci_yr *r, yaml_node_t *root, cc_calib *c,
 	if ((s = cci_rd_get(r, root, NULL, "cam0", YAML_MAPPING_NODE, 1, &m,
 	                    err)))
 		return s;
-	if ((s = get_camera(r, m, c, err)) ||
-	    (s = get_distortion(r, m, &c->cam.dist, err)))
+	return cci_read_kalibr_cam(r, m, "cam0", c, err);
+}
+
+cc_status cci_read_kalibr_cam(cci_yr *r, yaml_node_t *m, const char *key,
+                              cc_calib *c, cc_error *err)
+{
+	cc_status s;
+
+	if ((s = get_camera(r, m, key, c, err)) ||
+	    (s = get_distortion(r, m, key, &c->cam.dist, err)))
 		return s;
 	return CC_OK;
 }

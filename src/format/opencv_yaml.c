@@ -29,8 +29,8 @@
 #include "format.h"
 #include "reader.h"
 
-static void put_matrix(cci_ye *y, const char *key, const double *v, int rows,
-                       int cols)
+void cci_put_cvmat(cci_ye *y, const char *key, const double *v, int rows,
+                   int cols)
 {
 	cci_ye_str(y, key);
 	cci_ye_tagged_map(y, CCI_OPENCV_TAG);
@@ -60,8 +60,8 @@ static int put_views(cci_ye *y, const cc_calib *c)
 		memcpy(x + 6 * k + 3, c->views[k].cam.t, 3 * sizeof *x);
 	}
 	cci_ye_str(y, "nr_of_frames"), cci_ye_int(y, (long)nv);
-	put_matrix(y, "per_view_reprojection_errors", e, (int)nv, 1);
-	put_matrix(y, "extrinsic_parameters", x, (int)nv, 6);
+	cci_put_cvmat(y, "per_view_reprojection_errors", e, (int)nv, 1);
+	cci_put_cvmat(y, "extrinsic_parameters", x, (int)nv, 6);
 	free(e);
 	return 0;
 }
@@ -94,8 +94,8 @@ cc_status cc_yaml_write_opencv(FILE *f, const cc_calib *c, cc_error *err)
 	}
 	if (fisheye)
 		cci_ye_str(&y, "fisheye_model"), cci_ye_int(&y, 1);
-	put_matrix(&y, "camera_matrix", &K[0][0], 3, 3);
-	put_matrix(&y, "distortion_coefficients", d, fisheye ? n : 1,
+	cci_put_cvmat(&y, "camera_matrix", &K[0][0], 3, 3);
+	cci_put_cvmat(&y, "distortion_coefficients", d, fisheye ? n : 1,
 	           fisheye ? 1 : n);
 	if (c->final.n > 0 || c->final.rms > 0) { /* 0 and 0: not known */
 		cci_ye_str(&y, "avg_reprojection_error");

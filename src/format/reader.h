@@ -126,6 +126,19 @@ const char *cci_opencv_K_key(cci_yr *r, yaml_node_t *root);
    Kalibr camchain (kalibr_yaml.c); NULL when there is none. */
 const char *cci_kalibr_cam_key(cci_yr *r, yaml_node_t *root);
 
+/*
+ * A camera's keys in mapping m, as the camcal layout's root has them:
+ * K, intrinsics, R and t, distortion, mirrored (checked against the
+ * derived keys) and uncertainty when present; not fit nor covariance.
+ */
+cc_status cci_read_camcal_camera(cci_yr *r, yaml_node_t *m, cc_calib *c,
+                                 cc_error *err);
+
+/* Camera key (cam0, cam1 ..) of a camchain, its mapping m: the camera,
+   the distortion and the image size (kalibr_yaml.c). */
+cc_status cci_read_kalibr_cam(cci_yr *r, yaml_node_t *m, const char *key,
+                              cc_calib *c, cc_error *err);
+
 /* The readers of each layout, on the loaded root mapping. */
 cc_status cci_read_camcal(cci_yr *r, yaml_node_t *root, cc_calib *c,
                           cc_error *err);

@@ -34,6 +34,13 @@ static const char *name_of(const cc_calib *c, const char *camera_name)
 cc_status cc_yaml_write_ros(FILE *f, const cc_calib *c,
                             const char *camera_name, cc_error *err)
 {
+	return cci_write_ros(f, c, camera_name, NULL, NULL, err);
+}
+
+cc_status cci_write_ros(FILE *f, const cc_calib *c, const char *camera_name,
+                        const double *rect, const double *proj,
+                        cc_error *err)
+{
 	const cc_camera *cam = &c->cam;
 	const cci_dist_desc *t = cci_dist_desc_of(cam->dist.model);
 	cc_distortion held = cam->dist;
@@ -68,8 +75,8 @@ cc_status cc_yaml_write_ros(FILE *f, const cc_calib *c,
 	cci_ye_str(&y, "distortion_model");
 	cci_ye_str(&y, t != NULL && t->ros != NULL ? t->ros : "plumb_bob");
 	put_matrix(&y, "distortion_coefficients", d, 1, n);
-	put_matrix(&y, "rectification_matrix", I, 3, 3);
-	put_matrix(&y, "projection_matrix", &P[0][0], 3, 4);
+	put_matrix(&y, "rectification_matrix", rect ? rect : I, 3, 3);
+	put_matrix(&y, "projection_matrix", proj ? proj : &P[0][0], 3, 4);
 	if (cci_ye_end(&y) != 0)
 		return cci_fail(err, CC_ERR_IO, NULL, 0, "write error: %s",
 		               strerror(errno));
