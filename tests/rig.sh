@@ -142,8 +142,8 @@ run calibrate --rig --distortion brown --zero-skew --tangential --image-size 640
 N="--format kalibr: a camchain of three cameras"
 if [ "$rc" -eq 0 ] && grep -q '^cam2:' chain.yaml && grep -q 'T_cn_cnm1' chain.yaml
 then ok "$N"; else fail "$N" "$(what)"; fi
-run project --camera top chain.yaml pts.txt
-N="project --camera of a camchain's third camera"
+run project --camera cam2 chain.yaml pts.txt
+N="project --camera cam2: a camchain's third camera (Kalibr names them camN)"
 if [ "$rc" -eq 0 ] && [ "$(wc -l <out)" -eq 2 ]; then ok "$N"; else fail "$N" "$(what)"; fi
 
 # --- instants some cameras missed ----------------------------------------
@@ -153,8 +153,10 @@ run calibrate --rig $BASE -v -o miss.yaml --camera left $(views left 12 miss) \
 N="--skip: the right camera missed 6 of 12 instants"
 if [ "$rc" -eq 0 ] && grep -q '^  right: .*, 6 views' err; then ok "$N"; else fail "$N" "$(what) $(grep right err)"; fi
 # shellcheck disable=SC2046,SC2086
-run calibrate --rig $BASE -o x.yaml --camera left two/left-01.txt --skip --skip \
-	--camera right --skip two/right-02.txt two/right-03.txt
+run calibrate --rig $BASE -o x.yaml --camera left $(views left 6 two) \
+	--skip --skip --skip --skip --skip --skip --camera right --skip --skip \
+	--skip --skip --skip --skip two/right-07.txt two/right-08.txt \
+	two/right-09.txt two/right-10.txt two/right-11.txt two/right-12.txt
 expect "no instant both cameras saw: refused, naming them" 1 'camera right saw the target at no instant the reference camera left saw'
 [ ! -e x.yaml ] && ok "no file written for a refused rig" || fail "no file written for a refused rig" "x.yaml exists"
 
@@ -184,11 +186,11 @@ expect "--format opencv with three cameras" 2 'two cameras'
 run calibrate --rig --camera left --skip --camera right two/right-01.txt
 expect "a camera with no view" 2 'no view'
 run calibrate --rig -o two/left-01.txt --camera left two/left-01.txt --camera right two/right-01.txt
-expect "-o an input of the rig" 2 'is also an input'
+expect "-o an input of the rig" 2 'is the input two/left-01.txt'
 printf '1 2 3 4\n' >bad.txt
 # shellcheck disable=SC2046
 run calibrate --rig -o x.yaml --camera left $(views left 12 two) --camera right bad.txt
-expect "a malformed view: the file and line named" 1 'bad.txt.*line 1'
+expect "a malformed view: the file and line named" 1 'bad.txt:1: too few columns'
 
 # --- OpenCV ---------------------------------------------------------------
 py=

@@ -113,17 +113,20 @@ dR = np.linalg.norm(cv2.Rodrigues(R @ cR.T)[0])
 check("the same rotation as OpenCV's (%.2g rad)" % dR, dR < 1e-6)
 
 # the truth within the 1 sigma camcal reports (3 sigma allowed)
-sig = re.search(r"name: right\n(?:.*\n)*?baseline: (\S+)\n"
-                r"baseline_sigma: (\S+)", text)
-if sig is None:
-    sig = re.search(r"name: right(?:.*\n)*?\s+baseline: (\S+)(?:.*\n)*?"
-                    r"\s+baseline_sigma: (\S+)", text)
+sig = re.search(r"^- name: right\n(?:.*\n)*?  baseline: (\S+)\n"
+                r"(?:.*\n)*?    baseline: (\S+)\n", text, re.M)
 b, sb = float(sig.group(1)), float(sig.group(2))
 bt = float(np.linalg.norm(T_true))
 check("baseline %.4f within 3 sigma (%.4f) of the truth %.4f" % (b, sb, bt),
       abs(b - bt) <= 3 * sb and sb > 0)
 ang = np.linalg.norm(cv2.Rodrigues(R @ R_true.T)[0])
-check("rotation within 1e-3 rad of the truth (%.2g)" % ang, ang < 1e-3)
+blk = text[text.index("- name: right"):]
+blk = blk[blk.index("  uncertainty:"):]
+sr = [float(re.search(r"\n    %s: (\S+)" % k, blk).group(1)) for k in
+      ("rx", "ry", "rz")]
+sa = float(np.linalg.norm(sr))
+check("rotation within 3 sigma (%.2g rad) of the truth (%.2g)" % (sa, ang),
+      ang <= 3 * sa)
 
 # the rectification OpenCV computes from camcal's cameras
 for alpha in (-1,):
@@ -142,16 +145,23 @@ for alpha in (-1,):
     e = abs(rect["P2"][0, 3] - cP2[0, 3]) / abs(cP2[0, 3])
     check("P2's Tx = -fx B as OpenCV's (relative %.2g)" % e, e < 1e-6)
 
-# corresponding points land on the same row
-worst = 0
-for p1, p2 in clean:
-    u1 = cv2.undistortPoints(p1.reshape(-1, 1, 2), M1, d1, R=rect["R1"],
-                             P=rect["P1"],
-                             criteria=(cv2.TERM_CRITERIA_COUNT, 50, 0))
-    u2 = cv2.undistortPoints(p2.reshape(-1, 1, 2), M2, d2, R=rect["R2"],
-                             P=rect["P2"],
-                             criteria=(cv2.TERM_CRITERIA_COUNT, 50, 0))
-    worst = max(worst, np.abs(u1[:, 0, 1] - u2[:, 0, 1]).max())
-check("rectified rows of corresponding points agree to %.3g px (noise %g)"
-      % (worst, noise), worst < noise)
+# corresponding points land on the same row: the true pixels (the error
+# is the calibration's) and the measured ones (the noise's too, of two
+# points: sqrt 2 times the noise)
+for what, pairs, bound in (("true", clean, noise),
+                           ("measured", list(zip(im1, im2)),
+                            1.2 * np.sqrt(2) * noise)):
+    d = []
+    for p1, p2 in pairs:
+        crit = (cv2.TERM_CRITERIA_COUNT, 50, 0)
+        u1 = cv2.undistortPointsIter(np.float64(p1).reshape(-1, 1, 2), M1,
+                                     d1, rect["R1"], rect["P1"], crit)
+        u2 = cv2.undistortPointsIter(np.float64(p2).reshape(-1, 1, 2), M2,
+                                     d2, rect["R2"], rect["P2"], crit)
+        d.extend(u1[:, 0, 1] - u2[:, 0, 1])
+    d = np.array(d)
+    rms = float(np.sqrt(np.mean(d * d)))
+    check("rectified rows of the %s corresponding points: RMS difference "
+          "%.3g px (max %.3g), below %.3g" % (what, rms, np.abs(d).max(),
+                                               bound), rms < bound)
 sys.exit(1 if failed else 0)

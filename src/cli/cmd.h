@@ -99,7 +99,7 @@ typedef struct {
 	"       camcal decompose [-o FILE] [FILE]\n"
 #define CMD_CONVERT_USAGE \
 	"       camcal convert --format camcal|opencv|ros|kalibr [--image-size WxH]\n" \
-	"                      [-o FILE] CAMERA\n"
+	"                      [--camera NAME] [-o FILE] CAMERA\n"
 #define CMD_INFO_USAGE \
 	"       camcal info [--sensor WxH] [--image-size WxH] CAMERA\n" \
 	"       camcal info --sigma-map [--grid N] [--depth Z] [--plot FILE]\n" \

@@ -11,13 +11,14 @@
 #include "cmd.h"
 #include "output.h"
 
-enum { O_FORMAT = 256, O_SIZE };
+enum { O_FORMAT = 256, O_SIZE, O_CAMERA };
 
 static const struct option convert_opts[] = {
 	{ "help", no_argument, NULL, 'h' },
 	{ "output", required_argument, NULL, 'o' },
 	{ "format", required_argument, NULL, O_FORMAT },
 	{ "image-size", required_argument, NULL, O_SIZE },
+	{ "camera", required_argument, NULL, O_CAMERA },
 	{ NULL, 0, NULL, 0 }
 };
 
@@ -42,16 +43,59 @@ static int set_size(cc_calib *c, const char *path, const int size[2])
 	return 0;
 }
 
-static int convert(const char *path, cc_format fmt, const char *output,
-                   const int size[2])
+/*
+ * A rig's file, whole, into another rig layout; 1 when path is not a rig
+ * (convert it as a camera), else the exit status.
+ */
+static int convert_rig(const char *path, cc_format fmt, const char *output,
+                       const int size[2])
 {
-	cc_calib *c = cli_load_camera(path, NULL);
+	cc_rig *r;
 	cli_out out;
 	cc_error err;
 	cc_status s;
 	int rc = EXIT_FAIL;
 
-	if (c == NULL)
+	if (cli_is_stdin(path) || (r = malloc(sizeof *r)) == NULL)
+		return 1;
+	memset(&err, 0, sizeof err);
+	if (cc_rig_load(path, r, NULL, &err) != CC_OK) {
+		free(r);
+		return 1;
+	}
+	if (size[0] != 0)
+		cli_msg("--image-size does not apply to a rig: its cameras "
+		        "carry their sizes");
+	else if (fmt == CC_FMT_ROS)
+		cli_msg("%s: ROS files are per camera: convert --camera NAME",
+		        cli_display_name(path));
+	else if (cli_out_open(&out, output) == 0) {
+		if ((s = cc_rig_write(out.f, r, fmt, 0, &err)) != CC_OK) {
+			cli_out_abort(&out);
+			cli_error(&err, s, s == CC_ERR_IO ? (output ? output
+			                                            : "<stdout>")
+			                                  : cli_display_name(path));
+		} else if (cli_out_commit(&out) == 0) {
+			rc = EXIT_OK;
+		}
+	}
+	free(r);
+	return rc;
+}
+
+static int convert(const char *path, const char *camera, cc_format fmt,
+                   const char *output, const int size[2])
+{
+	cc_calib *c;
+	cli_out out;
+	cc_error err;
+	cc_status s;
+	int rc = EXIT_FAIL;
+
+	if (camera == NULL && (rc = convert_rig(path, fmt, output, size)) != 1)
+		return rc;
+	rc = EXIT_FAIL;
+	if ((c = cli_load_camera_named(path, camera, NULL)) == NULL)
 		return EXIT_FAIL;
 	if (set_size(c, path, size) != 0)
 		goto done;
@@ -81,7 +125,7 @@ done:
 
 int cmd_convert(int argc, char **argv)
 {
-	const char *output = NULL;
+	const char *output = NULL, *camera = NULL;
 	cc_format fmt = CC_FMT_CAMCAL;
 	int c, have_fmt = 0, size[2] = { 0, 0 };
 	double w, h;
@@ -109,6 +153,13 @@ int cmd_convert(int argc, char **argv)
 			}
 			size[0] = (int)w, size[1] = (int)h;
 			break;
+		case O_CAMERA:
+			if (optarg[0] == '\0') {
+				cli_msg("--camera: an empty camera name");
+				return cmd_usage_error(CMD_CONVERT_USAGE);
+			}
+			camera = optarg;
+			break;
 		default:
 			return cmd_usage_error(CMD_CONVERT_USAGE);
 		}
@@ -129,6 +180,6 @@ int cmd_convert(int argc, char **argv)
 		if ((c = cli_out_paths(outs, names, 1, ins, 1)) != 0)
 			return c;
 	}
-	return convert(argv[optind], fmt, output, size);
+	return convert(argv[optind], camera, fmt, output, size);
 }
 
