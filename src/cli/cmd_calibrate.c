@@ -728,9 +728,11 @@ int cmd_calibrate(int argc, char **argv)
 	optind = 1;
 	while (rc == 0 &&
 	       (c = getopt_long(argc, argv, "-hvo:O:", longopts, NULL)) != -1) {
-		if (c == 'h')
-			rc = cmd_help(CMD_CALIBRATE_USAGE, CMD_CALIBRATE_OPTIONS);
-		else if (c == 1)
+		if (c == 'h') {
+			free_options(&o);
+			free(ops);
+			return cmd_help(CMD_CALIBRATE_USAGE, CMD_CALIBRATE_OPTIONS);
+		} else if (c == 1)
 			rc = operand(&o, optarg, ops, &nops);
 		else
 			rc = option(&o, c, optarg);
