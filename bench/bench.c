@@ -13,6 +13,7 @@
  *       4. 10^6 points end to end (parse + calibrate + write), wall time and
  *          peak RSS.
  *       5. joint calibration of 3, 20 and 200 views of a board;
+ *       r. a rig of 2 and 4 cameras, 20 instants of a board;
  *       6. with --release OLD_CAMCAL OLD_BENCH (bench/release.sh): the
  *          current binary against the previous release's, as new/old
  *          ratios measured in the same run, interleaved.
@@ -1314,6 +1315,106 @@ static void section_joint(void)
 }
 
 /*
+ * Section r: a rig of C cameras (2 and 4: a stereo pair, a 2 x 2 block
+ * with 120 mm and 100 mm baselines) that see the 10 x 7 board of section 5
+ * at 20 instants, brown k1 k2, zero skew, 0.2 px noise: time per rig
+ * calibration (each camera's own joint calibration, then the rig's LM).
+ */
+static void rig_views(tu_rng *r, int nc, int ni, cc_corr *pts,
+                      cc_view_data *d)
+{
+	static const double off[4][3] = { { 0, 0, 0 }, { -120, 0, 0 },
+	                                  { 0, -100, 0 }, { -120, -100, 0 } };
+	cc_camera K;
+
+	memset(&K, 0, sizeof K);
+	K.in.alpha = 820, K.in.beta = 818, K.in.theta_deg = 90;
+	K.in.x0 = 330, K.in.y0 = 245;
+	K.dist.model = CC_DIST_BROWN, K.dist.nrad = 2;
+	K.dist.k[0] = -0.2, K.dist.k[1] = 0.05;
+	for (int i = 0; i < ni; i++) {
+		double w[3], R[3][3], t[3], c[3] = { 135, 90, 0 };
+		double ang = tu_uniform(r, 10, 35) * 3.14159265358979 / 180;
+		double a = tu_uniform(r, 0, 6.2831853);
+		w[0] = ang * cos(a), w[1] = ang * sin(a);
+		w[2] = tu_uniform(r, -0.3, 0.3);
+		cc_rodrigues(w, R);
+		for (int k = 0; k < 3; k++)
+			t[k] = (k == 2 ? tu_uniform(r, 650, 900) : k == 0
+			        ? tu_uniform(r, 20, 80) : tu_uniform(r, 20, 70)) -
+			       (R[k][0] * c[0] + R[k][1] * c[1]);
+		for (int v = 0; v < nc; v++) {
+			cc_camera cam = K;
+			cc_view_data *dv = &d[(size_t)v * ni + i];
+			memcpy(cam.R, R, sizeof R);
+			for (int k = 0; k < 3; k++)
+				cam.t[k] = t[k] + off[v][k];
+			cam.in.x0 += 3 * v, cam.in.alpha += 5 * v;
+			dv->pts = pts + ((size_t)v * ni + i) * BNB;
+			dv->n = BNB;
+			for (int j = 0; j < BNB; j++) {
+				double P[3] = { 30.0 * (j % BGX), 30.0 * (j / BGX), 0 };
+				double p[2];
+				cc_corr *q = pts + ((size_t)v * ni + i) * BNB + j;
+				cc_project(&cam, P, p);
+				q->X = P[0], q->Y = P[1], q->Z = 0;
+				q->x = p[0] + 0.2 * tu_gauss(r);
+				q->y = p[1] + 0.2 * tu_gauss(r);
+			}
+		}
+	}
+}
+
+static void section_rig(void)
+{
+	static const int ncams[] = { 2, 4 };
+	enum { NI = 20 };
+
+	printf("== r. A rig of C cameras, 20 instants of the 10 x 7 board (brown "
+	       "k1 k2, zero\n   skew, 0.2 px noise; each camera alone, then one "
+	       "LM with the instants eliminated)\n\n");
+	printf("    cameras  points  free   runs    time/rig   iter   rms_px  "
+	       "baseline 1 +- sigma\n");
+	for (size_t s = 0; s < sizeof ncams / sizeof ncams[0]; s++) {
+		int nc = ncams[s], runs = 0;
+		cc_corr *pts = xmalloc((size_t)nc * NI * BNB * sizeof *pts);
+		cc_view_data *d = xmalloc((size_t)nc * NI * sizeof *d);
+		cc_rig_input in[4];
+		cc_rig *rig = xmalloc(sizeof *rig);
+		double t[64], t0 = now();
+		char buf[32];
+		tu_rng r;
+		tu_seed(&r, 77);
+		rig_views(&r, nc, NI, pts, d);
+		for (int v = 0; v < nc; v++) {
+			static const char *const names[4] = { "a", "b", "c", "d" };
+			in[v].name = names[v];
+			in[v].views = d + (size_t)v * NI;
+			in[v].opts = cc_calib_default_opts();
+			in[v].opts.dist = CC_DIST_BROWN, in[v].opts.nrad = 2;
+			in[v].opts.fix = CC_FIX_SKEW;
+			in[v].width = 640, in[v].height = 480;
+		}
+		while (runs < 64 && (runs < 3 || now() - t0 < min_time)) {
+			double a = now();
+			if (cc_calibrate_rig(in, nc, NI, rig, NULL, NULL) != CC_OK) {
+				printf("%11d  failed\n", nc);
+				break;
+			}
+			t[runs++] = now() - a;
+		}
+		if (runs > 0)
+			printf("%11d %7d %5d %6d %12s %6d %8.4f  %.3f +- %.3f\n", nc,
+			       nc * NI * BNB, rig->nfree, runs,
+			       fmt_time(median(t, (size_t)runs), buf),
+			       rig->lm.iterations, rig->final.rms,
+			       rig->cams[1].baseline, rig->cams[1].sigma_baseline);
+		free(pts), free(d), free(rig);
+	}
+	printf("\n");
+}
+
+/*
  * Section 7: the time per calibration of each lens model, one rig of 500
  * points with 0.2 px of noise: a wide-angle pinhole camera (f 600 px, the
  * rig 1.9 sizes away, points to 55 degrees off the axis) for the OpenCV
@@ -1754,7 +1855,7 @@ static void print_load(const char *when, double own)
 static void usage(FILE *f)
 {
 	fprintf(f, "usage: bench [--camcal PATH] [--sample FILE] "
-	           "[--min-time SECONDS] [--only 123456789]\n"
+	           "[--min-time SECONDS] [--only 123456789r]\n"
 	           "             [--static CAMCAL_STATIC]\n"
 	           "             [--release OLD_CAMCAL OLD_BENCH]\n"
 	           "       bench --one FILE [--min-time SECONDS]\n");
@@ -1812,6 +1913,8 @@ int main(int argc, char **argv)
 		section_inprocess();
 	if (want(5))
 		section_joint();
+	if (only == NULL || strchr(only, 'r') != NULL)
+		section_rig();
 	if (want(7))
 		section_lens();
 	if (want(8))
