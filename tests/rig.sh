@@ -160,6 +160,14 @@ run calibrate --rig $BASE -o x.yaml --camera left $(views left 6 two) \
 expect "no instant both cameras saw: refused, naming them" 1 'camera right saw the target at no instant the reference camera left saw'
 [ ! -e x.yaml ] && ok "no file written for a refused rig" || fail "no file written for a refused rig" "x.yaml exists"
 
+# views shifted by one instant: the pairing is doubted
+# shellcheck disable=SC2046,SC2086
+run calibrate --rig $BASE -o x.yaml --camera left $(views left 11 two) \
+	--camera right $(views right 12 two | sed 1d)
+N="views not paired by instant: said so"
+if grep -q 'differs from instant to instant (by .* degrees, median): are the views paired by instant' err
+then ok "$N"; else fail "$N" "$(what)"; fi
+
 # --- usage errors ---------------------------------------------------------
 run calibrate --camera left two/left-01.txt
 expect "--camera without --rig" 2 'it needs --rig'

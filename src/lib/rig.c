@@ -31,6 +31,13 @@
 #include "rig.h"
 
 enum { NS = CC_P_COUNT, LDA = 32 };
+/*
+ * Degrees (median) by which the instants' relative rotations of a camera
+ * may differ from the most central one before the pairing is doubted:
+ * noise moves them by hundredths of a degree, a view of another instant
+ * by the target's motion between instants.
+ */
+#define CCI_RIG_SPREAD 3.0
 
 typedef struct {
 	int map[NS];
@@ -285,8 +292,8 @@ static double median(double *v, int n)
  */
 static cc_status start_transform(const cc_camera *const *pose, int c,
                                  int ninst, double R[3][3], double t[3],
-                                 double *work, const cc_rig_input *in,
-                                 cc_error *err)
+                                 double *spread, double *work,
+                                 const cc_rig_input *in, cc_error *err)
 {
 	double (*Rs)[3][3] = (double (*)[3][3])work;
 	double *ts = work + 9 * (size_t)ninst;
@@ -318,6 +325,16 @@ static cc_status start_transform(const cc_camera *const *pose, int c,
 			v[k] = ts[3 * k + x];
 		t[x] = median(v, m);
 	}
+	/* how far the instants' rotations are from it: degrees, median */
+	for (int k = 0; k < m; k++) {
+		double D[3][3], w[3], *v = work + 12 * (size_t)ninst;
+		for (int i = 0; i < 3; i++)
+			for (int j = 0; j < 3; j++)
+				D[i][j] = cci_dot3(Rs[k][i], R[j]);
+		cc_rotation_log(&D[0][0], w);
+		v[k] = cci_deg(sqrt(cci_dot3(w, w)));
+	}
+	*spread = median(work + 12 * (size_t)ninst, m);
 	return CC_OK;
 }
 
@@ -650,6 +667,7 @@ typedef struct {
 	double (*Rt)[3][4];    /* the transforms' start */
 	double *work, *p;
 	size_t used;
+	int unpaired;          /* the relative poses disagree (warned) */
 } rig_mem;
 
 static void mem_free(rig *g, rig_mem *m)
@@ -703,8 +721,17 @@ static cc_status setup(const cc_rig_input *in, int ncams, int ninst, rig *g,
 		return cci_fail(err, CC_ERR_NOMEM, NULL, 0, "out of memory");
 	s = own_calibrations(in, ncams, ninst, m->jc, m->vres, m->pose, err);
 	for (int c = 1; s == CC_OK && c < ncams; c++) {
-		double R[3][3], t[3];
-		s = start_transform(m->pose, c, ninst, R, t, m->work, in, err);
+		double R[3][3], t[3], spread = 0;
+		s = start_transform(m->pose, c, ninst, R, t, &spread, m->work, in,
+		                    err);
+		if (s == CC_OK && spread > CCI_RIG_SPREAD) {
+			cci_warn(err, "camera %s: its pose relative to camera %s "
+			         "differs from instant to instant (by %.3g degrees, "
+			         "median): are the views paired by instant, the k-th "
+			         "view of every camera taken at one instant?",
+			         in[c].name, in[0].name, spread);
+			m->unpaired = 1;
+		}
 		for (int x = 0; s == CC_OK && x < 3; x++) {
 			memcpy(m->Rt[c][x], R[x], sizeof R[x]);
 			m->Rt[c][x][3] = t[x];
@@ -766,8 +793,10 @@ cc_status cc_calibrate_rig(const cc_rig_input *in, int ncams, int ninst,
 	if (!out->lm.converged) {
 		s = cci_fail(err, CC_ERR_NOCONV, NULL, 0,
 		             "the rig's refinement did not converge (%s after %d "
-		             "iterations)", cc_lm_reason_str(out->lm.reason),
-		             out->lm.iterations);
+		             "iterations)%s", cc_lm_reason_str(out->lm.reason),
+		             out->lm.iterations, m.unpaired ? ": the cameras' "
+		             "relative poses differ from instant to instant; are "
+		             "the views paired by instant?" : "");
 		goto done;
 	}
 	if (!out->lm.cov_ok)
