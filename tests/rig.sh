@@ -146,6 +146,20 @@ run project --camera cam2 chain.yaml pts.txt
 N="project --camera cam2: a camchain's third camera (Kalibr names them camN)"
 if [ "$rc" -eq 0 ] && [ "$(wc -l <out)" -eq 2 ]; then ok "$N"; else fail "$N" "$(what)"; fi
 
+# --- a lens model per camera ---------------------------------------------
+# shellcheck disable=SC2046
+run calibrate --rig --zero-skew --image-size 640x480 -o models.yaml \
+	--camera left --distortion brown $(views left 12 two) \
+	--camera right --distortion fp --radial 3 $(views right 12 two)
+N="a lens model per camera: brown and fp with 3 terms"
+if [ "$rc" -eq 0 ] && [ "$(grep -c '^    model: brown$' models.yaml)" -eq 1 ] &&
+	[ "$(grep -c '^    model: fp$' models.yaml)" -eq 1 ]
+then ok "$N"; else fail "$N" "$(what) $(grep 'model:' models.yaml | tr '\n' '|')"; fi
+# shellcheck disable=SC2046
+run calibrate --rig --distortion fisheye --image-size 640x480 -o x.yaml \
+	--camera left --tangential $(views left 12 two) --camera right $(views right 12 two)
+expect "a lens option that cannot apply to a camera's model" 2 'tangential needs'
+
 # --- instants some cameras missed ----------------------------------------
 # shellcheck disable=SC2046,SC2086
 run calibrate --rig $BASE -v -o miss.yaml --camera left $(views left 12 miss) \

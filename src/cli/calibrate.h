@@ -33,6 +33,8 @@ typedef struct {
 		const char *name;
 		const char **files;
 		int nfiles;
+		cc_calib_opts co; /* its model: the options before the first
+		                     --camera and after its own, resolved */
 	} cams[CC_RIG_MAXCAMS];
 	double alpha;        /* --alpha A: the rectification's, -1 default */
 } options;

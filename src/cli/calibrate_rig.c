@@ -55,7 +55,7 @@ static int rig_load(const options *o, rig_mem *m)
 		}
 		in->name = o->cams[k].name;
 		in->views = m->d[k];
-		in->opts = o->co;
+		in->opts = o->cams[k].co;
 		in->width = o->width, in->height = o->height;
 	}
 	if ((m->r = calloc(1, sizeof *m->r)) == NULL)

@@ -204,6 +204,29 @@ static int rig_camera(options *o, const char *name)
 	return 0;
 }
 
+/* The lens options: after a --rig's --camera NAME, that camera's own. */
+static int lens_option(int c)
+{
+	return c == O_DIST || c == O_RADIAL || c == O_TANG || c == O_PRISM ||
+	       c == O_TILT || c == O_FIXD || c == O_ZSKEW || c == O_UASP ||
+	       c == O_FIXC;
+}
+
+/*
+ * Camera k's lens options (cam, parsed from the options before the first
+ * --camera and after its own) over everything else o holds.
+ */
+static void camera_options(const options *o, const options *cam,
+                           options *x)
+{
+	*x = *o;
+	x->dist = cam->dist, x->radial = cam->radial;
+	x->tangential = cam->tangential, x->dflags = cam->dflags;
+	x->fix = cam->fix;
+	x->co.fix = cam->co.fix;
+	x->given |= cam->given;
+}
+
 /* An operand of --rig: a view of the current camera (NULL: --skip). */
 static int rig_file(options *o, const char *path, const char *what)
 {
@@ -637,7 +660,8 @@ static int rig_paths(const options *o)
 }
 
 /* Which run, with what inputs; the checks that depend on it. */
-static int dispatch(options *o, int argc, char **argv)
+static int dispatch(options *o, const options *camopt, int argc,
+                    char **argv)
 {
 	int rc, chose;
 
@@ -650,11 +674,18 @@ static int dispatch(options *o, int argc, char **argv)
 			return usage_error("--board-warp does not apply: a rig's "
 			                   "board is flat");
 		o->joint = 0;
-		chose = layout_defaults(o);
-		if ((rc = resolve_distortion(o)) || (rc = policy(o, 2)) ||
-		    (rc = rig_paths(o)))
+		for (int k = 0; k < o->ncams; k++) {
+			options x;
+			camera_options(o, &camopt[k], &x);
+			chose = layout_defaults(&x);
+			if ((rc = resolve_distortion(&x)) || (rc = policy(&x, 2)))
+				return rc;
+			if (k == 0)
+				layout_note(&x, chose);
+			o->cams[k].co = x.co;
+		}
+		if ((rc = rig_paths(o)) != 0)
 			return rc;
-		layout_note(o, chose);
 		cli_out_signals();
 		return calibrate_rig(o);
 	}
@@ -714,6 +745,7 @@ static int operand(options *o, char *arg, char **ops, int *nops)
 
 int cmd_calibrate(int argc, char **argv)
 {
+	static options camopt[CC_RIG_MAXCAMS];
 	options o;
 	int c, rc = 0, nops = 0;
 	char **ops = calloc((size_t)argc + 1, sizeof *ops);
@@ -734,13 +766,17 @@ int cmd_calibrate(int argc, char **argv)
 			return cmd_help(CMD_CALIBRATE_USAGE, CMD_CALIBRATE_OPTIONS);
 		} else if (c == 1)
 			rc = operand(&o, optarg, ops, &nops);
+		else if (o.ncams > 0 && lens_option(c))
+			rc = option(&camopt[o.ncams - 1], c, optarg);
 		else
 			rc = option(&o, c, optarg);
+		if (c == O_CAMERA && rc == 0)
+			camopt[o.ncams - 1] = o; /* the lens options so far */
 	}
 	for (int k = optind; rc == 0 && k < argc; k++) /* after "--" */
 		rc = operand(&o, argv[k], ops, &nops);
 	if (rc == 0)
-		rc = dispatch(&o, nops, ops);
+		rc = dispatch(&o, camopt, nops, ops);
 	free_options(&o);
 	free(ops);
 	return rc;
