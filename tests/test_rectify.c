@@ -4,7 +4,7 @@
  * the baseline alone along their x (y) axis, a point's two pixels land
  * on one row (column), Q gives the point back, F holds for the ideal
  * pixels; alpha 0 keeps only valid pixels and 1 all of them; the
- * refusals.  cv2.stereoRectify itself is in tests/rectify_opencv.py.
+ * refusals, which leave the result alone.  cv2.stereoRectify itself is in tests/rectify_opencv.py.
  */
 #include <check.h>
 #include <math.h>
@@ -344,13 +344,16 @@ static void refused(const cc_camera *c1, const cc_camera *c2,
                     const double R[3][3], const double T[3], double alpha,
                     int w, int h, const char *what)
 {
-	cc_stereo_rect r;
+	cc_stereo_rect r, r0;
 	cc_error err;
 
 	memset(&err, 0, sizeof err);
+	memset(&r, 0x5a, sizeof r);
+	r0 = r;
 	ck_assert_msg(cc_stereo_rectify(c1, c2, R, T, alpha, w, h, &r, &err) ==
 	              CC_ERR_INVAL, "%s: not refused", what);
 	ck_assert_msg(err.msg[0] != 0, "%s: no message", what);
+	ck_assert_msg(memcmp(&r, &r0, sizeof r) == 0, "%s: out written", what);
 }
 
 START_TEST(test_refusals)

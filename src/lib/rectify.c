@@ -272,6 +272,9 @@ static cc_status check_args(const cc_camera *c1, const cc_camera *c2,
 {
 	double RtR[3][3];
 
+	if (!finite_all(&R[0][0], 9))
+		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
+		                "stereo rectification: R is not finite");
 	for (int k = 0; k < 2; k++) {
 		double K[3][3];
 		cc_camera_K(k == 0 ? &c1->in : &c2->in, K);
@@ -326,6 +329,25 @@ static void camera_P(double fc, const double cc[2], double P[3][4])
 	P[2][2] = 1;
 }
 
+/*
+ * P1, P2 and Q of focal length fc, principal points cc (scaled to the new
+ * image), baseline tp (idx its axis) and the term p23 of P2.
+ */
+static void cameras(double fc, double cc[2][2], const double tp[3], int idx,
+                    double p23, cc_stereo_rect *r)
+{
+	camera_P(fc, cc[0], r->P1);
+	camera_P(fc, cc[1], r->P2);
+	r->P2[idx][3] = p23;
+	memset(r->Q, 0, sizeof r->Q);
+	r->Q[0][0] = r->Q[1][1] = 1;
+	r->Q[0][3] = -cc[0][0];
+	r->Q[1][3] = -cc[0][1];
+	r->Q[2][3] = fc;
+	r->Q[3][2] = -1 / tp[idx];
+	r->Q[3][3] = (cc[0][idx] - cc[1][idx]) / tp[idx];
+}
+
 cc_status cc_stereo_rectify(const cc_camera *c1, const cc_camera *c2,
                             const double R[3][3], const double T[3],
                             double alpha, int width, int height,
@@ -333,45 +355,36 @@ cc_status cc_stereo_rectify(const cc_camera *c1, const cc_camera *c2,
 {
 	const cc_camera *c[2] = { c1, c2 };
 	double *Rk[2], K1[3][3], K2[3][3], tp[3], cc0[2][2], cc1[2][2];
-	double fc, s = 1, p23;
+	double fc, s = 1;
 	int idx, w, h, W, H;
+	cc_stereo_rect r;
 	cc_status st;
 
 	if (c1 == NULL || c2 == NULL || R == NULL || T == NULL || out == NULL)
 		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
 		                "stereo rectification: a NULL argument");
-	if (!finite_all(&R[0][0], 9))
-		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
-		                "stereo rectification: R is not finite");
 	st = check_args(c1, c2, R, T, alpha, width, height, err);
 	if (st != CC_OK)
 		return st;
-	memset(out, 0, sizeof *out);
 	w = c1->width, h = c1->height;
 	W = width != 0 ? width : w, H = height != 0 ? height : h;
-	Rk[0] = &out->R1[0][0], Rk[1] = &out->R2[0][0];
-	idx = rotations(R, T, out->R1, out->R2, tp);
+	Rk[0] = &r.R1[0][0], Rk[1] = &r.R2[0][0];
+	idx = rotations(R, T, r.R1, r.R2, tp);
 
 	/* fy's mean for a horizontal pair, fx's for a vertical one, by the
-	   new size's ratio along the other axis */
+	   new size's ratio along that axis */
 	cc_camera_K(&c1->in, K1);
 	cc_camera_K(&c2->in, K2);
 	fc = (K1[idx ^ 1][idx ^ 1] + K2[idx ^ 1][idx ^ 1]) *
 	     (idx == 1 ? (double)W / w : (double)H / h) / 2;
-	if (!isfinite(fc) || fc == 0)
-		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
-		                "stereo rectification: the rectified focal length "
-		                "is %.17g", fc);
 	for (int k = 0; k < 2; k++) {
-		st = centre(c[k], k + 1, Rk[k], fc, cc0[k],
-		            err);
+		st = centre(c[k], k + 1, Rk[k], fc, cc0[k], err);
 		if (st != CC_OK)
 			return st;
 	}
 	/* zero disparity at infinity: one principal point for both */
 	for (int i = 0; i < 2; i++)
 		cc0[0][i] = cc0[1][i] = (cc0[0][i] + cc0[1][i]) * 0.5;
-	p23 = tp[idx] * fc;
 	for (int k = 0; k < 2; k++) {
 		cc1[k][0] = W * cc0[k][0] / w;
 		cc1[k][1] = H * cc0[k][1] / h;
@@ -381,25 +394,18 @@ cc_status cc_stereo_rectify(const cc_camera *c1, const cc_camera *c2,
 		if (st != CC_OK)
 			return st;
 	}
-	fc *= s;
-	camera_P(fc, cc1[0], out->P1);
-	camera_P(fc, cc1[1], out->P2);
-	out->P2[idx][3] = s * p23;
-
-	out->Q[0][0] = out->Q[1][1] = 1;
-	out->Q[0][3] = -cc1[0][0];
-	out->Q[1][3] = -cc1[0][1];
-	out->Q[2][3] = fc;
-	out->Q[3][2] = -1 / tp[idx];
-	out->Q[3][3] = (cc1[0][idx] - cc1[1][idx]) / tp[idx];
-	epipolar(c1, c2, R, T, out->E, out->F);
-	if (!finite_all(&out->P1[0][0], 12) || !finite_all(&out->P2[0][0], 12) ||
-	    !finite_all(&out->Q[0][0], 16) || !finite_all(&out->F[0][0], 9))
+	/* P2's term as OpenCV rounds it: t' fc, then times s */
+	cameras(fc * s, cc1, tp, idx, s * (tp[idx] * fc), &r);
+	epipolar(c1, c2, R, T, r.E, r.F);
+	if (!finite_all(&r.P1[0][0], 12) || !finite_all(&r.P2[0][0], 12) ||
+	    !finite_all(&r.Q[0][0], 16) || !finite_all(&r.F[0][0], 9) ||
+	    r.P1[0][0] == 0)
 		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
 		                "stereo rectification: the rectified cameras are "
-		                "not finite");
-	out->alpha = alpha;
-	out->width = W, out->height = H;
-	out->vertical = idx;
+		                "not finite (focal length %.17g)", r.P1[0][0]);
+	r.alpha = alpha;
+	r.width = W, r.height = H;
+	r.vertical = idx;
+	*out = r;
 	return CC_OK;
 }
