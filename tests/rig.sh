@@ -107,6 +107,9 @@ if [ "$rc" -eq 0 ] && paste -d ' ' out pts.txt | awk '{
 	e = sqrt(cx * cx + cy * cy + cz * cz) / sqrt(px * px + py * py + pz * pz)
 	if (e > 1e-9) bad = 1 } END { exit bad }'
 then ok "$N"; else fail "$N" "$(what) $(tr '\n' '|' <out)"; fi
+run info --camera right rig.yaml
+N="info --camera right: the camera's figures"
+if [ "$rc" -eq 0 ] && grep -q '^camera name: right$' out; then ok "$N"; else fail "$N" "$(what)"; fi
 run project rig.yaml pts.txt
 expect "project of a rig file without --camera: the cameras named" 1 'choose one with --camera NAME'
 run project --camera middle rig.yaml pts.txt

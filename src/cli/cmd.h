@@ -101,9 +101,10 @@ typedef struct {
 	"       camcal convert --format camcal|opencv|ros|kalibr [--image-size WxH]\n" \
 	"                      [--camera NAME] [-o FILE] CAMERA\n"
 #define CMD_INFO_USAGE \
-	"       camcal info [--sensor WxH] [--image-size WxH] CAMERA\n" \
+	"       camcal info [--sensor WxH] [--image-size WxH] [--camera NAME] CAMERA\n" \
 	"       camcal info --sigma-map [--grid N] [--depth Z] [--plot FILE]\n" \
-	"                   [--points FILE] [--image-size WxH] CAMERA\n"
+	"                   [--points FILE] [--image-size WxH] [--camera NAME]\n" \
+	"                   CAMERA\n"
 #define CMD_INFO_OPTIONS \
 	"options:\n" \
 	"  --sensor WxH            the sensor in mm: focal length in mm, pixel size\n" \

@@ -15,7 +15,8 @@
 
 #define PI 3.14159265358979323846
 
-enum { O_SENSOR = 256, O_SIZE, O_MAP, O_GRID, O_DEPTH, O_PLOT, O_POINTS };
+enum { O_SENSOR = 256, O_SIZE, O_MAP, O_GRID, O_DEPTH, O_PLOT, O_POINTS,
+       O_CAMERA };
 
 static const struct option info_opts[] = {
 	{ "help", no_argument, NULL, 'h' },
@@ -26,6 +27,7 @@ static const struct option info_opts[] = {
 	{ "depth", required_argument, NULL, O_DEPTH },
 	{ "plot", required_argument, NULL, O_PLOT },
 	{ "points", required_argument, NULL, O_POINTS },
+	{ "camera", required_argument, NULL, O_CAMERA },
 	{ NULL, 0, NULL, 0 }
 };
 
@@ -39,6 +41,7 @@ typedef struct {
 	const char *plot;     /* --plot FILE.svg */
 	const char **points;  /* --points FILE, as many as given */
 	int npoints;
+	const char *camera;   /* --camera NAME: a rig's */
 } info_args;
 
 /*
@@ -363,6 +366,13 @@ static int info_option(int c, const char *arg, info_args *ia)
 	case O_POINTS:
 		ia->points[ia->npoints++] = arg;
 		return 0;
+	case O_CAMERA:
+		if (arg[0] == '\0') {
+			cli_msg("--camera: an empty camera name");
+			return EXIT_USAGE;
+		}
+		ia->camera = arg;
+		return 0;
 	default:
 		return EXIT_USAGE;
 	}
@@ -489,7 +499,8 @@ int cmd_info(int argc, char **argv)
 		return EXIT_FAIL;
 	}
 	if ((opened = cli_out_open(&out, NULL) == 0) &&
-	    (cal = cli_load_camera(argv[optind], &fmt)) != NULL) {
+	    (cal = cli_load_camera_named(argv[optind], ia.camera, &fmt)) !=
+	    NULL) {
 		if (ia.have_size)
 			use_size(cal, ia.size);
 		if (ia.map) {
