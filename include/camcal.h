@@ -1008,9 +1008,10 @@ cc_status cc_svg_write_map(FILE *f, const cc_camera *cam, int n,
 /*
  * One camera's input: its views of the target, one per instant of the
  * rig (views[i].n == 0 where it did not see the target then), its
- * options (model, fixed terms, the solver's limits; no outlier
- * rejection, robust loss, RANSAC or warp) and its image size (0 x 0 when
- * unknown).
+ * options (model, fixed terms and the solver's limits of its own
+ * calibration; no outlier rejection, robust loss, RANSAC or warp) and its
+ * image size (0 x 0 when unknown).  The rig's refinement takes the
+ * reference camera's limits, with the largest max_iter of any camera.
  */
 typedef struct {
 	const char *name;

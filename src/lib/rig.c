@@ -778,7 +778,12 @@ cc_status cc_calibrate_rig(const cc_rig_input *in, int ncams, int ninst,
 	pb.ctx = &g;
 	pb.arrow_shared = g.ns;
 	pb.arrow_block = 6;
+	/* the reference's limits; the most iterations any camera allows (a
+	   rational camera's default is 1000) */
 	par = in[0].opts.lm;
+	for (int c = 1; c < ncams; c++)
+		if (in[c].opts.lm.max_iter > par.max_iter)
+			par.max_iter = in[c].opts.lm.max_iter;
 	s = cc_lm_solve(&pb, m.p, &par, NULL, C, &out->lm);
 	if (s != CC_OK) {
 		s = cci_fail(err, s, NULL, 0, "the rig's refinement failed: %s",
