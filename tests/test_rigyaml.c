@@ -890,6 +890,28 @@ START_TEST(hostile_sizes)
 }
 END_TEST
 
+/* A 1-sigma of the transform that is not the covariance's diagonal. */
+START_TEST(pose_sigma_disagrees)
+{
+	cc_rig *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+	cc_error err;
+	FILE *f;
+
+	ck_assert(a != NULL && b != NULL);
+	make_rig(800, 2, 0, a);
+	a->cams[1].sigma_pose[4] *= 1.01;
+	f = write_rig(a, CC_FMT_CAMCAL, 0, CC_OK, &err);
+	b->ncams = -7;
+	ck_assert_int_eq(cc_rig_read(f, "rig.yaml", b, NULL, &err),
+	                 CC_ERR_FORMAT);
+	ck_assert_int_eq(b->ncams, -7);
+	ck_assert_ptr_nonnull(strstr(err.msg, "'uncertainty.ty'"));
+	ck_assert_int_gt(err.line, 0);
+	fclose(f);
+	free(a), free(b);
+}
+END_TEST
+
 START_TEST(load_paths)
 {
 	cc_rig *r = malloc(sizeof *r);
@@ -924,6 +946,7 @@ static Suite *rigyaml_suite(void)
 	tcase_add_test(no, write_refusals);
 	tcase_add_loop_test(bd, hostile, 0, (int)(sizeof bad / sizeof bad[0]));
 	tcase_add_test(bd, hostile_sizes);
+	tcase_add_test(bd, pose_sigma_disagrees);
 	tcase_add_test(bd, load_paths);
 	suite_add_tcase(s, rt);
 	suite_add_tcase(s, no);
