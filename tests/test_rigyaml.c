@@ -427,7 +427,12 @@ START_TEST(opencv_round_trip)
 	ydoc d;
 
 	ck_assert(a != NULL && b != NULL);
-	make_rig(200 + (uint64_t)_i, 2, _i == 0, a);
+	make_rig(200 + (uint64_t)_i, 2, _i != 1, a);
+	if (_i == 2) { /* one camera above the other */
+		a->rect.P2[1][3] = a->rect.P2[0][3];
+		a->rect.P2[0][3] = 0;
+		a->rect.vertical = 1;
+	}
 	read_back(a, CC_FMT_OPENCV, b);
 	ck_assert_int_eq(b->ncams, 2);
 	ck_assert_str_eq(b->cams[0].name, "cam0");
@@ -723,13 +728,13 @@ static const bad_case bad[] = {
 	  CC_ERR_FORMAT, 20, "'cameras.baseline' is not a finite number" },
 	{ "R not a rotation", RH RL RCAM("right", "[[1, 0, 0], [0, 1, 0], "
 	  "[0, 0, 1.001]]", "[-0.1, 0, 0]", "0.1"), CC_ERR_FORMAT, 17,
-	  "'R' is not a proper rotation" },
+	  "camera 1 ('right'): 'R' is not a proper rotation" },
 	{ "name too long", RH RL RCAM(LONGNAME, RI, "[-0.1, 0, 0]", "0.1"),
 	  CC_ERR_FORMAT, 14, "too long" },
 	{ "name empty", RH RL RCAM("\"\"", RI, "[-0.1, 0, 0]", "0.1"),
 	  CC_ERR_FORMAT, 14, "empty" },
 	{ "name repeated", RH RL RCAM("left", RI, "[-0.1, 0, 0]", "0.1"),
-	  CC_ERR_FORMAT, 14, "'left' repeated" },
+	  CC_ERR_FORMAT, 14, "camera 1: camera name 'left' repeated" },
 	{ "one camera", RH RL, CC_ERR_FORMAT, 4, "2 to 16 cameras" },
 	{ "reference elsewhere", "camcal: 1\nmodel: rig\nreference: right\n"
 	  "cameras:\n" RL RR, CC_ERR_FORMAT, 3, "'reference' is 'right'" },
@@ -938,7 +943,7 @@ static Suite *rigyaml_suite(void)
 	TCase *bd = tcase_create("hostile");
 
 	tcase_add_loop_test(rt, camcal_round_trip, 0, 6);
-	tcase_add_loop_test(rt, opencv_round_trip, 0, 2);
+	tcase_add_loop_test(rt, opencv_round_trip, 0, 3);
 	tcase_add_test(rt, opencv_fisheye);
 	tcase_add_loop_test(rt, kalibr_round_trip, 0, 3);
 	tcase_add_test(rt, ros_per_camera);

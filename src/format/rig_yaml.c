@@ -388,9 +388,15 @@ static cc_status get_cameras(cci_yr *r, yaml_node_t *root, cc_rig *rig,
 	for (it = list->data.sequence.items.start;
 	     it < list->data.sequence.items.top; it++) {
 		int k = (int)(it - list->data.sequence.items.start);
+		const char *nm = rig->cams[k].name; /* set once it is read */
 		if ((s = get_camera(r, yaml_document_get_node(&r->doc, *it), rig,
-		                    k, err)))
-			return s;
+		                    k, err)) == CC_OK)
+			continue;
+		if (err != NULL && s == CC_ERR_FORMAT)
+			cci_fail(err, s, r->name, err->line, "camera %d%s%s%s: %s",
+			         k, nm[0] ? " ('" : "", nm, nm[0] ? "')" : "",
+			         err->msg);
+		return s;
 	}
 	rig->ncams = (int)n;
 	return CC_OK;
