@@ -427,7 +427,12 @@ START_TEST(opencv_round_trip)
 	ydoc d;
 
 	ck_assert(a != NULL && b != NULL);
-	make_rig(200 + (uint64_t)_i, 2, _i == 0, a);
+	make_rig(200 + (uint64_t)_i, 2, _i != 1, a);
+	if (_i == 2) { /* one camera above the other */
+		a->rect.P2[1][3] = a->rect.P2[0][3];
+		a->rect.P2[0][3] = 0;
+		a->rect.vertical = 1;
+	}
 	read_back(a, CC_FMT_OPENCV, b);
 	ck_assert_int_eq(b->ncams, 2);
 	ck_assert_str_eq(b->cams[0].name, "cam0");
@@ -723,13 +728,13 @@ static const bad_case bad[] = {
 	  CC_ERR_FORMAT, 20, "'cameras.baseline' is not a finite number" },
 	{ "R not a rotation", RH RL RCAM("right", "[[1, 0, 0], [0, 1, 0], "
 	  "[0, 0, 1.001]]", "[-0.1, 0, 0]", "0.1"), CC_ERR_FORMAT, 17,
-	  "'R' is not a proper rotation" },
+	  "camera 1 ('right'): 'R' is not a proper rotation" },
 	{ "name too long", RH RL RCAM(LONGNAME, RI, "[-0.1, 0, 0]", "0.1"),
 	  CC_ERR_FORMAT, 14, "too long" },
 	{ "name empty", RH RL RCAM("\"\"", RI, "[-0.1, 0, 0]", "0.1"),
 	  CC_ERR_FORMAT, 14, "empty" },
 	{ "name repeated", RH RL RCAM("left", RI, "[-0.1, 0, 0]", "0.1"),
-	  CC_ERR_FORMAT, 14, "'left' repeated" },
+	  CC_ERR_FORMAT, 14, "camera 1: camera name 'left' repeated" },
 	{ "one camera", RH RL, CC_ERR_FORMAT, 4, "2 to 16 cameras" },
 	{ "reference elsewhere", "camcal: 1\nmodel: rig\nreference: right\n"
 	  "cameras:\n" RL RR, CC_ERR_FORMAT, 3, "'reference' is 'right'" },
@@ -890,6 +895,28 @@ START_TEST(hostile_sizes)
 }
 END_TEST
 
+/* A 1-sigma of the transform that is not the covariance's diagonal. */
+START_TEST(pose_sigma_disagrees)
+{
+	cc_rig *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+	cc_error err;
+	FILE *f;
+
+	ck_assert(a != NULL && b != NULL);
+	make_rig(800, 2, 0, a);
+	a->cams[1].sigma_pose[4] *= 1.01;
+	f = write_rig(a, CC_FMT_CAMCAL, 0, CC_OK, &err);
+	b->ncams = -7;
+	ck_assert_int_eq(cc_rig_read(f, "rig.yaml", b, NULL, &err),
+	                 CC_ERR_FORMAT);
+	ck_assert_int_eq(b->ncams, -7);
+	ck_assert_ptr_nonnull(strstr(err.msg, "'uncertainty.ty'"));
+	ck_assert_int_gt(err.line, 0);
+	fclose(f);
+	free(a), free(b);
+}
+END_TEST
+
 START_TEST(load_paths)
 {
 	cc_rig *r = malloc(sizeof *r);
@@ -916,7 +943,7 @@ static Suite *rigyaml_suite(void)
 	TCase *bd = tcase_create("hostile");
 
 	tcase_add_loop_test(rt, camcal_round_trip, 0, 6);
-	tcase_add_loop_test(rt, opencv_round_trip, 0, 2);
+	tcase_add_loop_test(rt, opencv_round_trip, 0, 3);
 	tcase_add_test(rt, opencv_fisheye);
 	tcase_add_loop_test(rt, kalibr_round_trip, 0, 3);
 	tcase_add_test(rt, ros_per_camera);
@@ -924,6 +951,7 @@ static Suite *rigyaml_suite(void)
 	tcase_add_test(no, write_refusals);
 	tcase_add_loop_test(bd, hostile, 0, (int)(sizeof bad / sizeof bad[0]));
 	tcase_add_test(bd, hostile_sizes);
+	tcase_add_test(bd, pose_sigma_disagrees);
 	tcase_add_test(bd, load_paths);
 	suite_add_tcase(s, rt);
 	suite_add_tcase(s, no);
