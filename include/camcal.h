@@ -53,7 +53,9 @@ typedef enum {
 	CC_WHY_NONE = 0,
 	CC_WHY_COPLANAR,   /* one view of a plane: calibrate several jointly */
 	CC_WHY_LAYOUT,     /* the file layout cannot hold the camera's model */
-	CC_WHY_IMAGE_SIZE  /* the file layout needs the image size */
+	CC_WHY_IMAGE_SIZE, /* the file layout needs the image size */
+	CC_WHY_NOT_RIG     /* cc_rig_read: the file is not a rig's layout (one
+	                      camera's file, not YAML): read it as a camera */
 } cc_why;
 
 /*
@@ -1129,7 +1131,8 @@ cc_status cc_rig_write(FILE *f, const cc_rig *r, cc_format fmt, int cam,
 /*
  * Read a rig file of the camcal, opencv (stereo) or kalibr (camchain)
  * layouts; CC_ERR_FORMAT (naming file, line and key) for a file that is
- * not one, or malformed.  What the layout does not hold is zero or -1
+ * not one (err->why CC_WHY_NOT_RIG: a camera file, say, or not YAML),
+ * or a rig's that is malformed.  What the layout does not hold is zero or -1
  * (sigma).
  */
 cc_status cc_rig_read(FILE *f, const char *name, cc_rig *r, cc_format *fmt,

@@ -246,6 +246,32 @@ START_TEST(test_monte_carlo)
 }
 END_TEST
 
+/*
+ * A translation of the target's coordinates (a site frame, mm from a far
+ * origin) changes the instants' poses only: each turns about its own
+ * view's centroid (design §4.15).
+ */
+START_TEST(test_offset)
+{
+	static scene s;
+	static cc_rig a, b;
+	cc_error err = { 0 };
+
+	make_scene(&s, 2, 8, 0.2, 21, 0);
+	ck_assert(cc_calibrate_rig(s.in, 2, 8, &a, NULL, &err) == CC_OK);
+	for (int c = 0; c < 2; c++)
+		for (int i = 0; i < 8; i++)
+			for (int k = 0; k < NB; k++)
+				s.pts[c][i][k].X += 1e7, s.pts[c][i][k].Y -= 3e6;
+	ck_assert_msg(cc_calibrate_rig(s.in, 2, 8, &b, NULL, &err) == CC_OK,
+	              "%s", err.msg);
+	ck_assert(b.lm.iterations <= a.lm.iterations + 3);
+	ck_assert(rel(b.cams[1].baseline, a.cams[1].baseline) < 1e-7);
+	ck_assert(rel(b.cams[1].cam.in.alpha, a.cams[1].cam.in.alpha) < 1e-7);
+	ck_assert(rel(b.cams[1].sigma_baseline, a.cams[1].sigma_baseline) < 1e-4);
+}
+END_TEST
+
 START_TEST(test_refusals)
 {
 	static scene s;
@@ -294,6 +320,7 @@ static Suite *rig_suite(void)
 	tcase_add_test(t, test_exact);
 	tcase_add_test(t, test_partial);
 	tcase_add_test(t, test_monte_carlo);
+	tcase_add_test(t, test_offset);
 	tcase_add_test(t, test_refusals);
 	tcase_set_timeout(t, 300);
 	suite_add_tcase(s, t);

@@ -82,6 +82,7 @@ static const char *advice(const cc_error *e)
 	case CC_WHY_COPLANAR: return "use --joint";
 	case CC_WHY_LAYOUT: return "use --distortion brown --zero-skew";
 	case CC_WHY_IMAGE_SIZE: return "use --image-size WxH";
+	case CC_WHY_NOT_RIG:
 	case CC_WHY_NONE: break;
 	}
 	return NULL;
@@ -297,12 +298,43 @@ static int load_rig_camera(const char *path, const char *name, cc_calib *c,
 	return 0;
 }
 
+/*
+ * The rig at path (not standard input, which cannot be read twice): 1 and
+ * *r (malloc'd) when it is one; 0 when the file is not a rig's layout
+ * (read it as a camera); -1 after a message when it is a rig's, broken,
+ * so that a damaged rig is never read as its first camera.
+ */
+int cli_try_rig(const char *path, cc_rig **r)
+{
+	cc_error err;
+	cc_status s;
+
+	*r = NULL;
+	if (cli_is_stdin(path))
+		return 0;
+	if ((*r = malloc(sizeof **r)) == NULL)
+		return cli_msg("out of memory"), -1;
+	memset(&err, 0, sizeof err);
+	if ((s = cc_rig_load(path, *r, NULL, &err)) == CC_OK) {
+		cli_warnings(&err);
+		return 1;
+	}
+	free(*r);
+	*r = NULL;
+	if (err.why == CC_WHY_NOT_RIG)
+		return 0;
+	cli_error(&err, s, cli_display_name(path));
+	return -1;
+}
+
 cc_calib *cli_load_camera_named(const char *path, const char *name,
                                 cc_format *fmt)
 {
 	cc_calib *c = malloc(sizeof *c);
 	cc_error err;
 	cc_status s;
+	cc_rig *r;
+	int rig;
 
 	if (c == NULL) {
 		cli_msg("out of memory");
@@ -315,24 +347,22 @@ cc_calib *cli_load_camera_named(const char *path, const char *name,
 		}
 		return c;
 	}
-	memset(&err, 0, sizeof err);
-	s = cc_camera_load(path, c, fmt, &err);
-	if (s != CC_OK) {
-		cc_rig *r = NULL;
-		cc_error e2;
-		memset(&e2, 0, sizeof e2);
-		/* a rig's file: say how to pick a camera of it */
-		if (!cli_is_stdin(path) && (r = malloc(sizeof *r)) != NULL &&
-		    cc_rig_load(path, r, NULL, &e2) == CC_OK) {
+	if ((rig = cli_try_rig(path, &r)) != 0) {
+		if (rig > 0) {
 			char names[512];
 			rig_names(r, names, sizeof names);
 			cli_msg("%s: a rig of %d cameras (%s): choose one with "
 			        "--camera NAME", cli_display_name(path), r->ncams,
 			        names);
-		} else {
-			cli_error(&err, s, cli_display_name(path));
 		}
 		free(r);
+		free(c);
+		return NULL;
+	}
+	memset(&err, 0, sizeof err);
+	s = cc_camera_load(path, c, fmt, &err);
+	if (s != CC_OK) {
+		cli_error(&err, s, cli_display_name(path));
 		free(c);
 		return NULL;
 	}

@@ -81,6 +81,12 @@ cc_calib *cli_load_camera(const char *path, cc_format *fmt);
 cc_calib *cli_load_camera_named(const char *path, const char *name,
                                 cc_format *fmt);
 /*
+ * The rig at path: 1 and a malloc'd *r; 0 when it is not a rig's file
+ * (or standard input); -1 after a message for a rig's file that is
+ * broken.
+ */
+int cli_try_rig(const char *path, cc_rig **r);
+/*
  * A filter reading in from a pipe, FIFO or terminal answers each line as
  * it comes: standard output becomes line-buffered (from a file it stays
  * fully buffered, for speed).  Call before the first output.

@@ -44,8 +44,8 @@ static int set_size(cc_calib *c, const char *path, const int size[2])
 }
 
 /*
- * A rig's file, whole, into another rig layout; 1 when path is not a rig
- * (convert it as a camera), else the exit status.
+ * A rig's file, whole, into another rig layout; -1 when path is not a
+ * rig (convert it as a camera), else the exit status.
  */
 static int convert_rig(const char *path, cc_format fmt, const char *output,
                        const int size[2])
@@ -54,15 +54,11 @@ static int convert_rig(const char *path, cc_format fmt, const char *output,
 	cli_out out;
 	cc_error err;
 	cc_status s;
-	int rc = EXIT_FAIL;
+	int rc = EXIT_FAIL, rig = cli_try_rig(path, &r);
 
-	if (cli_is_stdin(path) || (r = malloc(sizeof *r)) == NULL)
-		return 1;
+	if (rig <= 0)
+		return rig == 0 ? -1 : EXIT_FAIL;
 	memset(&err, 0, sizeof err);
-	if (cc_rig_load(path, r, NULL, &err) != CC_OK) {
-		free(r);
-		return 1;
-	}
 	if (size[0] != 0)
 		cli_msg("--image-size does not apply to a rig: its cameras "
 		        "carry their sizes");
@@ -92,7 +88,7 @@ static int convert(const char *path, const char *camera, cc_format fmt,
 	cc_status s;
 	int rc = EXIT_FAIL;
 
-	if (camera == NULL && (rc = convert_rig(path, fmt, output, size)) != 1)
+	if (camera == NULL && (rc = convert_rig(path, fmt, output, size)) >= 0)
 		return rc;
 	rc = EXIT_FAIL;
 	if ((c = cli_load_camera_named(path, camera, NULL)) == NULL)

@@ -210,6 +210,7 @@ cc_status cc_rig_read(FILE *f, const char *name, cc_rig *rig, cc_format *fmt,
 	yaml_node_t *root;
 	cci_yr r;
 	cc_status s;
+	int rig_layout = 0;
 
 	if (f == NULL || rig == NULL)
 		return cci_fail(err, CC_ERR_INVAL, name, 0,
@@ -218,6 +219,8 @@ cc_status cc_rig_read(FILE *f, const char *name, cc_rig *rig, cc_format *fmt,
 		return cci_fail(err, CC_ERR_NOMEM, name, 0, "out of memory");
 	if ((s = cci_yr_load(&r, f, name, err)) != CC_OK) {
 		free(tmp);
+		if (err != NULL) /* not YAML, too large, ...: no layout's */
+			err->why = CC_WHY_NOT_RIG;
 		return s;
 	}
 	root = cci_yr_root(&r);
@@ -225,10 +228,14 @@ cc_status cc_rig_read(FILE *f, const char *name, cc_rig *rig, cc_format *fmt,
 	if (root->type != YAML_MAPPING_NODE)
 		s = cci_fail(err, CC_ERR_FORMAT, name, cci_rd_line(root),
 		             "a rig file is a mapping of keys to values");
-	else if ((s = detect(&r, root, &got, err)) == CC_OK)
+	else if ((s = detect(&r, root, &got, err)) == CC_OK) {
+		rig_layout = 1;
 		s = got == CC_FMT_CAMCAL ? cci_rig_read_camcal(&r, root, tmp, err)
 		  : got == CC_FMT_OPENCV ? cci_rig_read_opencv(&r, root, tmp, err)
 		  : cci_rig_read_kalibr(&r, root, tmp, err);
+	}
+	if (s != CC_OK && !rig_layout && err != NULL)
+		err->why = CC_WHY_NOT_RIG; /* the keys are not a rig's */
 	if (s == CC_OK) {
 		*rig = *tmp;
 		if (fmt != NULL)

@@ -55,6 +55,8 @@ typedef struct {
 	rig_cam cam[CC_RIG_MAXCAMS];
 	int *block;          /* instant -> its pose in p, -1 when unseen */
 	double (*R0)[3][3];  /* the instants' starting rotations */
+	double (*ctr)[3];    /* the point the instant's pose turns about: the
+	                        centroid of its first view (design §4.15) */
 	int ns, n;           /* shared (the arrow's) and all parameters */
 } rig;
 
@@ -163,6 +165,8 @@ static int view_normal(const rig *g, int c, int i, const double *p,
 	}
 	mv = *sh;
 	cci_model_set_pose(&mv, pose, &R[0][0]);
+	memcpy(mv.c, g->ctr[i], sizeof mv.c);
+	mv.s = 1;
 	if (JtJ != NULL) {
 		double ux[3][3] = { { 0, -u[2], u[1] }, { u[2], 0, -u[0] },
 		                    { -u[1], u[0], 0 } };
@@ -533,6 +537,16 @@ static cc_status own_calibrations(const cc_rig_input *in, int ncams,
 	return s;
 }
 
+/* The centroid of a view's points. */
+static void centroid(const cc_view_data *v, double c[3])
+{
+	c[0] = c[1] = c[2] = 0;
+	for (size_t k = 0; k < v->n; k++)
+		c[0] += v->pts[k].X, c[1] += v->pts[k].Y, c[2] += v->pts[k].Z;
+	for (int x = 0; x < 3; x++)
+		c[x] /= (double)v->n;
+}
+
 /*
  * The parameter vector's layout and start: each camera's shared
  * parameters from its own calibration, the transforms, the instants'
@@ -587,22 +601,34 @@ static cc_status layout(rig *g, const cc_calib *jc, const cc_camera **pose,
 		while (pose[(size_t)c * ninst + i] == NULL)
 			c++;
 		v = pose[(size_t)c * ninst + i];
+		centroid(&g->in[c].views[i], g->ctr[i]);
 		/* x_ref = R_c^T (x_c - t_c): R_i = R_c^T R_ci, t_i = R_c^T
-		   (t_ci - t_c) */
+		   (t_ci - t_c); the pose acts on P - ctr: t_i + R_i ctr */
 		for (int x = 0; x < 3; x++) {
+			double *ti = p + g->block[i] + 3;
 			for (int y = 0; y < 3; y++)
 				g->R0[i][x][y] = Rt[c][0][x] * v->R[0][y] +
 				                 Rt[c][1][x] * v->R[1][y] +
 				                 Rt[c][2][x] * v->R[2][y];
-			p[g->block[i] + 3 + x] = 0;
+			ti[x] = 0;
 			for (int y = 0; y < 3; y++)
-				p[g->block[i] + 3 + x] += Rt[c][y][x] *
-				                           (v->t[y] - Rt[c][y][3]);
+				ti[x] += Rt[c][y][x] * (v->t[y] - Rt[c][y][3]);
 		}
+		for (int x = 0; x < 3; x++)
+			p[g->block[i] + 3 + x] += cci_dot3(g->R0[i][x], g->ctr[i]);
 	}
 	g->n = n + 6 * nb;
 	*pp = p;
 	return CC_OK;
+}
+
+/* The instant's pose at p in the reference frame: x_ref = R P + t. */
+static void instant_pose(const rig *g, int i, const double *p,
+                         double R[3][3], double t[3])
+{
+	rotation_at(p + g->block[i], &g->R0[i][0][0], R, NULL);
+	for (int x = 0; x < 3; x++)
+		t[x] = p[g->block[i] + 3 + x] - cci_dot3(R[x], g->ctr[i]);
 }
 
 static void results(const rig *g, const double *p, const double *C,
@@ -629,15 +655,14 @@ static void results(const rig *g, const double *p, const double *C,
 		cam_uncertainty(g, c, p, C, rc);
 		for (int i = 0; i < g->ninst; i++) {
 			const cc_view_data *vd = &g->in[c].views[i];
-			double Ri[3][3];
+			double Ri[3][3], ti[3];
 			if (vd->n == 0 || g->block[i] < 0)
 				continue;
-			rotation_at(p + g->block[i], &g->R0[i][0][0], Ri, NULL);
+			instant_pose(g, i, p, Ri, ti);
 			view = rc->cam;
 			mat_mul(rc->cam.R, Ri, view.R);
 			for (int x = 0; x < 3; x++)
-				view.t[x] = cci_dot3(rc->cam.R[x], p + g->block[i] + 3) +
-				            rc->cam.t[x];
+				view.t[x] = cci_dot3(rc->cam.R[x], ti) + rc->cam.t[x];
 			add_fit(&rc->fit, &view, vd->pts, vd->n);
 			add_fit(&out->final, &view, vd->pts, vd->n);
 			rc->nviews++;
@@ -647,14 +672,14 @@ static void results(const rig *g, const double *p, const double *C,
 			rc->planar &= jc[c].views[v].planar;
 	}
 	for (int i = 0; board != NULL && i < g->ninst; i++) {
-		double Ri[3][3];
+		double Ri[3][3], ti[3];
 		memset(board[i], 0, sizeof board[i]);
 		if (g->block[i] < 0)
 			continue;
-		rotation_at(p + g->block[i], &g->R0[i][0][0], Ri, NULL);
+		instant_pose(g, i, p, Ri, ti);
 		for (int x = 0; x < 3; x++) {
 			memcpy(board[i][x], Ri[x], sizeof Ri[x]);
-			board[i][x][3] = p[g->block[i] + 3 + x];
+			board[i][x][3] = ti[x];
 		}
 	}
 }
@@ -680,6 +705,7 @@ static void mem_free(rig *g, rig_mem *m)
 	free(m->p);
 	free(g->block);
 	free(g->R0);
+	free(g->ctr);
 }
 
 /* Check the input, calibrate each camera, lay out and start p. */
@@ -715,9 +741,10 @@ static cc_status setup(const cc_rig_input *in, int ncams, int ninst, rig *g,
 	m->work = calloc(15 * ni + 1, sizeof *m->work);
 	g->block = calloc(ni, sizeof *g->block);
 	g->R0 = calloc(ni, sizeof *g->R0);
+	g->ctr = calloc(ni, sizeof *g->ctr);
 	if (m->jc == NULL || m->vres == NULL || m->pose == NULL ||
 	    m->Rt == NULL || m->work == NULL || g->block == NULL ||
-	    g->R0 == NULL)
+	    g->R0 == NULL || g->ctr == NULL)
 		return cci_fail(err, CC_ERR_NOMEM, NULL, 0, "out of memory");
 	s = own_calibrations(in, ncams, ninst, m->jc, m->vres, m->pose, err);
 	for (int c = 1; s == CC_OK && c < ncams; c++) {
