@@ -1069,7 +1069,7 @@ typedef struct {
 typedef struct {
 	int ncams;
 	cc_rig_camera cams[CC_RIG_MAXCAMS];
-	int ninstants;
+	int ninstants;      /* instants some camera saw (target poses) */
 	cc_lm_info lm;
 	double sigma_hat;   /* per coordinate, pixels */
 	cc_reproj final;    /* over every camera's points */

@@ -185,6 +185,35 @@ N="views not paired by instant: said so"
 if grep -q 'differs from instant to instant (by .* degrees, median): are the views paired by instant' err
 then ok "$N"; else fail "$N" "$(what)"; fi
 
+# a "right" camera that is the left one (copies of its files): the baseline
+# is 0 within its sigma, the rig is written without a rectification
+mkdir same
+for f in two/left-*.txt; do cp "$f" "same/$(basename "$f")"; done
+# shellcheck disable=SC2046,SC2086
+run calibrate --rig $BASE -o same.yaml --camera left $(views left 12 two) \
+	--camera right $(views left 12 same)
+N="a baseline within 3 sigma of 0: written, not rectified, said so"
+if [ "$rc" -eq 0 ] && grep -q 'not rectified: the baseline of left and right' err && ! grep -q '^rectification:' same.yaml
+then ok "$N"; else fail "$N" "$(what)"; fi
+run calibrate --rig $BASE -o x.yaml --camera left two/left-01.txt two/left-02.txt \
+	--camera right two/right-01.txt two/left-02.txt
+expect "one file as the view of two cameras" 2 'two/left-02.txt is a view of two cameras, left and right'
+# shellcheck disable=SC2046,SC2086
+run calibrate --rig $BASE -o x.yaml --camera left $(views left 12 two) \
+	--camera right $(views right 9 two)
+expect "a shorter list: the last instants missed, said so" 0 'camera right has 9 views for 12 instants: the last 3 count as missed'
+
+# a damaged rig file is reported as the rig it is, never read as one camera
+sed 's/^- name: right/- name: left/' two.yaml >dup.yaml
+run convert --format camcal -o x.yaml dup.yaml
+expect "convert of a rig file with a camera name twice: the rig's error" 1 "camera name 'left' repeated"
+awk '/^cam1:/ { c = 1 } c && /- \[0, 0, 0, 1\]/ { sub(/1\]/, "2]"); c = 0 } { print }' chain.yaml >chain-bad.yaml
+run convert --format camcal -o chain-x.yaml chain-bad.yaml
+N="convert of a camchain whose cam1 is broken: refused, not read as cam0"
+if [ "$rc" -eq 1 ] && grep -q "T_cn_cnm1" err && [ ! -e chain-x.yaml ]; then ok "$N"; else fail "$N" "$(what)"; fi
+run project chain.yaml pts.txt
+expect "a camchain of three cameras where one is expected: --camera asked for" 1 'a rig of 3 cameras (cam0, cam1, cam2): choose one with --camera NAME'
+
 # --- usage errors ---------------------------------------------------------
 run calibrate --camera left two/left-01.txt
 expect "--camera without --rig" 2 'it needs --rig'

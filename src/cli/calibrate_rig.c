@@ -45,6 +45,15 @@ static int rig_load(const options *o, rig_mem *m)
 		if (m->v[k].n > m->ninst)
 			m->ninst = m->v[k].n;
 	}
+	for (int k = 0; k < o->ncams; k++)
+		if (m->v[k].n < m->ninst) {
+			cli_nwarn++;
+			cli_msg("warning: camera %s has %d views for %d instants: the "
+			        "last %d count as missed (a missing file shifts the "
+			        "instants after it: --skip holds its place)",
+			        o->cams[k].name, m->v[k].n, m->ninst,
+			        m->ninst - m->v[k].n);
+		}
 	for (int k = 0; k < o->ncams; k++) {
 		cc_rig_input *in = &m->in[k];
 		if ((m->d[k] = calloc((size_t)m->ninst, sizeof *m->d[k])) == NULL)
@@ -61,6 +70,39 @@ static int rig_load(const options *o, rig_mem *m)
 	if ((m->r = calloc(1, sizeof *m->r)) == NULL)
 		return cli_msg("out of memory"), -1;
 	return 0;
+}
+
+/*
+ * The pair's rectification, a by-product of the calibration: when it
+ * cannot be made (a camera that would look backwards, a lens that folds
+ * inside the image) or means nothing (a baseline within 3 sigma of 0),
+ * a warning says why and the rig is written without it.
+ */
+static void rectify(const options *o, cc_rig *r)
+{
+	cc_rig_camera *b = &r->cams[1];
+	cc_error e;
+	cc_status s;
+
+	if (b->sigma_baseline > 0 && b->baseline < 3 * b->sigma_baseline) {
+		cli_nwarn++;
+		cli_msg("warning: not rectified: the baseline of %s and %s, %g, is "
+		         "not significantly different from 0 (1-sigma %g)",
+		         r->cams[0].name, b->name, b->baseline, b->sigma_baseline);
+		return;
+	}
+	memset(&e, 0, sizeof e);
+	s = cc_stereo_rectify(&r->cams[0].cam, &b->cam,
+	                      (const double (*)[3])b->cam.R, b->cam.t, o->alpha,
+	                      0, 0, &r->rect, &e);
+	if (s != CC_OK) {
+		cli_nwarn++;
+		cli_msg("warning: not rectified: %s and %s cannot be rectified "
+		         "(camera 1 is %s, camera 2 %s): %.300s", r->cams[0].name,
+		         b->name, r->cams[0].name, b->name, e.msg);
+		return;
+	}
+	r->rectified = 1;
 }
 
 /* The -v summary on stderr. */
@@ -154,18 +196,9 @@ int calibrate_rig(const options *o)
 		cli_error(&err, s, NULL);
 		goto done;
 	}
-	if (m.ncams == 2 && o->width > 0) {
-		cc_rig_camera *b = &m.r->cams[1];
-		s = cc_stereo_rectify(&m.r->cams[0].cam, &b->cam,
-		                      (const double (*)[3])b->cam.R,
-		                      b->cam.t, o->alpha, 0, 0, &m.r->rect, &err);
-		if (s != CC_OK) {
-			cli_error(&err, s, NULL);
-			goto done;
-		}
-		m.r->rectified = 1;
-	}
 	cli_warnings(&err);
+	if (m.ncams == 2 && o->width > 0)
+		rectify(o, m.r);
 	if (o->verbose)
 		rig_summary(m.r);
 	if (rig_write(o, m.r) == 0)

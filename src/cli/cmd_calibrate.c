@@ -580,6 +580,31 @@ static int batch_paths(const options *o, int nfiles, char **files)
 	return rc;
 }
 
+/* One file given as the views of two cameras: a usage error. */
+static int shared_view(const options *o)
+{
+	for (int a = 0; a < o->ncams; a++)
+		for (int b = a + 1; b < o->ncams; b++)
+			for (int i = 0; i < o->cams[a].nfiles; i++)
+				for (int j = 0; j < o->cams[b].nfiles; j++) {
+					const char *x = o->cams[a].files[i];
+					const char *y = o->cams[b].files[j];
+					struct stat sx, sy;
+					char msg[300];
+					if (x == NULL || y == NULL)
+						continue;
+					if (strcmp(x, y) != 0 &&
+					    (stat(x, &sx) != 0 || stat(y, &sy) != 0 ||
+					     sx.st_dev != sy.st_dev || sx.st_ino != sy.st_ino))
+						continue;
+					snprintf(msg, sizeof msg, "--rig: %.100s is a view of "
+					         "two cameras, %.63s and %.63s", y,
+					         o->cams[a].name, o->cams[b].name);
+					return usage_error(msg);
+				}
+	return 0;
+}
+
 /* --rig: cameras with views, and the options that apply to a rig. */
 static int rig_checks(const options *o, int argc)
 {
@@ -613,6 +638,8 @@ static int rig_checks(const options *o, int argc)
 	if (GIVEN(o, O_ALPHA) && (o->ncams != 2 || o->width == 0))
 		return usage_error("--alpha does not apply: the rectification "
 		                   "is of two cameras whose --image-size is given");
+	if ((opt = shared_view(o)) != 0)
+		return opt;
 	for (int k = 0; k < o->ncams; k++) {
 		int seen = 0;
 		for (int j = 0; j < o->cams[k].nfiles; j++)

@@ -817,7 +817,9 @@ cc_status cc_calibrate_rig(const cc_rig_input *in, int ncams, int ninst,
 		             cc_strerror(s));
 		goto done;
 	}
-	out->ncams = ncams, out->ninstants = ninst;
+	out->ncams = ncams;
+	for (int i = 0; i < ninst; i++)
+		out->ninstants += g.block[i] >= 0;
 	out->nfree = g.n, out->used = m.used;
 	out->sigma_hat = sqrt(out->lm.sse / (double)(2 * m.used -
 	                                             (size_t)g.n));
