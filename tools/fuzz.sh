@@ -7,7 +7,7 @@
 set -eu
 secs=${1:-60}
 shift || true
-targets=${*:-"points camcal opencv ros calibrate board"}
+targets=${*:-"points camcal opencv ros calibrate board rig"}
 cc=${FUZZ_CC:-clang}
 command -v "$cc" >/dev/null || { echo "fuzz: $cc is not installed (apt-get install clang)"; exit 1; }
 B=build-fuzz
@@ -28,6 +28,7 @@ build opencv fuzz_camfile.c -DFUZZ_FORMAT=CC_FMT_OPENCV
 build ros fuzz_camfile.c -DFUZZ_FORMAT=CC_FMT_ROS
 build calibrate fuzz_calibrate.c ""
 build board fuzz_board.c ""
+build rig fuzz_rigfile.c ""
 status=0
 for t in $targets; do
 	mkdir -p "$B/corpus/$t"
