@@ -917,6 +917,26 @@ START_TEST(pose_sigma_disagrees)
 }
 END_TEST
 
+/* The camera reader, given a rig file, says so. */
+START_TEST(camera_reader_refuses_rig)
+{
+	cc_rig *a = malloc(sizeof *a);
+	cc_calib c;
+	cc_error err;
+	FILE *f;
+
+	ck_assert(a != NULL);
+	make_rig(900, 2, 0, a);
+	f = write_rig(a, CC_FMT_CAMCAL, 0, CC_OK, &err);
+	ck_assert_int_eq(cc_camera_read(f, "rig.yaml", &c, NULL, &err),
+	                 CC_ERR_FORMAT);
+	ck_assert_int_eq(err.line, 2);
+	ck_assert_ptr_nonnull(strstr(err.msg, "a rig file (model: rig)"));
+	fclose(f);
+	free(a);
+}
+END_TEST
+
 START_TEST(load_paths)
 {
 	cc_rig *r = malloc(sizeof *r);
@@ -952,6 +972,7 @@ static Suite *rigyaml_suite(void)
 	tcase_add_loop_test(bd, hostile, 0, (int)(sizeof bad / sizeof bad[0]));
 	tcase_add_test(bd, hostile_sizes);
 	tcase_add_test(bd, pose_sigma_disagrees);
+	tcase_add_test(bd, camera_reader_refuses_rig);
 	tcase_add_test(bd, load_paths);
 	suite_add_tcase(s, rt);
 	suite_add_tcase(s, no);

@@ -337,6 +337,10 @@ static cc_status get_header(cci_yr *r, yaml_node_t *root, cc_calib *c,
 	                        err)) != CC_OK)
 		return s;
 	c->affine = strcmp(cci_yr_text(n), "affine") == 0;
+	if (strcmp(cci_yr_text(n), "rig") == 0)
+		return cci_fail(err, CC_ERR_FORMAT, r->name, cci_rd_line(n),
+		               "a rig file (model: rig) of several cameras, not a "
+		               "camera file: read it as a rig");
 	if (!c->affine && strcmp(cci_yr_text(n), "perspective") != 0)
 		return cci_fail(err, CC_ERR_FORMAT, r->name, cci_rd_line(n),
 		               "'model' must be perspective or affine");
