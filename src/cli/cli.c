@@ -370,6 +370,24 @@ cc_calib *cli_load_camera_named(const char *path, const char *name,
 	return c;
 }
 
+int cli_camera_view(const char *camera, const char *view)
+{
+	if (camera != NULL && view != NULL) {
+		cli_msg("--camera and --view conflict: a rig's camera has one "
+		        "pose, from the rig's reference frame");
+		return EXIT_USAGE;
+	}
+	if (camera != NULL && camera[0] == '\0') {
+		cli_msg("--camera: an empty camera name");
+		return EXIT_USAGE;
+	}
+	if (view != NULL && view[0] == '\0') {
+		cli_msg("--view: an empty view name");
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
 cc_calib *cli_load_camera(const char *path, cc_format *fmt)
 {
 	return cli_load_camera_named(path, NULL, fmt);

@@ -86,6 +86,9 @@ cc_calib *cli_load_camera_named(const char *path, const char *name,
  * broken.
  */
 int cli_try_rig(const char *path, cc_rig **r);
+/* --camera NAME and --view N of project and unproject: 0, or EXIT_USAGE
+   after a message (both given, or either empty). */
+int cli_camera_view(const char *camera, const char *view);
 /*
  * A filter reading in from a pipe, FIFO or terminal answers each line as
  * it comes: standard output becomes line-buffered (from a file it stays

@@ -218,19 +218,8 @@ static int parse(int argc, char **argv, project_ctx *pc, const char **cam,
 		        "the camera's frame or in a view's world frame");
 		return EXIT_USAGE;
 	}
-	if (pc->camera != NULL && pc->view != NULL) {
-		cli_msg("--camera and --view conflict: a rig's camera has one "
-		        "pose, from the rig's reference frame");
+	if (cli_camera_view(pc->camera, pc->view) != 0)
 		return EXIT_USAGE;
-	}
-	if (pc->camera != NULL && pc->camera[0] == '\0') {
-		cli_msg("--camera: an empty camera name");
-		return EXIT_USAGE;
-	}
-	if (pc->view != NULL && pc->view[0] == '\0') {
-		cli_msg("--view: an empty view name");
-		return EXIT_USAGE;
-	}
 	*cam = argv[optind];
 	*in = argc - optind == 2 ? argv[optind + 1] : "-";
 	return cli_filter_paths(*cam, *in, "points");

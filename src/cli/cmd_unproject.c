@@ -190,19 +190,8 @@ static int parse(int argc, char **argv, unproject_ctx *uc, const char **cam,
 	}
 	if (bad)
 		return EXIT_USAGE;
-	if (uc->camera != NULL && uc->view != NULL) {
-		cli_msg("--camera and --view conflict: a rig's camera has one "
-		        "pose, from the rig's reference frame");
+	if (cli_camera_view(uc->camera, uc->view) != 0)
 		return EXIT_USAGE;
-	}
-	if (uc->camera != NULL && uc->camera[0] == '\0') {
-		cli_msg("--camera: an empty camera name");
-		return EXIT_USAGE;
-	}
-	if (uc->view != NULL && uc->view[0] == '\0') {
-		cli_msg("--view: an empty view name");
-		return EXIT_USAGE;
-	}
 	if (uc->view != NULL && uc->out != OUT_WORLD) {
 		cli_msg("unproject: --view is the pose of --world; without it the "
 		        "rays are in the camera frame");

@@ -106,6 +106,19 @@ out:
 	return s;
 }
 
+FILE *cci_open_read(const char *path, cc_error *err)
+{
+	FILE *f;
+
+	/* opening a FIFO waits for its writer: a signal may cut it short */
+	while ((f = fopen(path, "rb")) == NULL && errno == EINTR)
+		;
+	if (f == NULL)
+		cci_fail(err, CC_ERR_IO, path, 0, "cannot open: %s",
+		         strerror(errno));
+	return f;
+}
+
 cc_status cc_camera_load(const char *path, cc_calib *c, cc_format *fmt,
                          cc_error *err)
 {
@@ -114,12 +127,8 @@ cc_status cc_camera_load(const char *path, cc_calib *c, cc_format *fmt,
 
 	if (path == NULL || strcmp(path, "-") == 0)
 		return cc_camera_read(stdin, "<stdin>", c, fmt, err);
-	/* opening a FIFO waits for its writer: a signal may cut it short */
-	while ((f = fopen(path, "rb")) == NULL && errno == EINTR)
-		;
-	if (f == NULL)
-		return cci_fail(err, CC_ERR_IO, path, 0, "cannot open: %s",
-		               strerror(errno));
+	if ((f = cci_open_read(path, err)) == NULL)
+		return CC_ERR_IO;
 	s = cc_camera_read(f, path, c, fmt, err);
 	fclose(f);
 	return s;

@@ -15,6 +15,9 @@
  * otherwise (OpenCV and ROS hold no skew, no fp model, no affine camera).
  */
 cc_status cci_format_check(const cc_calib *c, cc_format fmt, cc_error *err);
+/* path opened for reading (retried when a signal interrupts the open of a
+   FIFO), or NULL with err naming it. */
+FILE *cci_open_read(const char *path, cc_error *err);
 
 /*
  * d->flags without the extra terms whose coefficients are all exactly 0

@@ -254,12 +254,8 @@ cc_status cc_rig_load(const char *path, cc_rig *rig, cc_format *fmt,
 
 	if (path == NULL || strcmp(path, "-") == 0)
 		return cc_rig_read(stdin, "<stdin>", rig, fmt, err);
-	/* opening a FIFO waits for its writer: a signal may cut it short */
-	while ((f = fopen(path, "rb")) == NULL && errno == EINTR)
-		;
-	if (f == NULL)
-		return cci_fail(err, CC_ERR_IO, path, 0, "cannot open: %s",
-		                strerror(errno));
+	if ((f = cci_open_read(path, err)) == NULL)
+		return CC_ERR_IO;
 	s = cc_rig_read(f, path, rig, fmt, err);
 	fclose(f);
 	return s;
