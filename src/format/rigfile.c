@@ -4,7 +4,6 @@
  * and refuses a single camera's file by name, and a rig's camera as the
  * calibration result the one-camera commands take.
  */
-#include <errno.h>
 #include <stdlib.h>
 #include <string.h>
 
