@@ -338,6 +338,9 @@ valgrind: deps
 	    sh tests/paths.sh ./camcal
 	CAMCAL_WRAP="valgrind -q --error-exitcode=99 --leak-check=full" \
 	    sh tests/agree.sh ./camcal
+	@$(MAKE) --no-print-directory $(B)/tests/riggen
+	CAMCAL_WRAP="valgrind -q --error-exitcode=99 --leak-check=full" \
+	    sh tests/rig.sh ./camcal ./$(B)/tests/riggen
 
 camcal.pc: Makefile FORCE
 	printf '%s\n' 'prefix=$(PREFIX)' 'libdir=$(LIBDIR)' 'includedir=$(INCDIR)' '' \
