@@ -1039,6 +1039,13 @@ typedef struct {
 	                      1 all pixels kept, between: in between */
 	int width, height; /* the rectified images' size */
 	int vertical;      /* 1: one camera above the other */
+	/*
+	 * 1: a corner or grid pixel the rectification samples is past a
+	 * lens's fold (a fitted lens that folds before the image's corners,
+	 * where no point was seen); it was taken where its line to the
+	 * principal point meets the fold.  Not written to files.
+	 */
+	int folded;
 } cc_stereo_rect;
 
 /* One camera of a calibrated rig. */

@@ -384,11 +384,23 @@ START_TEST(test_refusals)
 	refused(&c1, &c2, (const double (*)[3])S, T, -1, 0, 0, "R not finite");
 	bad = c1, bad.in.alpha = NAN;
 	refused(&bad, &c2, Rc, T, -1, 0, 0, "intrinsics not finite");
-	/* a lens past its fold at the corners: no ray */
+	/* a lens past its fold at the corners: the corner is taken at the
+	   fold, and said (folded) */
 	bad = c1;
 	memset(bad.dist.k, 0, sizeof bad.dist.k);
 	bad.dist.k[0] = -1; /* r - r^3 folds at 0.385, the corner is 0.51 */
-	refused(&bad, &c2, Rc, T, -1, 0, 0, "corner past the fold");
+	{
+		cc_stereo_rect rf;
+		cc_error e2;
+		memset(&e2, 0, sizeof e2);
+		ck_assert_msg(cc_stereo_rectify(&bad, &c2, Rc, T, -1, 0, 0, &rf,
+		                                &e2) == CC_OK, "%s", e2.msg);
+		ck_assert_int_eq(rf.folded, 1);
+		ck_assert(isfinite(rf.P1[0][2]) && isfinite(rf.P1[1][2]));
+		ck_assert(cc_stereo_rectify(&c1, &c2, Rc, T, -1, 0, 0, &rf, &e2) ==
+		          CC_OK);
+		ck_assert_int_eq(rf.folded, 0);
+	}
 	/* an equidistant fisheye whose corners see 157 degrees off the
 	   axis: behind the rectified camera */
 	lens_camera(CC_DIST_FISHEYE, 0, &bad);

@@ -18,7 +18,8 @@ typedef struct {
 	const char *output, *outdir, *residuals, *plot;
 	int joint;           /* every input is a view of one camera */
 	cc_board board;      /* --board, --square: cols 0 when not given */
-	unsigned long given; /* the options given, 1 << (option - O_FIRST) */
+	unsigned long long given; /* the options given, 1 << (option -
+	                             O_FIRST): 64 bits on every target */
 	/* the lens model's options, resolved once all are read */
 	cc_dist_model dist;
 	int radial;          /* --radial N, -1: the model's default */
@@ -35,6 +36,7 @@ typedef struct {
 		int nfiles;
 		cc_calib_opts co; /* its model: the options before the first
 		                     --camera and after its own, resolved */
+		int width, height; /* its --image-size, the same way */
 	} cams[CC_RIG_MAXCAMS];
 	double alpha;        /* --alpha A: the rectification's, -1 default */
 } options;
@@ -69,6 +71,10 @@ int calibrate_single(const options *o, const char *path);
 int calibrate_joint(const options *o, int nfiles, char **files);
 int calibrate_batch(const options *o, int nfiles, char **files);
 int calibrate_rig(const options *o);
+
+/* A warning when the pixels of name fall well outside o's --image-size. */
+void check_size(const options *o, const cc_corr *p, size_t n,
+                const char *name);
 
 /* DIR/NAME.yaml for input path (NAME its base name without extension). */
 char *batch_path(const char *dir, const char *path);

@@ -47,7 +47,6 @@ static int rig_load(const options *o, rig_mem *m)
 	}
 	for (int k = 0; k < o->ncams; k++)
 		if (m->v[k].n < m->ninst) {
-			cli_nwarn++;
 			cli_msg("warning: camera %s has %d views for %d instants: the "
 			        "last %d count as missed (a missing file shifts the "
 			        "instants after it: --skip holds its place)",
@@ -58,14 +57,17 @@ static int rig_load(const options *o, rig_mem *m)
 		cc_rig_input *in = &m->in[k];
 		if ((m->d[k] = calloc((size_t)m->ninst, sizeof *m->d[k])) == NULL)
 			return cli_msg("out of memory"), -1;
+		options sz = *o;
+		sz.width = o->cams[k].width, sz.height = o->cams[k].height;
 		for (int j = 0; j < m->v[k].n; j++) {
 			m->d[k][j].pts = m->v[k].pts[j].p;
 			m->d[k][j].n = m->v[k].pts[j].n;
+			check_size(&sz, m->d[k][j].pts, m->d[k][j].n, m->v[k].names[j]);
 		}
 		in->name = o->cams[k].name;
 		in->views = m->d[k];
 		in->opts = o->cams[k].co;
-		in->width = o->width, in->height = o->height;
+		in->width = o->cams[k].width, in->height = o->cams[k].height;
 	}
 	if ((m->r = calloc(1, sizeof *m->r)) == NULL)
 		return cli_msg("out of memory"), -1;
@@ -85,7 +87,6 @@ static void rectify(const options *o, cc_rig *r)
 	cc_status s;
 
 	if (b->sigma_baseline > 0 && b->baseline < 3 * b->sigma_baseline) {
-		cli_nwarn++;
 		cli_msg("warning: not rectified: the baseline of %s and %s, %g, is "
 		         "not significantly different from 0 (1-sigma %g)",
 		         r->cams[0].name, b->name, b->baseline, b->sigma_baseline);
@@ -96,13 +97,17 @@ static void rectify(const options *o, cc_rig *r)
 	                      (const double (*)[3])b->cam.R, b->cam.t, o->alpha,
 	                      0, 0, &r->rect, &e);
 	if (s != CC_OK) {
-		cli_nwarn++;
 		cli_msg("warning: not rectified: %s and %s cannot be rectified "
 		         "(camera 1 is %s, camera 2 %s): %.300s", r->cams[0].name,
 		         b->name, r->cams[0].name, b->name, e.msg);
 		return;
 	}
 	r->rectified = 1;
+	if (r->rect.folded)
+		cli_msg("warning: the rectification of %s and %s samples image "
+		        "corners past a fitted lens's fold (no point was seen "
+		        "there): they were taken at the fold", r->cams[0].name,
+		        b->name);
 }
 
 /* The -v summary on stderr. */
@@ -197,7 +202,7 @@ int calibrate_rig(const options *o)
 		goto done;
 	}
 	cli_warnings(&err);
-	if (m.ncams == 2 && o->width > 0)
+	if (m.ncams == 2 && o->cams[0].width > 0 && o->cams[1].width > 0)
 		rectify(o, m.r);
 	if (o->verbose)
 		rig_summary(m.r);

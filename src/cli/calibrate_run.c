@@ -35,23 +35,24 @@ static unsigned char *kept_mask(const options *o, size_t n, int *fail)
  * outside it, which W and H swapped would explain or not.  A warning only:
  * the pixel frame is the user's (design §1).
  */
-static void check_size(const options *o, const cc_corr *p, size_t n,
-                       const char *name)
+void check_size(const options *o, const cc_corr *p, size_t n,
+                const char *name)
 {
-	double w = o->width, h = o->height, xmax = 0, ymax = 0, lo = 0;
+	double w = o->width, h = o->height, x0, x1, y0, y1;
 
 	if (o->width <= 0 || n == 0)
 		return;
-	for (size_t i = 0; i < n; i++) {
-		xmax = fmax(xmax, p[i].x), ymax = fmax(ymax, p[i].y);
-		lo = fmin(lo, fmin(p[i].x, p[i].y));
+	x0 = x1 = p[0].x, y0 = y1 = p[0].y;
+	for (size_t i = 1; i < n; i++) {
+		x0 = fmin(x0, p[i].x), x1 = fmax(x1, p[i].x);
+		y0 = fmin(y0, p[i].y), y1 = fmax(y1, p[i].y);
 	}
-	if (xmax <= 1.1 * w && ymax <= 1.1 * h && lo >= -0.1 * fmin(w, h))
+	if (x1 <= 1.1 * w && y1 <= 1.1 * h && x0 >= -0.1 * w && y0 >= -0.1 * h)
 		return;
-	cli_msg("warning: %s: pixels reach (%.6g, %.6g), beyond the %dx%d "
-	        "image of --image-size%s", name, xmax, ymax, o->width,
-	        o->height, xmax <= 1.1 * h && ymax <= 1.1 * w && lo >= 0
-	                           ? " (width and height swapped?)" : "");
+	cli_msg("warning: %s: pixels from (%.6g, %.6g) to (%.6g, %.6g), beyond "
+	        "the %dx%d image of --image-size%s", name, x0, y0, x1, y1,
+	        o->width, o->height, x1 <= 1.1 * h && y1 <= 1.1 * w &&
+	        x0 >= 0 && y0 >= 0 ? " (width and height swapped?)" : "");
 }
 
 /*

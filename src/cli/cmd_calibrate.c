@@ -24,10 +24,11 @@ enum {
 	O_UASP, O_FIXC, O_MAXIT, O_XTOL, O_FTOL, O_GTOL, O_FORMAT, O_SIZE,
 	O_NAME, O_RESID, O_PLOT, O_MODEL, O_JOINT, O_REJECT, O_LOSS, O_LSCALE,
 	O_RANSAC, O_SEED, O_RTHR, O_BOARD, O_SQUARE, O_PRISM, O_TILT, O_FIXD,
-	O_WARP, O_RIG, O_CAMERA, O_SKIP, O_ALPHA
+	O_WARP, O_RIG, O_CAMERA, O_SKIP, O_ALPHA, O_LAST
 };
+typedef char cli_given_fits[O_LAST - O_FIRST <= 64 ? 1 : -1];
 
-#define GIVEN(o, opt) (((o)->given >> ((opt) - O_FIRST)) & 1ul)
+#define GIVEN(o, opt) (((o)->given >> ((opt) - O_FIRST)) & 1ull)
 
 static const struct option longopts[] = {
 	{ "help", no_argument, NULL, 'h' },
@@ -204,12 +205,13 @@ static int rig_camera(options *o, const char *name)
 	return 0;
 }
 
-/* The lens options: after a --rig's --camera NAME, that camera's own. */
+/* The lens options and the image size: after a --rig's --camera NAME,
+   that camera's own. */
 static int lens_option(int c)
 {
 	return c == O_DIST || c == O_RADIAL || c == O_TANG || c == O_PRISM ||
 	       c == O_TILT || c == O_FIXD || c == O_ZSKEW || c == O_UASP ||
-	       c == O_FIXC;
+	       c == O_FIXC || c == O_SIZE;
 }
 
 /*
@@ -224,6 +226,7 @@ static void camera_options(const options *o, const options *cam,
 	x->tangential = cam->tangential, x->dflags = cam->dflags;
 	x->fix = cam->fix;
 	x->co.fix = cam->co.fix;
+	x->width = cam->width, x->height = cam->height;
 	x->given |= cam->given;
 }
 
@@ -255,7 +258,7 @@ static int option(options *o, int c, const char *arg)
 	double w, h;
 
 	if (c >= O_FIRST)
-		o->given |= 1ul << (c - O_FIRST);
+		o->given |= 1ull << (c - O_FIRST);
 	switch (c) {
 	case 'v': o->verbose = 1; return 0;
 	case 'o': o->output = arg; return 0;
@@ -635,9 +638,6 @@ static int rig_checks(const options *o, int argc)
 	if (o->ncams < 2)
 		return usage_error("--rig needs two cameras or more: --camera "
 		                   "NAME FILE... each");
-	if (GIVEN(o, O_ALPHA) && (o->ncams != 2 || o->width == 0))
-		return usage_error("--alpha does not apply: the rectification "
-		                   "is of two cameras whose --image-size is given");
 	if ((opt = shared_view(o)) != 0)
 		return opt;
 	for (int k = 0; k < o->ncams; k++) {
@@ -710,7 +710,13 @@ static int dispatch(options *o, const options *camopt, int argc,
 			if (k == 0)
 				layout_note(&x, chose);
 			o->cams[k].co = x.co;
+			o->cams[k].width = x.width, o->cams[k].height = x.height;
 		}
+		if (GIVEN(o, O_ALPHA) && (o->ncams != 2 || o->cams[0].width == 0 ||
+		                          o->cams[1].width == 0))
+			return usage_error("--alpha does not apply: the rectification "
+			                   "is of two cameras whose --image-size is "
+			                   "given");
 		if ((rc = rig_paths(o)) != 0)
 			return rc;
 		cli_out_signals();

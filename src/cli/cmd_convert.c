@@ -60,13 +60,49 @@ static int convert_rig(const char *path, cc_format fmt, const char *output,
 		return rig == 0 ? -1 : EXIT_FAIL;
 	memset(&err, 0, sizeof err);
 	if (size[0] != 0)
-		cli_msg("--image-size does not apply to a rig: its cameras "
-		        "carry their sizes");
+		rc = EXIT_USAGE, cli_msg("--image-size does not apply to a rig: "
+		                         "its cameras carry their sizes");
 	else if (fmt == CC_FMT_ROS)
 		cli_msg("%s: ROS files are per camera: convert --camera NAME",
 		        cli_display_name(path));
 	else if (cli_out_open(&out, output) == 0) {
 		if ((s = cc_rig_write(out.f, r, fmt, 0, &err)) != CC_OK) {
+			cli_out_abort(&out);
+			cli_error(&err, s, s == CC_ERR_IO ? (output ? output
+			                                            : "<stdout>")
+			                                  : cli_display_name(path));
+		} else if (cli_out_commit(&out) == 0) {
+			rc = EXIT_OK;
+		}
+	}
+	free(r);
+	return rc;
+}
+
+/*
+ * A rig's camera as its ROS camera_info, with the rig's rectification and
+ * projection when it has them (the second camera's P with Tx = -fx B), as
+ * calibrate --rig --format ros writes it.
+ */
+static int rig_camera_ros(const char *path, const char *camera,
+                          const char *output)
+{
+	cc_rig *r = malloc(sizeof *r);
+	cli_out out;
+	cc_error err;
+	cc_status s;
+	int k, rc = EXIT_FAIL;
+
+	if (r == NULL)
+		return cli_msg("out of memory"), EXIT_FAIL;
+	memset(&err, 0, sizeof err);
+	if ((s = cc_rig_load(path, r, NULL, &err)) != CC_OK) {
+		cli_error(&err, s, cli_display_name(path));
+	} else if ((k = cc_rig_find(r, camera)) < 0) {
+		cli_msg("%s: no camera '%s' in the rig", cli_display_name(path),
+		        camera);
+	} else if (cli_out_open(&out, output) == 0) {
+		if ((s = cc_rig_write(out.f, r, CC_FMT_ROS, k, &err)) != CC_OK) {
 			cli_out_abort(&out);
 			cli_error(&err, s, s == CC_ERR_IO ? (output ? output
 			                                            : "<stdout>")
@@ -90,6 +126,8 @@ static int convert(const char *path, const char *camera, cc_format fmt,
 
 	if (camera == NULL && (rc = convert_rig(path, fmt, output, size)) >= 0)
 		return rc;
+	if (camera != NULL && fmt == CC_FMT_ROS && size[0] == 0)
+		return rig_camera_ros(path, camera, output);
 	rc = EXIT_FAIL;
 	if ((c = cli_load_camera_named(path, camera, NULL)) == NULL)
 		return EXIT_FAIL;

@@ -166,6 +166,12 @@ int views_load(viewset *v, const char *path, const cc_board *board)
 		if (s != CC_OK)
 			cli_error(&err, s, cli_display_name(path));
 		rc = s == CC_OK ? 0 : -1;
+		if (rc == 0 && p->n == 0 && v->keep_empty) {
+			/* an instant the camera missed is said, not an empty file */
+			cli_msg("%s: no points (an instant the camera did not see is "
+			        "--skip)", cli_display_name(path));
+			rc = -1;
+		}
 	}
 	if (f != stdin)
 		fclose(f);

@@ -85,17 +85,52 @@ static int rotations(const double R[3][3], const double T[3], double R1[3][3],
 }
 
 /*
- * The rectified normalised point of pixel (u, v) of camera k (1 or 2):
- * its ray through the lens, turned by Rk, divided by its depth.
+ * Pixel (u, v) of camera k (1 or 2), or where its line to the principal
+ * point meets the lens's fold when (u, v) is past it (a fitted lens that
+ * folds before the image's corners, where no point was seen: the fold is
+ * as far as the model reaches; *folded is then set): its ray, or
+ * CC_ERR_INVAL when even the principal point has none.
  */
-static cc_status rect_point(const cc_camera *c, int k, const double *Rk,
-                            double u, double v, double xy[2], cc_error *err)
+static cc_status pixel_ray(const cc_camera *c, double u, double v,
+                           double ray[3], int *folded)
 {
-	double p[2] = { u, v }, xd[2], ray[3], X[3];
+	double p[2] = { u, v }, xd[2], lo = 0, hi = 1;
 	cc_status s;
 
 	cc_camera_ray(&c->in, p, xd);
-	s = cc_undistort_ray(&c->dist, xd, ray);
+	if ((s = cc_undistort_ray(&c->dist, xd, ray)) != CC_ERR_NUMERIC)
+		return s;
+	for (int it = 0; it < 60; it++) {
+		double t = (lo + hi) / 2;
+		p[0] = c->in.x0 + t * (u - c->in.x0);
+		p[1] = c->in.y0 + t * (v - c->in.y0);
+		cc_camera_ray(&c->in, p, xd);
+		if (cc_undistort_ray(&c->dist, xd, ray) == CC_OK)
+			lo = t;
+		else
+			hi = t;
+	}
+	p[0] = c->in.x0 + lo * (u - c->in.x0);
+	p[1] = c->in.y0 + lo * (v - c->in.y0);
+	cc_camera_ray(&c->in, p, xd);
+	if (lo == 0 || cc_undistort_ray(&c->dist, xd, ray) != CC_OK)
+		return CC_ERR_NUMERIC;
+	*folded = 1;
+	return CC_OK;
+}
+
+/*
+ * The rectified normalised point of pixel (u, v) of camera k (1 or 2):
+ * its ray through the lens (pixel_ray), turned by Rk, divided by its
+ * depth.
+ */
+static cc_status rect_point(const cc_camera *c, int k, const double *Rk,
+                            double u, double v, double xy[2], int *folded,
+                            cc_error *err)
+{
+	double ray[3], X[3];
+	cc_status s = pixel_ray(c, u, v, ray, folded);
+
 	if (s == CC_ERR_INVAL)
 		return cci_fail(err, CC_ERR_INVAL, NULL, 0,
 		                "stereo rectification: camera %d's lens model "
@@ -125,14 +160,14 @@ static cc_status rect_point(const cc_camera *c, int k, const double *Rk,
  * (w-1, 0), (0, h-1), (w-1, h-1) in a rectified image of focal length fc.
  */
 static cc_status centre(const cc_camera *c, int k, const double *Rk,
-                        double fc, double cc[2], cc_error *err)
+                        double fc, double cc[2], int *folded, cc_error *err)
 {
 	int w = c->width, h = c->height;
 	double m[2] = { 0, 0 }, xy[2];
 
 	for (int i = 0; i < 4; i++) {
 		cc_status s = rect_point(c, k, Rk, (i % 2) * (w - 1.0),
-		                         (i / 2) * (h - 1.0), xy, err);
+		                         (i / 2) * (h - 1.0), xy, folded, err);
 		if (s != CC_OK)
 			return s;
 		m[0] += fc * xy[0] / 4;
@@ -156,7 +191,7 @@ typedef struct {
  */
 static cc_status rectangles(const cc_camera *c, int k, const double *Rk,
                             double fc, const double cc[2], rect *in,
-                            rect *out, cc_error *err)
+                            rect *out, int *folded, cc_error *err)
 {
 	const int N = 9;
 	double xy[2];
@@ -168,7 +203,7 @@ static cc_status rectangles(const cc_camera *c, int k, const double *Rk,
 			cc_status s = rect_point(c, k, Rk,
 			                         (double)x * c->width / (N - 1),
 			                         (double)y * c->height / (N - 1),
-			                         xy, err);
+			                         xy, folded, err);
 			double u = fc * xy[0] + cc[0], v = fc * xy[1] + cc[1];
 
 			if (s != CC_OK)
@@ -210,14 +245,14 @@ static double side_scale(const rect *r, const double c0[2],
 static cc_status alpha_scale(const cc_camera *c[2], double *Rk[2],
                              double fc, double cc0[2][2], double cc1[2][2],
                              int W, int H, double alpha, double *s,
-                             cc_error *err)
+                             int *folded, cc_error *err)
 {
 	double s0 = -HUGE_VAL, s1 = HUGE_VAL;
 
 	for (int k = 0; k < 2; k++) {
 		rect in, out;
 		cc_status st = rectangles(c[k], k + 1, Rk[k],
-		                          fc, cc0[k], &in, &out, err);
+		                          fc, cc0[k], &in, &out, folded, err);
 		if (st != CC_OK)
 			return st;
 		s0 = fmax(s0, side_scale(&in, cc0[k], cc1[k], W, H, 1));
@@ -356,7 +391,7 @@ cc_status cc_stereo_rectify(const cc_camera *c1, const cc_camera *c2,
 	const cc_camera *c[2] = { c1, c2 };
 	double *Rk[2], K1[3][3], K2[3][3], tp[3], cc0[2][2], cc1[2][2];
 	double fc, s = 1;
-	int idx, w, h, W, H;
+	int idx, w, h, W, H, folded = 0;
 	cc_stereo_rect r;
 	cc_status st;
 
@@ -378,7 +413,7 @@ cc_status cc_stereo_rectify(const cc_camera *c1, const cc_camera *c2,
 	fc = (K1[idx ^ 1][idx ^ 1] + K2[idx ^ 1][idx ^ 1]) *
 	     (idx == 1 ? (double)W / w : (double)H / h) / 2;
 	for (int k = 0; k < 2; k++) {
-		st = centre(c[k], k + 1, Rk[k], fc, cc0[k], err);
+		st = centre(c[k], k + 1, Rk[k], fc, cc0[k], &folded, err);
 		if (st != CC_OK)
 			return st;
 	}
@@ -390,7 +425,8 @@ cc_status cc_stereo_rectify(const cc_camera *c1, const cc_camera *c2,
 		cc1[k][1] = H * cc0[k][1] / h;
 	}
 	if (alpha >= 0) {
-		st = alpha_scale(c, Rk, fc, cc0, cc1, W, H, alpha, &s, err);
+		st = alpha_scale(c, Rk, fc, cc0, cc1, W, H, alpha, &s, &folded,
+		                 err);
 		if (st != CC_OK)
 			return st;
 	}
@@ -406,6 +442,7 @@ cc_status cc_stereo_rectify(const cc_camera *c1, const cc_camera *c2,
 	r.alpha = alpha;
 	r.width = W, r.height = H;
 	r.vertical = idx;
+	r.folded = folded;
 	*out = r;
 	return CC_OK;
 }
