@@ -655,6 +655,13 @@ typedef struct {
 	 * board's (X, Y, 0).
 	 */
 	double warp_extent[2];
+	/*
+	 * 1: a start to be refined again (cc_calibrate_rig's own camera
+	 * fits): no probe of the linearisation at +-2 sigma nor the
+	 * restarts it drives (design §4.7), no kept covariance.  0 (the
+	 * default): the full uncertainty.
+	 */
+	int quick;
 } cc_calib_opts;
 
 /* Parameters that can carry a 1-sigma; the index into cc_calib.sigma. */

@@ -763,7 +763,8 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 	 * when it converges lower still.
 	 */
 	s = cc_lm_solve(&pb, p, &o->lm, NULL, cv[0], &res->lm);
-	for (int again = 0; s == CC_OK && res->lm.converged; again++) {
+	for (int again = 0; s == CC_OK && res->lm.converged && !o->quick;
+	     again++) {
 		cc_lm_info li;
 		int found = 0;
 		linearity(pr, p, res->lm.sse, m, &o->lm, res,
@@ -783,7 +784,8 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 	if (s == CC_OK) {
 		collect(pr, p, o);
 		uncertainty(pr, p, cv[cur], res);
-		stored_cov(pr, p, res);
+		if (!o->quick)
+			stored_cov(pr, p, res);
 	}
 	free(lower);
 	free(cov);

@@ -519,7 +519,9 @@ static cc_status own_calibrations(const cc_rig_input *in, int ncams,
 			             in[c].name);
 			break;
 		}
-		s = cc_calibrate_joint(vd, nv, &in[c].opts, &jc[c], vr, err);
+		cc_calib_opts oq = in[c].opts;
+		oq.quick = 1; /* the rig refines it again, with its own sigma */
+		s = cc_calibrate_joint(vd, nv, &oq, &jc[c], vr, err);
 		if (s != CC_OK) {
 			char msg[sizeof err->msg];
 			if (err != NULL) {
