@@ -98,38 +98,36 @@ static void make_camera(tu_rng *g, int k, const char *name, cc_rig_camera *c)
 	c->planar = 1;
 }
 
-/* A horizontal pair's rectification by hand: R1 R2 turn each camera a
-   little, P1 P2 share f and the centre, P2[0][3] = -f B, Q to match. */
-static void make_rect(tu_rng *g, cc_rig *r)
+/* The pair's rectification, as the rig reader recomputes it. */
+static void make_rect(cc_rig *r)
 {
-	cc_stereo_rect *q = &r->rect;
-	double w[3], f = r->cams[0].cam.in.alpha, B = r->cams[1].baseline;
-	double cx = tu_uniform(g, 300, 340), cy = tu_uniform(g, 220, 260);
+	cc_error err;
 
-	memset(q, 0, sizeof *q);
-	for (int j = 0; j < 3; j++)
-		w[j] = tu_uniform(g, -0.02, 0.02);
-	cc_rodrigues(w, q->R1);
-	for (int j = 0; j < 3; j++)
-		w[j] = tu_uniform(g, -0.02, 0.02);
-	cc_rodrigues(w, q->R2);
-	q->P1[0][0] = q->P1[1][1] = q->P2[0][0] = q->P2[1][1] = f;
-	q->P1[0][2] = q->P2[0][2] = cx;
-	q->P1[1][2] = q->P2[1][2] = cy;
-	q->P1[2][2] = q->P2[2][2] = 1;
-	q->P2[0][3] = -f * B;
-	q->Q[0][0] = q->Q[1][1] = 1;
-	q->Q[0][3] = -cx, q->Q[1][3] = -cy, q->Q[2][3] = f;
-	q->Q[3][2] = 1 / B;
-	for (int i = 0; i < 3; i++)
-		for (int j = 0; j < 3; j++) {
-			q->E[i][j] = tu_uniform(g, -1, 1);
-			q->F[i][j] = tu_uniform(g, -1e-3, 1e-3);
-		}
-	q->F[2][2] = 1;
-	q->alpha = 0;
-	q->width = 640, q->height = 480;
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_stereo_rectify(&r->cams[0].cam, &r->cams[1].cam,
+	                                (const double (*)[3])r->cams[1].cam.R,
+	                                r->cams[1].cam.t, 0, 0, 0, &r->rect,
+	                                &err) == CC_OK, "%s", err.msg);
 	r->rectified = 1;
+}
+
+/* The baseline's 1-sigma of the covariance, sqrt(t' C_t t) / |t|. */
+static double baseline_sigma(const cc_rig_camera *c)
+{
+	const cc_covariance *cv = &c->cov;
+	double v = 0, b = sqrt(c->cam.t[0] * c->cam.t[0] +
+	                       c->cam.t[1] * c->cam.t[1] +
+	                       c->cam.t[2] * c->cam.t[2]);
+	int at[3] = { -1, -1, -1 };
+
+	for (int i = 0; i < cv->n; i++)
+		if (cv->idx[i] >= CC_P_TX && cv->idx[i] <= CC_P_TZ)
+			at[cv->idx[i] - CC_P_TX] = i;
+	ck_assert(at[0] >= 0 && at[1] >= 0 && at[2] >= 0 && b > 0);
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			v += c->cam.t[i] * c->cam.t[j] * cv->C[at[i] * cv->n + at[j]];
+	return sqrt(v) / b;
 }
 
 static void make_rig(uint64_t seed, int ncams, int rectified, cc_rig *r)
@@ -148,12 +146,18 @@ static void make_rig(uint64_t seed, int ncams, int rectified, cc_rig *r)
 	r->lm.reason = CC_LM_SMALL_COST_CHANGE;
 	r->lm.converged = 1;
 	r->sigma_hat = tu_uniform(&g, 0.1, 0.3);
-	r->final.n = r->used = 1000;
+	r->final.n = 0;
+	for (int k = 0; k < ncams; k++) {
+		r->final.n += r->cams[k].fit.n;
+		if (k > 0)
+			r->cams[k].sigma_baseline = baseline_sigma(&r->cams[k]);
+	}
+	r->used = r->final.n;
 	r->final.rms = tu_uniform(&g, 0.1, 0.3);
 	r->final.max = tu_uniform(&g, 0.5, 1);
 	r->nfree = 8 * ncams + 6 * (ncams - 1) + 6 * 12;
 	if (rectified)
-		make_rect(&g, r);
+		make_rect(r);
 }
 
 /* ------------------------------------------------------------------ */
@@ -554,12 +558,13 @@ START_TEST(ros_per_camera)
 		a->cams[1].cam.R[i][i] = 1;
 	a->cams[1].cam.t[1] = a->cams[1].cam.t[2] = 0;
 	a->cams[1].baseline = -a->cams[1].cam.t[0];
-	make_rect(&(tu_rng){ 5 }, a);
+	make_rect(a);
 	f = write_rig(a, CC_FMT_ROS, 1, CC_OK, &err);
 	ydoc_load(&d, f);
 	ymat(&d, "projection_matrix", 3, 4, v);
 	same(v, &a->rect.P2[0][0], 12, "P2");
-	ck_assert(v[3] == -a->rect.P2[0][0] * a->cams[1].baseline);
+	ck_assert(fabs(v[3] + a->rect.P2[0][0] * a->cams[1].baseline) <=
+	          1e-12 * fabs(v[3]));
 	ck_assert(v[3] < 0);
 	ymat(&d, "rectification_matrix", 3, 3, v);
 	same(v, &a->rect.R2[0][0], 9, "R2");
@@ -675,7 +680,7 @@ END_TEST
 	"  intrinsics: {alpha: 800, beta: 810, theta_deg: 90, x0: 320, " \
 	"y0: 240}\n  R: " R "\n  t: " t "\n" \
 	"  distortion: {model: brown, coefficients: [-0.1, 0.01, 0, 0, 0]}\n" \
-	"  baseline: " b "\n  instants: 5\n  planar: true\n"    /* 9 lines */
+	"  baseline: " b "\n  instants: 0\n  planar: true\n"    /* 9 lines */
 #define RL RCAM("left", RI, "[0, 0, 0]", "0")                 /* 5-13 */
 #define RR RCAM("right", RI, "[-0.1, 0, 0]", "0.1")           /* 14-22 */
 #define LONGNAME "a_camera_name_that_is_far_too_long_for_a_rig_" \
@@ -917,6 +922,153 @@ START_TEST(pose_sigma_disagrees)
 }
 END_TEST
 
+/* The line of the text at which key ("\n  P2:": a line's start) is,
+   the first after from (NULL: the text's start). */
+static long line_of(const char *text, const char *from, const char *key)
+{
+	const char *at = strstr(from ? strstr(text, from) : text, key);
+	long n = 1;
+
+	ck_assert_msg(at != NULL, "no '%s'", key);
+	for (const char *c = text; c < at; c++)
+		n += *c == '\n';
+	return n + (key[0] == '\n');
+}
+
+/* Rig a written in the camcal layout and read: refused at the line of
+   key (the first after from) in the file, the message naming what. */
+static void refused(const cc_rig *a, const char *from, const char *key,
+                    const char *what)
+{
+	cc_rig *b = malloc(sizeof *b);
+	cc_error err;
+	FILE *f = write_rig(a, CC_FMT_CAMCAL, 0, CC_OK, &err);
+	char *text = slurp(f);
+
+	ck_assert(b != NULL);
+	b->ncams = -7;
+	ck_assert_msg(cc_rig_read(f, "rig.yaml", b, NULL, &err) ==
+	              CC_ERR_FORMAT, "%s: read (%s)", what, err.msg);
+	ck_assert_int_eq(b->ncams, -7);
+	ck_assert_str_eq(err.where, "rig.yaml");
+	ck_assert_msg(strstr(err.msg, what) != NULL, "'%s' not in '%s'", what,
+	              err.msg);
+	ck_assert_msg(err.line == line_of(text, from, key), "%s: line %ld, "
+	              "not %ld", what, err.line, line_of(text, from, key));
+	free(text);
+	fclose(f);
+	free(b);
+}
+
+/* Turn R by the small rotation w: exp([w]x) R. */
+static void turn(double R[3][3], double w0, double w1, double w2)
+{
+	double W[3][3], T[3][3];
+
+	cc_rodrigues((double[3]){ w0, w1, w2 }, W);
+	for (int i = 0; i < 3; i++)
+		for (int j = 0; j < 3; j++)
+			T[i][j] = W[i][0] * R[0][j] + W[i][1] * R[1][j] +
+			          W[i][2] * R[2][j];
+	memcpy(R, T, sizeof T);
+}
+
+/* A camcal rig's rectification is its cameras': an edit is refused. */
+START_TEST(rect_edited)
+{
+	cc_rig *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+	cc_error err;
+	FILE *f;
+
+	ck_assert(a != NULL && b != NULL);
+	make_rig(1000 + (uint64_t)_i, 2 + _i % 2, 1, a);
+	switch (_i) {
+	case 0: a->rect.P2[0][3] *= 1 + 1e-6; break; /* the baseline */
+	case 1: a->rect.P1[0][0] += 1e-3; break;     /* f */
+	case 2: a->rect.P2[1][2] -= 0.01; break;     /* cy */
+	case 3: a->rect.Q[3][2] *= 1 + 1e-7; break;  /* 1 / B */
+	case 4: a->rect.Q[2][3] += 0.5; break;       /* f */
+	case 5: turn(a->rect.R1, 1e-6, 0, 0); break;
+	case 6: turn(a->rect.R2, 0, 0, -1e-5); break;
+	case 7: a->rect.E[1][2] *= 1.001; break;
+	case 8: a->rect.F[0][1] *= 1.001; break;
+	case 9: /* F scaled: F22 is 1 */
+		for (int i = 0; i < 9; i++)
+			(&a->rect.F[0][0])[i] *= 2;
+		break;
+	case 10: a->rect.vertical = 1; break;
+	case 11: a->rect.width = 1280, a->rect.height = 960; break;
+	case 12: a->rect.alpha = 1; break;
+	}
+	if (_i <= 12) {
+		static const char *const key[] = { "P2", "P1", "P2", "Q", "Q",
+		                                   "R1", "R2", "E", "F", "F",
+		                                   "vertical", "P1", "P1" };
+		char k[32], what[64];
+		snprintf(k, sizeof k, "\n  %s:", key[_i]);
+		snprintf(what, sizeof what, "'rectification.%s' is not %s",
+		         key[_i], _i == 10 ? "" : "the rectification");
+		if (_i == 10)
+			snprintf(what, sizeof what, "'rectification.vertical'");
+		refused(a, NULL, k, what);
+	} else {
+		/* another platform's last digits: read, kept as written */
+		a->rect.P2[0][3] *= 1 + 1e-12;
+		a->rect.Q[3][2] *= 1 - 1e-12;
+		a->rect.F[0][0] *= 1 + 1e-12;
+		a->rect.R1[0][1] += 1e-15;
+		f = write_rig(a, CC_FMT_CAMCAL, 0, CC_OK, &err);
+		ck_assert_msg(cc_rig_read(f, "rig.yaml", b, NULL, &err) == CC_OK,
+		              "%s", err.msg);
+		same_rect(&a->rect, &b->rect);
+		fclose(f);
+	}
+	free(a), free(b);
+}
+END_TEST
+
+/* The rig's figures derived from its cameras' and the covariance. */
+START_TEST(fit_edited)
+{
+	cc_rig *a = malloc(sizeof *a);
+
+	ck_assert(a != NULL);
+	make_rig(1100 + (uint64_t)_i, 3, 0, a);
+	switch (_i) {
+	case 0:
+		a->cams[1].sigma_baseline *= 1.01;
+		refused(a, NULL, "\n    baseline:", "camera 1 ('right'): "
+		        "'uncertainty.baseline' is");
+		break;
+	case 1:
+		a->cams[2].sigma_baseline *= 0.9;
+		refused(a, "name: third", "\n    baseline:", "camera 2 ('third'): "
+		        "'uncertainty.baseline'");
+		break;
+	case 2:
+		a->cams[1].nviews = a->ninstants + 1;
+		refused(a, NULL, "\n  instants: 13", "camera 1 ('right'): 'instants' "
+		        "is 13, more than the rig's 'fit.instants' (12)");
+		break;
+	case 3:
+		a->final.n += 1;
+		refused(a, NULL, "\n  points: 631", "'fit.points' is 631, but the "
+		        "cameras' fits have 630");
+		break;
+	case 4:
+		a->cams[0].fit.n -= 1;
+		refused(a, NULL, "\n  points: 630", "'fit.points' is 630, but the "
+		        "cameras' fits have 629");
+		break;
+	case 5:
+		a->ninstants = 0;
+		refused(a, NULL, "\n  instants: 0", "'fit.instants' is 0");
+		break;
+	}
+	free(a);
+}
+END_TEST
+
 /* The camera reader, given a rig file, says so. */
 START_TEST(camera_reader_refuses_rig)
 {
@@ -972,6 +1124,8 @@ static Suite *rigyaml_suite(void)
 	tcase_add_loop_test(bd, hostile, 0, (int)(sizeof bad / sizeof bad[0]));
 	tcase_add_test(bd, hostile_sizes);
 	tcase_add_test(bd, pose_sigma_disagrees);
+	tcase_add_loop_test(bd, rect_edited, 0, 14);
+	tcase_add_loop_test(bd, fit_edited, 0, 6);
 	tcase_add_test(bd, camera_reader_refuses_rig);
 	tcase_add_test(bd, load_paths);
 	suite_add_tcase(s, rt);

@@ -106,8 +106,16 @@ static void put_rect(cci_ye *y, const cc_stereo_rect *q)
 
 static void put_fit(cci_ye *y, const cc_rig *r)
 {
-	if (r->final.n == 0)
+	if (r->final.n == 0) {
+		/* read from an OpenCV stereo file: the RMS is all it has */
+		if (r->final.rms > 0) {
+			cci_ye_str(y, "fit");
+			cci_ye_map(y, 0);
+			cci_ye_str(y, "rms_px"), cci_ye_num(y, r->final.rms);
+			cci_ye_map_end(y);
+		}
 		return;
+	}
 	cci_ye_str(y, "fit");
 	cci_ye_map(y, 0);
 	cci_ye_str(y, "points"), cci_ye_int(y, (long)r->final.n);
@@ -261,6 +269,46 @@ static int cov_has_pose(cci_yr *r, yaml_node_t *m)
 }
 
 /*
+ * The baseline's 1-sigma, sqrt(t' C_t t) / |t| of the covariance's rows
+ * of t, as the solver gives it: the figure the file has must be that.
+ */
+static cc_status baseline_sigma(cci_yr *r, yaml_node_t *u, const cc_calib *c,
+                                const cc_rig_camera *rc, cc_error *err)
+{
+	const cc_covariance *cv = &c->cov;
+	double b = cci_norm3(c->cam.t), v = 0, d = -1;
+	int at[3];
+
+	if (!(rc->sigma_baseline >= 0))
+		return CC_OK;
+	for (int i = 0; i < 3; i++) {
+		at[i] = 0;
+		while (at[i] < cv->n && cv->idx[at[i]] != CC_P_TX + i)
+			at[i]++;
+	}
+	if (b > 0 && at[0] < cv->n && at[1] < cv->n && at[2] < cv->n) {
+		for (int i = 0; i < 3; i++)
+			for (int j = 0; j < 3; j++)
+				v += c->cam.t[i] * c->cam.t[j] *
+				     cv->C[at[i] * cv->n + at[j]];
+		d = sqrt(fmax(v, 0)) / b;
+	}
+	if (d < 0)
+		return cci_fail(err, CC_ERR_FORMAT, r->name,
+		                cci_rd_at(r, u, "baseline"), "'uncertainty."
+		                "baseline' is %.17g, but 'covariance' has no rows "
+		                "of t%s to give it", rc->sigma_baseline,
+		                b > 0 ? "" : " (or t is 0)");
+	if (!(fabs(rc->sigma_baseline - d) <= 1e-4 * d))
+		return cci_fail(err, CC_ERR_FORMAT, r->name,
+		                cci_rd_at(r, u, "baseline"), "'uncertainty."
+		                "baseline' is %.17g, but 'covariance' gives %.17g: "
+		                "it is sqrt(t' C t) / |t| of the rows of t",
+		                rc->sigma_baseline, d);
+	return CC_OK;
+}
+
+/*
  * The covariance (its pose rows when it names them: the reference has
  * none) and the pose's 1-sigma as its diagonal, as camcal_cov.c checks
  * the intrinsics'.
@@ -291,7 +339,7 @@ static cc_status get_cov(cci_yr *r, yaml_node_t *m, cc_calib *c,
 			                "uncertainty is the covariance's diagonal",
 			                POSE[i], rc->sigma_pose[i], d);
 	}
-	return CC_OK;
+	return baseline_sigma(r, u, c, rc, err);
 }
 
 /* The reference's frame is the rig's: R = I, t = 0 exactly. */
@@ -361,6 +409,11 @@ static cc_status get_camera(cci_yr *r, yaml_node_t *m, cc_rig *rig, int k,
 	    (s = get_pose_sigma(r, m, rc, err)) ||
 	    (s = get_cov(r, m, &c, rc, err)))
 		return s;
+	if (inst > rig->ninstants)
+		return cci_fail(err, CC_ERR_FORMAT, r->name,
+		                cci_rd_at(r, m, "instants"), "'instants' is %ld, "
+		                "more than the rig's 'fit.instants' (%d): the file "
+		                "was edited?", inst, rig->ninstants);
 	rc->nviews = (int)inst;
 	memcpy(rc->sigma, c.sigma, sizeof c.sigma);
 	rc->sigma_fy = c.sigma_fy;
@@ -446,9 +499,12 @@ static cc_status get_fit(cci_yr *r, yaml_node_t *root, cc_rig *rig,
 	if ((s = cci_rd_get(r, root, NULL, "fit", YAML_MAPPING_NODE, 0, &m,
 	                    err)) || m == NULL)
 		return s;
+	if ((s = nonneg(r, m, "fit", "rms_px", &rig->final.rms, err)))
+		return s;
+	if (cci_yr_get(r, m, "points") == NULL)
+		return CC_OK; /* a rig converted from OpenCV: the RMS only */
 	if ((s = cci_rd_int(r, m, "fit", "points", 0, (long)CC_MAX_POINTS,
 	                    &pts, err)) ||
-	    (s = nonneg(r, m, "fit", "rms_px", &rig->final.rms, err)) ||
 	    (s = nonneg(r, m, "fit", "max_px", &rig->final.max, err)) ||
 	    (s = nonneg(r, m, "fit", "sigma_px", &rig->sigma_hat, err)) ||
 	    (s = cci_rd_int(r, m, "fit", "iterations", 0, 1000000000L, &it,
@@ -460,6 +516,11 @@ static cc_status get_fit(cci_yr *r, yaml_node_t *root, cc_rig *rig,
 	    (s = cci_rd_int(r, m, "fit", "free_parameters", 0, 1000000000L,
 	                    &nfree, err)))
 		return s;
+	if (pts > 0 && inst < 1)
+		return cci_fail(err, CC_ERR_FORMAT, r->name,
+		                cci_rd_at(r, m, "instants"), "'fit.instants' is "
+		                "%ld, but the cameras saw %ld points: at least one "
+		                "instant (the file was edited?)", inst, pts);
 	rig->final.n = rig->used = (size_t)pts;
 	rig->lm.iterations = (int)it;
 	rig->ninstants = (int)inst;
@@ -475,16 +536,156 @@ static cc_status get_fit(cci_yr *r, yaml_node_t *root, cc_rig *rig,
 	                cci_yr_text(n));
 }
 
+/* The rig's points are its cameras'. */
+static cc_status check_points(cci_yr *r, yaml_node_t *root, const cc_rig *rig,
+                              cc_error *err)
+{
+	yaml_node_t *m = cci_yr_get(r, root, "fit");
+	size_t n = 0;
+
+	for (int k = 0; k < rig->ncams; k++)
+		n += rig->cams[k].fit.n;
+	if (n == rig->final.n)
+		return CC_OK;
+	return cci_fail(err, CC_ERR_FORMAT, r->name,
+	                cci_yr_get(r, m, "points") != NULL
+	                ? cci_rd_at(r, m, "points")
+	                : cci_rd_line(m != NULL ? m : root),
+	                "'fit.points' is %zu, but the cameras' fits have %zu "
+	                "points in all: the rig's fit is over its cameras' "
+	                "points (the file was edited?)", rig->final.n, n);
+}
+
+/*
+ * How far a of the file is from b, the cameras' (n entries, in rows of
+ * cols): the largest difference of an entry relative to the largest
+ * entry of its row of b (of the matrix's, for a row of nothing but
+ * rounding), at *at.
+ */
+static double rect_diff(const double *a, const double *b, int n, int cols,
+                        int *at)
+{
+	double big = 0, worst = 0;
+
+	for (int i = 0; i < n; i++)
+		big = fmax(big, fabs(b[i]));
+	*at = 0;
+	for (int i = 0; i < n; i += cols) {
+		double row = 0;
+		for (int j = 0; j < cols; j++)
+			row = fmax(row, fabs(b[i + j]));
+		row = fmax(row, 1e-6 * big);
+		for (int j = 0; j < cols; j++) {
+			double d = fabs(a[i + j] - b[i + j]);
+			d = d == 0 ? 0 : row > 0 ? d / row : HUGE_VAL;
+			if (!(d <= worst))
+				worst = d, *at = i + j;
+		}
+	}
+	return worst;
+}
+
+/*
+ * F and G as directions, F / |F| and G / |G| of one sign: F is F22 = 1
+ * by a division by F22, which is a difference of products (0 for a pair
+ * without rotation), so that its scale has the rounding of that
+ * difference and its direction not.
+ */
+static void unit_F(const double *F, const double *G, double u[9],
+                   double v[9])
+{
+	double nf = 0, ng = 0, dot = 0;
+
+	for (int i = 0; i < 9; i++)
+		nf += F[i] * F[i], ng += G[i] * G[i], dot += F[i] * G[i];
+	nf = sqrt(nf) * (dot < 0 ? -1 : 1), ng = sqrt(ng);
+	for (int i = 0; i < 9; i++) {
+		u[i] = nf != 0 ? F[i] / nf : 0;
+		v[i] = ng != 0 ? G[i] / ng : 0;
+	}
+}
+
+/*
+ * The rectification of a rig camcal fitted is cc_stereo_rectify's of
+ * its first two cameras (alpha and the image size as the file has
+ * them): recomputed, it must agree to the rounding of another platform's
+ * libm and undistortion (RECT_TOL).  A rig converted from OpenCV (no
+ * points in its fit) has OpenCV's, single precision and of an unknown
+ * alpha: it is kept as it is, as the OpenCV stereo reader keeps it.
+ */
+#define RECT_TOL 1e-9
+
+static cc_status check_rect(cci_yr *r, yaml_node_t *root, cc_rig *rig,
+                            cc_error *err)
+{
+	static const char *const keys[] = { "R1", "R2", "P1", "P2", "Q", "E",
+	                                    "F" };
+	static const int rows[] = { 3, 3, 3, 3, 4, 3, 3 },
+	                 cols[] = { 3, 3, 4, 4, 4, 3, 3 };
+	yaml_node_t *m = cci_yr_get(r, root, "rectification");
+	cc_stereo_rect *q = &rig->rect, want;
+	cc_error e;
+	const double *a[7], *b[7];
+	double fa[9], fb[9];
+
+	if (!rig->rectified || rig->final.n == 0)
+		return CC_OK;
+	memset(&e, 0, sizeof e);
+	if (cc_stereo_rectify(&rig->cams[0].cam, &rig->cams[1].cam,
+	                      (const double (*)[3])rig->cams[1].cam.R,
+	                      rig->cams[1].cam.t, q->alpha, q->width,
+	                      q->height, &want, &e) != CC_OK)
+		return cci_fail(err, CC_ERR_FORMAT, r->name, cci_rd_line(m),
+		                "'rectification' is not of the cameras '%s' and "
+		                "'%s': they cannot be rectified (%.200s)",
+		                rig->cams[0].name, rig->cams[1].name, e.msg);
+	if (q->vertical != want.vertical)
+		return cci_fail(err, CC_ERR_FORMAT, r->name,
+		                cci_rd_at(r, m, "vertical"), "'rectification."
+		                "vertical' is %s, but the cameras are %s (the file "
+		                "was edited?)", q->vertical ? "true" : "false",
+		                want.vertical ? "one above the other"
+		                              : "side by side");
+	a[0] = &q->R1[0][0], a[1] = &q->R2[0][0], a[2] = &q->P1[0][0];
+	a[3] = &q->P2[0][0], a[4] = &q->Q[0][0], a[5] = &q->E[0][0];
+	b[0] = &want.R1[0][0], b[1] = &want.R2[0][0], b[2] = &want.P1[0][0];
+	b[3] = &want.P2[0][0], b[4] = &want.Q[0][0], b[5] = &want.E[0][0];
+	unit_F(&q->F[0][0], &want.F[0][0], fa, fb);
+	a[6] = fa, b[6] = fb;
+	for (int i = 0; i < 7; i++) {
+		int at, n = rows[i] * cols[i];
+		double d = rect_diff(a[i], b[i], n, cols[i], &at);
+		if (i == 6 && !(q->F[2][2] == 1 || q->F[2][2] == 0))
+			d = HUGE_VAL, at = 8;
+		if (d <= RECT_TOL)
+			continue;
+		if (i == 6)
+			a[6] = &q->F[0][0], b[6] = &want.F[0][0];
+		return cci_fail(err, CC_ERR_FORMAT, r->name,
+		                cci_rd_at(r, m, keys[i]), "'rectification.%s' is "
+		                "not the rectification of the cameras (the file "
+		                "was edited?): %s[%d][%d] is %.17g, the cameras "
+		                "give %.17g", keys[i], keys[i], at / cols[i],
+		                at % cols[i], a[i][at], b[i][at]);
+	}
+	if (q->width == 0) /* no image_size: the cameras' */
+		q->width = want.width, q->height = want.height;
+	return CC_OK;
+}
+
 cc_status cci_rig_read_camcal(cci_yr *r, yaml_node_t *root, cc_rig *rig,
                               cc_error *err)
 {
 	yaml_node_t *ref;
 	cc_status s;
 
+	/* the fit first: a camera's instants are at most the rig's */
 	if ((s = get_header(r, root, &ref, err)) ||
+	    (s = get_fit(r, root, rig, err)) ||
 	    (s = get_cameras(r, root, rig, err)) ||
+	    (s = check_points(r, root, rig, err)) ||
 	    (s = get_rect(r, root, rig, err)) ||
-	    (s = get_fit(r, root, rig, err)))
+	    (s = check_rect(r, root, rig, err)))
 		return s;
 	if (strcmp(cci_yr_text(ref), rig->cams[0].name) != 0)
 		return cci_fail(err, CC_ERR_FORMAT, r->name, cci_rd_line(ref),
