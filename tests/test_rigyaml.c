@@ -540,6 +540,82 @@ START_TEST(kalibr_round_trip)
 }
 END_TEST
 
+/* Rig a written in layout fmt: the file's bytes. */
+static char *text_of(const cc_rig *a, cc_format fmt)
+{
+	cc_error err;
+	FILE *f = write_rig(a, fmt, 0, CC_OK, &err);
+	char *s = slurp(f);
+
+	fclose(f);
+	return s;
+}
+
+/* The rig of text (in layout fmt). */
+static void rig_of(const char *text, cc_format fmt, cc_rig *r)
+{
+	cc_error err;
+	cc_format got;
+	FILE *f = tmpfile();
+
+	ck_assert_ptr_nonnull(f);
+	ck_assert_int_eq(fwrite(text, 1, strlen(text), f), strlen(text));
+	rewind(f);
+	memset(&err, 0, sizeof err);
+	ck_assert_msg(cc_rig_read(f, "rig.yaml", r, &got, &err) == CC_OK,
+	              "%s: %s", cc_format_name(fmt), err.msg);
+	ck_assert_int_eq(got, fmt);
+	fclose(f);
+}
+
+/*
+ * Another layout's file converted to camcal and back gives its bytes
+ * (a camchain of more than two cameras: those it gives itself, the
+ * chain's rounding beyond cam1 aside); the camcal file of it written
+ * again, its own.  OpenCV's: with its avg_reprojection_error, and P1,
+ * P2, Q of single precision (as cv2 computes them), which the camcal
+ * rig keeps as they are.
+ */
+START_TEST(convert_and_back)
+{
+	cc_rig *a = malloc(sizeof *a), *b = malloc(sizeof *b);
+	cc_format fmt = _i < 2 ? CC_FMT_OPENCV : CC_FMT_KALIBR;
+	char *orig, *self, *cam, *cam2, *back;
+
+	ck_assert(a != NULL && b != NULL);
+	make_rig(1200 + (uint64_t)_i, _i < 3 ? 2 : 3, _i == 0, a);
+	for (int i = 0; a->rectified && i < 12 + 12 + 16; i++) {
+		double *v = i < 12 ? &a->rect.P1[0][0] + i
+		          : i < 24 ? &a->rect.P2[0][0] + i - 12
+		          : &a->rect.Q[0][0] + i - 24;
+		*v = (float)*v;
+	}
+	orig = text_of(a, fmt);
+	rig_of(orig, fmt, b);
+	self = text_of(b, fmt);
+	if (a->ncams == 2)
+		ck_assert_str_eq(self, orig);
+	if (fmt == CC_FMT_OPENCV)
+		ck_assert_ptr_nonnull(strstr(orig, "avg_reprojection_error"));
+	cam = text_of(b, CC_FMT_CAMCAL);
+	rig_of(cam, CC_FMT_CAMCAL, b);
+	if (fmt == CC_FMT_OPENCV) {
+		char want[64];
+		snprintf(want, sizeof want, "\nfit:\n  rms_px: %.17g\n",
+		         a->final.rms);
+		ck_assert_msg(strstr(cam, want) != NULL, "no '%s' in\n%s", want,
+		              cam);
+		same(&a->final.rms, &b->final.rms, 1, "the rig's RMS");
+	}
+	cam2 = text_of(b, CC_FMT_CAMCAL);
+	ck_assert_str_eq(cam2, cam);
+	back = text_of(b, fmt);
+	ck_assert_str_eq(back, self);
+	free(orig), free(self), free(cam), free(cam2), free(back);
+	free(a), free(b);
+}
+END_TEST
+
 /* The ROS file of each camera of a horizontal pair, rectified or not. */
 START_TEST(ros_per_camera)
 {
@@ -1118,6 +1194,7 @@ static Suite *rigyaml_suite(void)
 	tcase_add_loop_test(rt, opencv_round_trip, 0, 3);
 	tcase_add_test(rt, opencv_fisheye);
 	tcase_add_loop_test(rt, kalibr_round_trip, 0, 3);
+	tcase_add_loop_test(rt, convert_and_back, 0, 4);
 	tcase_add_test(rt, ros_per_camera);
 	tcase_add_test(rt, camera_calib);
 	tcase_add_test(no, write_refusals);
