@@ -751,12 +751,13 @@ END_TEST
 
 #define RH "camcal: 1\nmodel: rig\nreference: left\ncameras:\n"   /* 1-4 */
 #define RI "[[1, 0, 0], [0, 1, 0], [0, 0, 1]]"
-#define RCAM(name, R, t, b) "- name: " name "\n" \
+#define RCAM(name, R, t, b) RCAMI(name, R, t, b, "0")
+#define RCAMI(name, R, t, b, inst) "- name: " name "\n" \
 	"  K: [[800, 0, 320], [0, 810, 240], [0, 0, 1]]\n" \
 	"  intrinsics: {alpha: 800, beta: 810, theta_deg: 90, x0: 320, " \
 	"y0: 240}\n  R: " R "\n  t: " t "\n" \
 	"  distortion: {model: brown, coefficients: [-0.1, 0.01, 0, 0, 0]}\n" \
-	"  baseline: " b "\n  instants: 0\n  planar: true\n"    /* 9 lines */
+	"  baseline: " b "\n  instants: " inst "\n  planar: true\n" /* 9 lines */
 #define RL RCAM("left", RI, "[0, 0, 0]", "0")                 /* 5-13 */
 #define RR RCAM("right", RI, "[-0.1, 0, 0]", "0.1")           /* 14-22 */
 #define LONGNAME "a_camera_name_that_is_far_too_long_for_a_rig_" \
@@ -850,6 +851,17 @@ static const bad_case bad[] = {
 	{ "fit termination", RH RL RR "fit: {points: 10, rms_px: 0.1, max_px: "
 	  "0.2, sigma_px: 0.1, iterations: 3, termination: bored, instants: 2, "
 	  "free_parameters: 30}\n", CC_ERR_FORMAT, 23, "'fit.termination'" },
+	{ "fit of no point", RH RL RR "fit: {points: 0, rms_px: 0.1, max_px: "
+	  "0.2, sigma_px: 0.1, iterations: 3, termination: small_step, "
+	  "instants: 2, free_parameters: 30}\n", CC_ERR_FORMAT, 23,
+	  "'fit.points'" },
+	{ "fit rms only", RH RL RR "fit: {rms_px: 0.25}\n", CC_OK, 0, NULL },
+	{ "instants, fit rms only", RH RL RCAMI("right", RI, "[-0.1, 0, 0]",
+	  "0.1", "3") "fit: {rms_px: 0.25}\n", CC_ERR_FORMAT, 21,
+	  "camera 1 ('right'): 'instants' is 3, more than the rig's "
+	  "'fit.instants' (0)" },
+	{ "instants, no fit", RH RL RCAMI("right", RI, "[-0.1, 0, 0]", "0.1",
+	  "1"), CC_ERR_FORMAT, 21, "'instants' is 1, more than" },
 	{ "camera fit negative", RH RL RCAM("right", RI, "[-0.1, 0, 0]", "0.1")
 	  "  fit: {points: 10, rms_px: -1, max_px: 0.2}\n", CC_ERR_FORMAT, 23,
 	  "'fit.rms_px' must not be negative" },

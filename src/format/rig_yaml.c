@@ -503,7 +503,8 @@ static cc_status get_fit(cci_yr *r, yaml_node_t *root, cc_rig *rig,
 		return s;
 	if (cci_yr_get(r, m, "points") == NULL)
 		return CC_OK; /* a rig converted from OpenCV: the RMS only */
-	if ((s = cci_rd_int(r, m, "fit", "points", 0, (long)CC_MAX_POINTS,
+	/* a fit of no point is not written: it would pass for OpenCV's */
+	if ((s = cci_rd_int(r, m, "fit", "points", 1, (long)CC_MAX_POINTS,
 	                    &pts, err)) ||
 	    (s = nonneg(r, m, "fit", "max_px", &rig->final.max, err)) ||
 	    (s = nonneg(r, m, "fit", "sigma_px", &rig->sigma_hat, err)) ||
