@@ -214,6 +214,34 @@ if [ "$rc" -eq 1 ] && grep -q "T_cn_cnm1" err && [ ! -e chain-x.yaml ]; then ok 
 run project chain.yaml pts.txt
 expect "a camchain of three cameras where one is expected: --camera asked for" 1 'a rig of 3 cameras (cam0, cam1, cam2): choose one with --camera NAME'
 
+# one view's corners listed from the other end of the board: the instant named
+mkdir flip
+cp two/*.txt flip/
+paste -d ' ' "$(pwd)/flip/right-04.txt" /dev/null | cut -d ' ' -f 1-3 >flip/xyz
+cut -d ' ' -f 4,5 flip/right-04.txt | awk '{ l[NR] = $0 } END { for (i = NR; i > 0; i--) print l[i] }' >flip/px
+paste -d ' ' flip/xyz flip/px >flip/right-04.txt
+# shellcheck disable=SC2046,SC2086
+run calibrate --rig $BASE -o x.yaml --camera left $(views left 12 flip) --camera right $(views right 12 flip)
+expect "a view turned by 180 degrees: camera and instant named" 1 'camera right: at instant 4 its pose relative to camera left differs from the other instants. by 180 degrees'
+: >empty.txt
+# shellcheck disable=SC2046,SC2086
+run calibrate --rig $BASE -o x.yaml --camera left $(views left 12 two) --camera right empty.txt $(views right 12 two | sed 1d)
+expect "an empty view file: refused, naming it" 1 'empty.txt: no points (an instant the camera did not see is --skip)'
+# shellcheck disable=SC2046
+run calibrate --rig --distortion brown --zero-skew -o sizes.yaml --camera left --image-size 640x480 \
+	$(views left 12 two) --camera right --image-size 800x600 $(views right 12 two)
+N="--image-size after --camera: that camera's own"
+if [ "$rc" -eq 0 ] && grep -q '^  image_size: \[640, 480\]' sizes.yaml && grep -q '^  image_size: \[800, 600\]' sizes.yaml
+then ok "$N"; else fail "$N" "$(what) $(grep image_size sizes.yaml | tr '\n' '|')"; fi
+run calibrate --rig --camera .. two/left-01.txt --camera right two/right-01.txt
+expect "a camera called '..' (its ROS file would be hidden)" 2 'invalid argument for --camera'
+# shellcheck disable=SC2046,SC2086
+run calibrate --rig $BASE --format kalibr -v -o k.yaml --camera left $(views left 12 two) --camera right $(views right 12 two)
+expect "a camchain in millimetres: Kalibr's metres said" 0 "Kalibr's T_cn_cnm1 expects metres"
+N="-v: the warnings counted"
+nw=$(grep -c '^camcal: warning:' err)
+if [ "$nw" -ge 1 ] && grep -q "^  warnings: $nw, above\$" err; then ok "$N"; else fail "$N" "$nw: $(grep warnings err)"; fi
+
 # --- usage errors ---------------------------------------------------------
 run calibrate --camera left two/left-01.txt
 expect "--camera without --rig" 2 'it needs --rig'

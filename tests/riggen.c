@@ -82,7 +82,7 @@ int main(int argc, char **argv)
 		                0.5 * uniform() - 0.25 }, R[3][3], t[3];
 		double ctr[3] = { 100, 62.5, 0 };
 		cc_rodrigues(w, R);
-		t[0] = -50 + 50 * uniform(), t[1] = -30 + 80 * uniform();
+		t[0] = 30 + 60 * uniform(), t[1] = -30 + 80 * uniform();
 		t[2] = 420 + 180 * uniform();
 		for (int k = 0; k < 3; k++)
 			t[k] -= R[k][0] * ctr[0] + R[k][1] * ctr[1];

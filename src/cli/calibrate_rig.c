@@ -110,8 +110,8 @@ static void rectify(const options *o, cc_rig *r)
 		        b->name);
 }
 
-/* The -v summary on stderr. */
-static void rig_summary(const cc_rig *r)
+/* The -v summary on stderr; nwarn warnings were printed before it. */
+static void rig_summary(const cc_rig *r, int nwarn)
 {
 	fprintf(stderr, "rig: %d cameras, %d instants, %zu points\n", r->ncams,
 	        r->ninstants, r->used);
@@ -130,13 +130,18 @@ static void rig_summary(const cc_rig *r)
 		if (k == 0)
 			continue;
 		cc_rotation_log(&c->cam.R[0][0], w);
-		fprintf(stderr, "    baseline %.6g (1-sigma %.2g), rotation "
-		        "%.4f deg, t [%.6g %.6g %.6g] (1-sigma %.2g %.2g %.2g)\n",
-		        c->baseline, c->sigma_baseline,
+		fprintf(stderr, "    baseline %.6g, rotation %.4f deg, t [%.6g %.6g "
+		        "%.6g]", c->baseline,
 		        sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]) * 180 /
 		        3.14159265358979323846, c->cam.t[0], c->cam.t[1],
-		        c->cam.t[2], c->sigma_pose[3], c->sigma_pose[4],
-		        c->sigma_pose[5]);
+		        c->cam.t[2]);
+		if (c->sigma_baseline >= 0)
+			fprintf(stderr, "; 1-sigma: baseline %.2g, t %.2g %.2g %.2g",
+			        c->sigma_baseline, c->sigma_pose[3], c->sigma_pose[4],
+			        c->sigma_pose[5]);
+		else
+			fprintf(stderr, "; no 1-sigma");
+		fputc('\n', stderr);
 	}
 	if (r->rectified)
 		fprintf(stderr, "  rectified (%s, alpha %g): f %.3f, principal "
@@ -144,6 +149,29 @@ static void rig_summary(const cc_rig *r)
 		        r->rect.vertical ? "vertical" : "horizontal",
 		        r->rect.alpha, r->rect.P1[0][0], r->rect.P1[0][2],
 		        r->rect.P1[1][2], r->rect.P2[0][2], r->rect.P2[1][2]);
+	if (nwarn == 0)
+		fprintf(stderr, "  warnings: none\n");
+	else
+		fprintf(stderr, "  warnings: %d, above\n", nwarn);
+}
+
+/*
+ * Kalibr's camchain and ROS's stereo processing take lengths in metres:
+ * a baseline above 10 units is most likely in millimetres or squares.
+ */
+static void units_note(const options *o, const cc_rig *r)
+{
+	double b = 0;
+
+	if (o->format != CC_FMT_KALIBR && o->format != CC_FMT_ROS)
+		return;
+	for (int k = 1; k < r->ncams; k++)
+		b = fmax(b, r->cams[k].baseline);
+	if (b > 10)
+		cli_msg("warning: the baselines are in the target's units (%g "
+		        "here); %s expects metres: give --square (or the "
+		        "points) in metres", b, o->format == CC_FMT_KALIBR
+		        ? "Kalibr's T_cn_cnm1" : "ROS's projection (Tx)");
 }
 
 /* Write the file(s); 0, or -1 after a message (nothing is left). */
@@ -190,7 +218,7 @@ int calibrate_rig(const options *o)
 	rig_mem m;
 	cc_error err;
 	cc_status s;
-	int rc = EXIT_FAIL;
+	int rc = EXIT_FAIL, nwarn0 = cli_nwarn;
 
 	memset(&m, 0, sizeof m);
 	memset(&err, 0, sizeof err);
@@ -202,10 +230,11 @@ int calibrate_rig(const options *o)
 		goto done;
 	}
 	cli_warnings(&err);
+	units_note(o, m.r);
 	if (m.ncams == 2 && o->cams[0].width > 0 && o->cams[1].width > 0)
 		rectify(o, m.r);
 	if (o->verbose)
-		rig_summary(m.r);
+		rig_summary(m.r, cli_nwarn - nwarn0);
 	if (rig_write(o, m.r) == 0)
 		rc = EXIT_OK;
 done:

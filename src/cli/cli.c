@@ -352,8 +352,9 @@ cc_calib *cli_load_camera_named(const char *path, const char *name,
 			char names[512];
 			rig_names(r, names, sizeof names);
 			cli_msg("%s: a rig of %d cameras (%s): choose one with "
-			        "--camera NAME", cli_display_name(path), r->ncams,
-			        names);
+			        "--camera NAME (a command without it takes one "
+			        "written by camcal convert --camera NAME)",
+			        cli_display_name(path), r->ncams, names);
 		}
 		free(r);
 		free(c);

@@ -186,6 +186,24 @@ static int model_option(options *o, int c, const char *arg)
 	return robust_option(o, c, arg);
 }
 
+/*
+ * A camera's name: also the base of its ROS file (-O DIR/NAME.yaml), so
+ * no '.' first (".", "..", hidden files), no space or control character,
+ * no no-break space, no / \ : or quote.
+ */
+static int rig_name_ok(const char *name)
+{
+	size_t n = strlen(name);
+
+	if (n == 0 || n >= CC_RIG_NAMELEN || name[0] == '.' || !cli_utf8(name) ||
+	    strpbrk(name, "/\\:\"'") != NULL || strstr(name, "\xc2\xa0"))
+		return 0;
+	for (size_t i = 0; i < n; i++)
+		if ((unsigned char)name[i] <= ' ' || name[i] == 0x7f)
+			return 0;
+	return 1;
+}
+
 /* --camera NAME: the next operands are its views. */
 static int rig_camera(options *o, const char *name)
 {
@@ -193,11 +211,11 @@ static int rig_camera(options *o, const char *name)
 		cli_msg("--camera: a rig has at most %d cameras", CC_RIG_MAXCAMS);
 		return EXIT_USAGE;
 	}
-	if (name[0] == '\0' || strlen(name) >= CC_RIG_NAMELEN ||
-	    !cli_utf8(name) || strpbrk(name, "/\\:\n\t\r\"'") != NULL)
+	if (!rig_name_ok(name))
 		return bad_arg("--camera", name, "a name of 1 to 63 bytes of "
-		               "UTF-8 text, without / \\ : quotes or control "
-		               "characters");
+		               "UTF-8 text, not starting with '.', without "
+		               "spaces, slashes, backslashes, colons, quotes or "
+		               "control characters");
 	for (int k = 0; k < o->ncams; k++)
 		if (strcmp(o->cams[k].name, name) == 0)
 			return bad_arg("--camera", name, "each camera once");

@@ -763,6 +763,8 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 	 * when it converges lower still.
 	 */
 	s = cc_lm_solve(&pb, p, &o->lm, NULL, cv[0], &res->lm);
+	res->lin_ratio = 1; /* not measured (quick) until linearity() runs */
+	res->lin_param = -1;
 	for (int again = 0; s == CC_OK && res->lm.converged && !o->quick;
 	     again++) {
 		cc_lm_info li;

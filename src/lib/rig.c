@@ -38,6 +38,8 @@ enum { NS = CC_P_COUNT, LDA = 32 };
  * by the target's motion between instants.
  */
 #define CCI_RIG_SPREAD 3.0
+/* Degrees by which one instant may differ so before it is named. */
+#define CCI_RIG_OUTLIER 5.0
 
 typedef struct {
 	int map[NS];
@@ -329,16 +331,38 @@ static cc_status start_transform(const cc_camera *const *pose, int c,
 			v[k] = ts[3 * k + x];
 		t[x] = median(v, m);
 	}
-	/* how far the instants' rotations are from it: degrees, median */
-	for (int k = 0; k < m; k++) {
-		double D[3][3], w[3], *v = work + 12 * (size_t)ninst;
-		for (int i = 0; i < 3; i++)
-			for (int j = 0; j < 3; j++)
-				D[i][j] = cci_dot3(Rs[k][i], R[j]);
-		cc_rotation_log(&D[0][0], w);
-		v[k] = cci_deg(sqrt(cci_dot3(w, w)));
+	/*
+	 * How far the instants' rotations are from it, degrees: their median
+	 * (a pairing out of step moves them all), and each instant beyond
+	 * CCI_RIG_OUTLIER named (a view of another instant, a board whose
+	 * corners one camera's detector listed from the other end).
+	 */
+	{
+		double *v = work + 12 * (size_t)ninst, worst = 0;
+		int k = 0, nout = 0, first = -1;
+		for (int i = 0; i < ninst; i++) {
+			double D[3][3], w[3];
+			if (pose[(size_t)c * ninst + i] == NULL || pose[i] == NULL)
+				continue;
+			for (int x = 0; x < 3; x++)
+				for (int y = 0; y < 3; y++)
+					D[x][y] = cci_dot3(Rs[k][x], R[y]);
+			cc_rotation_log(&D[0][0], w);
+			v[k] = cci_deg(sqrt(cci_dot3(w, w)));
+			if (v[k] > CCI_RIG_OUTLIER && nout++ == 0)
+				first = i, worst = v[k];
+			k++;
+		}
+		*spread = median(v, m);
+		if (nout > 0 && *spread <= CCI_RIG_SPREAD)
+			cci_warn(err, "camera %s: at instant %d%s its pose relative to "
+			         "camera %s differs from the other instants' by %.3g "
+			         "degrees: a view of another instant, or the board's "
+			         "corners listed from the other end (a board turned "
+			         "by 180 degrees looks the same)?", in[c].name,
+			         first + 1, nout > 1 ? " and others" : "", in[0].name,
+			         worst);
 	}
-	*spread = median(work + 12 * (size_t)ninst, m);
 	return CC_OK;
 }
 
@@ -492,6 +516,35 @@ static cc_status check_input(const cc_rig_input *in, int ncams, int ninst,
 	return CC_OK;
 }
 
+/*
+ * The warnings err gained past byte w0 (a camera's own calibration's),
+ * each prefixed with "camera NAME: " (and "views" there are that camera's
+ * instants it saw, numbered among them).
+ */
+static void name_warnings(cc_error *err, size_t w0, const char *name)
+{
+	char buf[sizeof err->warn];
+	size_t n = 0;
+	const char *p;
+
+	if (err == NULL || w0 >= strlen(err->warn))
+		return;
+	if (err->warn[w0] == '\n') /* the new lines follow the old ones */
+		w0++;
+	for (p = err->warn + w0; *p != '\0' && n + 1 < sizeof buf;) {
+		const char *nl = strchr(p, '\n');
+		size_t len = nl ? (size_t)(nl - p) + 1 : strlen(p);
+		int k = snprintf(buf + n, sizeof buf - n, "camera %s: %.*s", name,
+		                 (int)len, p);
+		if (k < 0 || (size_t)k >= sizeof buf - n)
+			break;
+		n += (size_t)k;
+		p += len;
+	}
+	buf[n] = '\0';
+	snprintf(err->warn + w0, sizeof err->warn - w0, "%s", buf);
+}
+
 /* Each camera's own joint calibration over the instants it saw. */
 static cc_status own_calibrations(const cc_rig_input *in, int ncams,
                                   int ninst, cc_calib *jc,
@@ -509,6 +562,7 @@ static cc_status own_calibrations(const cc_rig_input *in, int ncams,
 	}
 	for (int c = 0; c < ncams && s == CC_OK; c++) {
 		int nv = 0;
+		size_t w0;
 		cc_view_result *vr = vres + (size_t)c * ninst;
 		for (int i = 0; i < ninst; i++)
 			if (in[c].views[i].n > 0)
@@ -521,7 +575,9 @@ static cc_status own_calibrations(const cc_rig_input *in, int ncams,
 		}
 		cc_calib_opts oq = in[c].opts;
 		oq.quick = 1; /* the rig refines it again, with its own sigma */
+		w0 = err != NULL ? strlen(err->warn) : 0;
 		s = cc_calibrate_joint(vd, nv, &oq, &jc[c], vr, err);
+		name_warnings(err, w0, in[c].name);
 		if (s != CC_OK) {
 			char msg[sizeof err->msg];
 			if (err != NULL) {
@@ -757,7 +813,8 @@ static cc_status setup(const cc_rig_input *in, int ncams, int ninst, rig *g,
 			cci_warn(err, "camera %s: its pose relative to camera %s "
 			         "differs from instant to instant (by %.3g degrees, "
 			         "median): are the views paired by instant, the k-th "
-			         "view of every camera taken at one instant?",
+			         "view of every camera taken at one instant (or is its "
+			         "pixel frame mirrored)?",
 			         in[c].name, in[0].name, spread);
 			m->unpaired = 1;
 		}
