@@ -82,6 +82,7 @@ static const char *advice(const cc_error *e)
 	case CC_WHY_COPLANAR: return "use --joint";
 	case CC_WHY_LAYOUT: return "use --distortion brown --zero-skew";
 	case CC_WHY_IMAGE_SIZE: return "use --image-size WxH";
+	case CC_WHY_NOT_RIG:
 	case CC_WHY_NONE: break;
 	}
 	return NULL;
@@ -255,14 +256,108 @@ void cli_free_camera(cc_calib *c)
 	free(c);
 }
 
-cc_calib *cli_load_camera(const char *path, cc_format *fmt)
+/* "left, right": the names of r's cameras, for a message. */
+static void rig_names(const cc_rig *r, char *buf, size_t size)
+{
+	size_t used = 0;
+
+	buf[0] = '\0';
+	for (int k = 0; k < r->ncams && used < size; k++)
+		used += (size_t)snprintf(buf + used, size - used, "%s%s",
+		                         k ? ", " : "", r->cams[k].name);
+}
+
+/* Camera name of the rig at path into c; 0, or -1 after a message. */
+static int load_rig_camera(const char *path, const char *name, cc_calib *c,
+                           cc_format *fmt)
+{
+	cc_rig *r = malloc(sizeof *r);
+	cc_error err;
+	cc_status s;
+	char names[512];
+	int k;
+
+	if (r == NULL)
+		return cli_msg("out of memory"), -1;
+	memset(&err, 0, sizeof err);
+	if ((s = cc_rig_load(path, r, fmt, &err)) != CC_OK) {
+		cli_error(&err, s, cli_display_name(path));
+		free(r);
+		return -1;
+	}
+	cli_warnings(&err);
+	if ((k = cc_rig_find(r, name)) < 0) {
+		rig_names(r, names, sizeof names);
+		cli_msg("%s: no camera '%s' in the rig (it has %s)",
+		        cli_display_name(path), name, names);
+		free(r);
+		return -1;
+	}
+	cc_rig_camera_calib(r, k, c);
+	free(r);
+	return 0;
+}
+
+/*
+ * The rig at path (not standard input, which cannot be read twice): 1 and
+ * *r (malloc'd) when it is one; 0 when the file is not a rig's layout
+ * (read it as a camera); -1 after a message when it is a rig's, broken,
+ * so that a damaged rig is never read as its first camera.
+ */
+int cli_try_rig(const char *path, cc_rig **r)
+{
+	cc_error err;
+	cc_status s;
+
+	*r = NULL;
+	if (cli_is_stdin(path))
+		return 0;
+	if ((*r = malloc(sizeof **r)) == NULL)
+		return cli_msg("out of memory"), -1;
+	memset(&err, 0, sizeof err);
+	if ((s = cc_rig_load(path, *r, NULL, &err)) == CC_OK) {
+		cli_warnings(&err);
+		return 1;
+	}
+	free(*r);
+	*r = NULL;
+	if (err.why == CC_WHY_NOT_RIG)
+		return 0;
+	cli_error(&err, s, cli_display_name(path));
+	return -1;
+}
+
+cc_calib *cli_load_camera_named(const char *path, const char *name,
+                                cc_format *fmt)
 {
 	cc_calib *c = malloc(sizeof *c);
 	cc_error err;
 	cc_status s;
+	cc_rig *r;
+	int rig;
 
 	if (c == NULL) {
 		cli_msg("out of memory");
+		return NULL;
+	}
+	if (name != NULL) {
+		if (load_rig_camera(path, name, c, fmt) != 0) {
+			free(c);
+			return NULL;
+		}
+		return c;
+	}
+	if ((rig = cli_try_rig(path, &r)) != 0) {
+		if (rig > 0) {
+			char names[512];
+			rig_names(r, names, sizeof names);
+			cli_msg("%s: a rig of %d cameras (%s): choose one with "
+			        "--camera NAME (a command without it takes one "
+			        "written by camcal convert --camera NAME)",
+			        cli_display_name(path), r->ncams, names);
+		}
+		free(r);
+		free(c);
 		return NULL;
 	}
 	memset(&err, 0, sizeof err);
@@ -274,6 +369,29 @@ cc_calib *cli_load_camera(const char *path, cc_format *fmt)
 	}
 	cli_warnings(&err);
 	return c;
+}
+
+int cli_camera_view(const char *camera, const char *view)
+{
+	if (camera != NULL && view != NULL) {
+		cli_msg("--camera and --view conflict: a rig's camera has one "
+		        "pose, from the rig's reference frame");
+		return EXIT_USAGE;
+	}
+	if (camera != NULL && camera[0] == '\0') {
+		cli_msg("--camera: an empty camera name");
+		return EXIT_USAGE;
+	}
+	if (view != NULL && view[0] == '\0') {
+		cli_msg("--view: an empty view name");
+		return EXIT_USAGE;
+	}
+	return 0;
+}
+
+cc_calib *cli_load_camera(const char *path, cc_format *fmt)
+{
+	return cli_load_camera_named(path, NULL, fmt);
 }
 
 static const struct option small_longopts[] = {

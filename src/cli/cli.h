@@ -76,6 +76,19 @@ const char *cli_display_name(const char *path);
 int cli_is_stdin(const char *path);
 /* Read the camera at path into a new cc_calib; NULL after a message. */
 cc_calib *cli_load_camera(const char *path, cc_format *fmt);
+/* The same, or with name not NULL camera name of the rig file at path
+   (its pose: the camera's frame from the reference camera's). */
+cc_calib *cli_load_camera_named(const char *path, const char *name,
+                                cc_format *fmt);
+/*
+ * The rig at path: 1 and a malloc'd *r; 0 when it is not a rig's file
+ * (or standard input); -1 after a message for a rig's file that is
+ * broken.
+ */
+int cli_try_rig(const char *path, cc_rig **r);
+/* --camera NAME and --view N of project and unproject: 0, or EXIT_USAGE
+   after a message (both given, or either empty). */
+int cli_camera_view(const char *camera, const char *view);
 /*
  * A filter reading in from a pipe, FIFO or terminal answers each line as
  * it comes: standard output becomes line-buffered (from a file it stays

@@ -15,13 +15,14 @@
 #include "imagemap.h"
 #include "output.h"
 
-enum { O_NAN = 256, O_CFRAME, O_VIEW, O_SIGMA };
+enum { O_NAN = 256, O_CFRAME, O_VIEW, O_SIGMA, O_CAMERA };
 
 static const struct option longopts[] = {
 	{ "help", no_argument, NULL, 'h' },
 	{ "nan", no_argument, NULL, O_NAN },
 	{ "camera-frame", no_argument, NULL, O_CFRAME },
 	{ "view", required_argument, NULL, O_VIEW },
+	{ "camera", required_argument, NULL, O_CAMERA },
 	{ "sigma", no_argument, NULL, O_SIGMA },
 	{ NULL, 0, NULL, 0 }
 };
@@ -33,6 +34,7 @@ typedef struct {
 	const char *name;
 	int cframe;      /* --camera-frame */
 	const char *view; /* --view N or NAME */
+	const char *camera; /* --camera NAME: a rig's */
 	int nan;         /* --nan: "nan nan" for a point that cannot be
 	                    projected, and go on */
 	int sigma;       /* --sigma: x y sx sy rho */
@@ -202,6 +204,8 @@ static int parse(int argc, char **argv, project_ctx *pc, const char **cam,
 			pc->cframe = 1;
 		else if (c == O_VIEW)
 			pc->view = optarg;
+		else if (c == O_CAMERA)
+			pc->camera = optarg;
 		else if (c == O_SIGMA)
 			pc->sigma = 1;
 		else
@@ -214,10 +218,8 @@ static int parse(int argc, char **argv, project_ctx *pc, const char **cam,
 		        "the camera's frame or in a view's world frame");
 		return EXIT_USAGE;
 	}
-	if (pc->view != NULL && pc->view[0] == '\0') {
-		cli_msg("--view: an empty view name");
+	if (cli_camera_view(pc->camera, pc->view) != 0)
 		return EXIT_USAGE;
-	}
 	*cam = argv[optind];
 	*in = argc - optind == 2 ? argv[optind + 1] : "-";
 	return cli_filter_paths(*cam, *in, "points");
@@ -236,7 +238,7 @@ int cmd_project(int argc, char **argv)
 	memset(&pc, 0, sizeof pc);
 	if ((rc = parse(argc, argv, &pc, &campath, &in)) >= 0)
 		return rc;
-	if ((pc.c = cli_load_camera(campath, &fmt)) == NULL)
+	if ((pc.c = cli_load_camera_named(campath, pc.camera, &fmt)) == NULL)
 		return EXIT_FAIL;
 	if ((rc = choose_pose(&pc, cli_display_name(campath))) >= 0 ||
 	    (rc = check_sigma(&pc, cli_display_name(campath), fmt)) >= 0) {

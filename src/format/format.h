@@ -15,6 +15,9 @@
  * otherwise (OpenCV and ROS hold no skew, no fp model, no affine camera).
  */
 cc_status cci_format_check(const cc_calib *c, cc_format fmt, cc_error *err);
+/* path opened for reading (retried when a signal interrupts the open of a
+   FIFO), or NULL with err naming it. */
+FILE *cci_open_read(const char *path, cc_error *err);
 
 /*
  * d->flags without the extra terms whose coefficients are all exactly 0
@@ -22,5 +25,13 @@ cc_status cci_format_check(const cc_calib *c, cc_format fmt, cc_error *err);
  * layout without those slots must hold.
  */
 unsigned cci_dist_flags_nonzero(const cc_distortion *d);
+
+/*
+ * The ROS camera_info of c (cc_yaml_write_ros) with the rectification
+ * rect (3 x 3) and projection proj (3 x 4), row-major; NULL: I, [K | 0].
+ */
+cc_status cci_write_ros(FILE *f, const cc_calib *c, const char *camera_name,
+                        const double *rect, const double *proj,
+                        cc_error *err);
 
 #endif
