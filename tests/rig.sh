@@ -241,6 +241,8 @@ expect "a camchain in millimetres: Kalibr's metres said" 0 "Kalibr's T_cn_cnm1 e
 N="-v: the warnings counted"
 nw=$(grep -c '^camcal: warning:' err)
 if [ "$nw" -ge 1 ] && grep -q "^  warnings: $nw, above\$" err; then ok "$N"; else fail "$N" "$nw: $(grep warnings err)"; fi
+run convert --format kalibr -o conv-k.yaml two.yaml
+expect "convert of a millimetre rig to Kalibr: the metres said" 0 "Kalibr's T_cn_cnm1 expects metres"
 
 # --- usage errors ---------------------------------------------------------
 run calibrate --camera left two/left-01.txt

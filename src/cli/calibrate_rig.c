@@ -155,25 +155,6 @@ static void rig_summary(const cc_rig *r, int nwarn)
 		fprintf(stderr, "  warnings: %d, above\n", nwarn);
 }
 
-/*
- * Kalibr's camchain and ROS's stereo processing take lengths in metres:
- * a baseline above 10 units is most likely in millimetres or squares.
- */
-static void units_note(const options *o, const cc_rig *r)
-{
-	double b = 0;
-
-	if (o->format != CC_FMT_KALIBR && o->format != CC_FMT_ROS)
-		return;
-	for (int k = 1; k < r->ncams; k++)
-		b = fmax(b, r->cams[k].baseline);
-	if (b > 10)
-		cli_msg("warning: the baselines are in the target's units (%g "
-		        "here); %s expects metres: give --square (or the "
-		        "points) in metres", b, o->format == CC_FMT_KALIBR
-		        ? "Kalibr's T_cn_cnm1" : "ROS's projection (Tx)");
-}
-
 /* Write the file(s); 0, or -1 after a message (nothing is left). */
 static int rig_write(const options *o, const cc_rig *r)
 {
@@ -230,7 +211,7 @@ int calibrate_rig(const options *o)
 		goto done;
 	}
 	cli_warnings(&err);
-	units_note(o, m.r);
+	cli_rig_units(o->format, m.r);
 	if (m.ncams == 2 && o->cams[0].width > 0 && o->cams[1].width > 0)
 		rectify(o, m.r);
 	if (o->verbose)

@@ -371,6 +371,21 @@ cc_calib *cli_load_camera_named(const char *path, const char *name,
 	return c;
 }
 
+void cli_rig_units(cc_format fmt, const cc_rig *r)
+{
+	double b = 0;
+
+	if (fmt != CC_FMT_KALIBR && fmt != CC_FMT_ROS)
+		return;
+	for (int k = 1; k < r->ncams; k++)
+		b = fmax(b, r->cams[k].baseline);
+	if (b > 10)
+		cli_msg("warning: the baselines are in the target's units (%g "
+		        "here); %s expects metres: give --square (or the "
+		        "points) in metres", b, fmt == CC_FMT_KALIBR
+		        ? "Kalibr's T_cn_cnm1" : "ROS's projection (Tx)");
+}
+
 int cli_camera_view(const char *camera, const char *view)
 {
 	if (camera != NULL && view != NULL) {

@@ -86,6 +86,11 @@ cc_calib *cli_load_camera_named(const char *path, const char *name,
  * broken.
  */
 int cli_try_rig(const char *path, cc_rig **r);
+/*
+ * A warning when rig r goes to Kalibr's or ROS's layout (which take
+ * metres) with a baseline above 10 of the target's units.
+ */
+void cli_rig_units(cc_format fmt, const cc_rig *r);
 /* --camera NAME and --view N of project and unproject: 0, or EXIT_USAGE
    after a message (both given, or either empty). */
 int cli_camera_view(const char *camera, const char *view);

@@ -66,6 +66,7 @@ static int convert_rig(const char *path, cc_format fmt, const char *output,
 		cli_msg("%s: ROS files are per camera: convert --camera NAME",
 		        cli_display_name(path));
 	else if (cli_out_open(&out, output) == 0) {
+		cli_rig_units(fmt, r);
 		if ((s = cc_rig_write(out.f, r, fmt, 0, &err)) != CC_OK) {
 			cli_out_abort(&out);
 			cli_error(&err, s, s == CC_ERR_IO ? (output ? output
@@ -102,6 +103,7 @@ static int rig_camera_ros(const char *path, const char *camera,
 		cli_msg("%s: no camera '%s' in the rig", cli_display_name(path),
 		        camera);
 	} else if (cli_out_open(&out, output) == 0) {
+		cli_rig_units(CC_FMT_ROS, r);
 		if ((s = cc_rig_write(out.f, r, CC_FMT_ROS, k, &err)) != CC_OK) {
 			cli_out_abort(&out);
 			cli_error(&err, s, s == CC_ERR_IO ? (output ? output
