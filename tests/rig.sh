@@ -244,6 +244,42 @@ if [ "$nw" -ge 1 ] && grep -q "^  warnings: $nw, above\$" err; then ok "$N"; els
 run convert --format kalibr -o conv-k.yaml two.yaml
 expect "convert of a millimetre rig to Kalibr: the metres said" 0 "Kalibr's T_cn_cnm1 expects metres"
 
+# two views swapped in one camera's list: refused, not a wrong rig
+mkdir swap
+cp two/*.txt swap/
+mv swap/left-03.txt swap/t && mv swap/left-05.txt swap/left-03.txt && mv swap/t swap/left-05.txt
+# shellcheck disable=SC2046,SC2086
+run calibrate --rig $BASE -o swap.yaml --camera left $(views left 12 swap) --camera right $(views right 12 swap)
+N="views swapped between instants: refused, the camera named, nothing written"
+if [ "$rc" -eq 1 ] && grep -q 'camera left: the rig fits its views with an RMS of' err && [ ! -e swap.yaml ]
+then ok "$N"; else fail "$N" "$(what)"; fi
+# -O DIR's camera file that is an input
+mkdir rosin
+cp two/right-01.txt rosin/right.yaml
+# shellcheck disable=SC2046,SC2086
+run calibrate --rig $BASE --format ros -O rosin --camera left $(views left 12 two) --camera right rosin/right.yaml $(views right 12 two | sed 1d)
+N="-O DIR whose NAME.yaml is an input: refused, the input kept"
+if [ "$rc" -eq 2 ] && cmp -s rosin/right.yaml two/right-01.txt; then ok "$N"; else fail "$N" "$(what)"; fi
+# the reference extracted as a camera file reads back
+run convert --format camcal --camera left -o left-one.yaml two.yaml
+N="convert --camera of the reference: a camera file camcal reads"
+if [ "$rc" -eq 0 ] && "$CAMCAL" info left-one.yaml >/dev/null 2>&1 && echo '0 0 500' | "$CAMCAL" project --sigma left-one.yaml >/dev/null 2>&1
+then ok "$N"; else fail "$N" "$(what)"; fi
+run info --sigma-map --camera right two.yaml
+expect "info --sigma-map --camera without --depth: asked for" 2 'needs --depth'
+
+# a rectification in a rig of three cameras (hand-made: the right camera
+# copied as a third, the rig's points fixed so that the other checks pass)
+awk '/^- name: right$/ { c = 1 } /^rectification:/ { c = 0 }
+	c { b = b $0 "\n" }
+	/^rectification:/ { gsub(/- name: right/, "- name: third", b); printf "%s", b }
+	{ print }' two.yaml >three-rect.yaml
+pts=$(awk '/^fit:/ { f = 1 } f && $1 == "points:" { print $2; exit }' three-rect.yaml)
+per=$(awk '/^- name: right$/ { c = 1 } c && $1 == "points:" { print $2; exit }' three-rect.yaml)
+sed "s/^  points: $pts\$/  points: $((pts + per))/" three-rect.yaml >three-rect2.yaml
+run info --camera third three-rect2.yaml
+expect "a rig file of three cameras with a rectification: refused" 1 "'rectification' in a rig of 3 cameras: only a pair is rectified"
+
 # --- usage errors ---------------------------------------------------------
 run calibrate --camera left two/left-01.txt
 expect "--camera without --rig" 2 'it needs --rig'
@@ -252,7 +288,7 @@ expect "--rig with one camera" 2 'two cameras or more'
 run calibrate --rig two/left-01.txt --camera left two/left-02.txt --camera right two/right-01.txt
 expect "a FILE before any --camera" 2 'follows the --camera NAME'
 run calibrate --rig --reject 3 --camera left two/left-01.txt --camera right two/right-01.txt
-expect "--rig --reject" 2 'a rig is refined plainly'
+expect "--rig --reject" 2 'a rig is refined without outlier rejection'
 run calibrate --rig --alpha 0 --camera left two/left-01.txt --camera right two/right-01.txt
 expect "--alpha without the image size" 2 'rectification is of two cameras'
 run calibrate --rig --alpha 2 --image-size 640x480 --camera left two/left-01.txt --camera right two/right-01.txt

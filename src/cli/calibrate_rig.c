@@ -48,8 +48,9 @@ static int rig_load(const options *o, rig_mem *m)
 	for (int k = 0; k < o->ncams; k++)
 		if (m->v[k].n < m->ninst) {
 			cli_msg("warning: camera %s has %d views for %d instants: the "
-			        "last %d count as missed (a missing file shifts the "
-			        "instants after it: --skip holds its place)",
+			        "last %d count as missed (a view missing from the list "
+			        "shifts the instants after it: --skip, or a "
+			        "corners.vnl line 'IMAGE - - -', holds its place)",
 			        o->cams[k].name, m->v[k].n, m->ninst,
 			        m->ninst - m->v[k].n);
 		}

@@ -626,12 +626,44 @@ static int shared_view(const options *o)
 	return 0;
 }
 
+/*
+ * Options after a --camera NAME are that camera's: one typed at the end
+ * of the line out of habit applies to the last camera only.  Said when
+ * only some cameras have an image size (their rectification and the ROS,
+ * OpenCV and Kalibr layouts need it), and, as a note, when the lens
+ * models differ.
+ */
+static void mixed_cameras(const options *o)
+{
+	int sized = 0, same = 1;
+
+	for (int k = 0; k < o->ncams; k++) {
+		sized += o->cams[k].width > 0;
+		same &= o->cams[k].co.dist == o->cams[0].co.dist;
+	}
+	if (sized > 0 && sized < o->ncams)
+		cli_msg("warning: only %d of the %d cameras have an image size: "
+		        "--image-size after --camera NAME is that camera's (give "
+		        "it before the first --camera for all)", sized, o->ncams);
+	if (!same) {
+		char list[300] = "";
+		size_t n = 0;
+		for (int k = 0; k < o->ncams && n < sizeof list; k++)
+			n += (size_t)snprintf(list + n, sizeof list - n, "%s%s %s",
+			                      k ? ", " : "", o->cams[k].name,
+			                      cc_dist_name(o->cams[k].co.dist));
+		cli_msg("lens models: %s (lens options after --camera NAME are "
+		        "that camera's)", list);
+	}
+}
+
 /* --rig: cameras with views, and the options that apply to a rig. */
 static int rig_checks(const options *o, int argc)
 {
 	static const int robust[] = { O_REJECT, O_LOSS, O_LSCALE, O_RANSAC,
-		O_SEED, O_RTHR, O_LINEAR, O_MODEL, O_JOINT, O_RESID, O_PLOT,
-		O_NAME, 0 };
+		O_SEED, O_RTHR, 0 };
+	static const int plain[] = { O_LINEAR, O_MODEL, O_JOINT, 0 };
+	static const int outs[] = { O_RESID, O_PLOT, 0 };
 	int opt;
 	char msg[200];
 
@@ -644,10 +676,17 @@ static int rig_checks(const options *o, int argc)
 		         option_name(opt));
 		return usage_error(msg);
 	}
-	if ((opt = any_given(o, robust)) != 0) {
-		snprintf(msg, sizeof msg, "--%s does not apply: a rig is refined "
-		         "plainly, one camera file for all cameras",
-		         option_name(opt));
+	if ((opt = any_given(o, robust)) != 0 || (opt = any_given(o, plain)) ||
+	    (opt = any_given(o, outs)) || (GIVEN(o, O_NAME) && (opt = O_NAME))) {
+		snprintf(msg, sizeof msg, "--%s does not apply: %s",
+		         option_name(opt), any_given(o, robust) == opt
+		         ? "a rig is refined without outlier rejection, robust "
+		           "losses or RANSAC" : any_given(o, plain) == opt
+		         ? "a rig is perspective cameras, each calibrated from "
+		           "its own views, then refined together"
+		         : any_given(o, outs) == opt
+		         ? "a rig writes no residuals or plot"
+		         : "the cameras are named by --camera NAME");
 		return usage_error(msg);
 	}
 	if (argc > 0)
@@ -669,6 +708,35 @@ static int rig_checks(const options *o, int argc)
 		}
 	}
 	return 0;
+}
+
+/* -O DIR's DIR/NAME.yaml of each camera against the inputs. */
+static int ros_targets(const options *o, const char **in, int nin)
+{
+	char *outs[CC_RIG_MAXCAMS];
+	const char *opt[CC_RIG_MAXCAMS];
+	size_t dl = strlen(o->outdir);
+	int rc = 0;
+
+	while (dl > 1 && o->outdir[dl - 1] == '/')
+		dl--;
+	for (int k = 0; k < o->ncams; k++) {
+		outs[k] = malloc(dl + strlen(o->cams[k].name) + 7);
+		opt[k] = "-O";
+		if (outs[k] == NULL)
+			rc = -1;
+		else
+			sprintf(outs[k], "%.*s%s%s.yaml", (int)dl, o->outdir,
+			        o->outdir[dl - 1] == '/' ? "" : "/", o->cams[k].name);
+	}
+	if (rc != 0)
+		cli_msg("out of memory"), rc = EXIT_FAIL;
+	else
+		rc = cli_out_paths((const char *const *)outs, opt, o->ncams,
+		                   (const char *const *)in, nin);
+	for (int k = 0; k < o->ncams; k++)
+		free(outs[k]);
+	return rc;
 }
 
 /* A rig's outputs: -o FILE, or -O DIR with one ROS file per camera. */
@@ -698,8 +766,10 @@ static int rig_paths(const options *o)
 		for (int j = 0; j < o->cams[k].nfiles; j++)
 			if (o->cams[k].files[j] != NULL)
 				in[nin++] = o->cams[k].files[j];
-	rc = o->outdir != NULL ? cli_out_check("-O", o->outdir)
-	                       : cli_out_paths(&out, name, 1, in, nin);
+	if (o->outdir == NULL)
+		rc = cli_out_paths(&out, name, 1, in, nin);
+	else if ((rc = cli_out_check("-O", o->outdir)) == 0)
+		rc = ros_targets(o, in, nin);
 	free(in);
 	return rc;
 }
@@ -730,6 +800,7 @@ static int dispatch(options *o, const options *camopt, int argc,
 			o->cams[k].co = x.co;
 			o->cams[k].width = x.width, o->cams[k].height = x.height;
 		}
+		mixed_cameras(o);
 		if (GIVEN(o, O_ALPHA) && (o->ncams != 2 || o->cams[0].width == 0 ||
 		                          o->cams[1].width == 0))
 			return usage_error("--alpha does not apply: the rectification "

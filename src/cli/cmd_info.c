@@ -400,6 +400,12 @@ static int parse_info(int argc, char **argv, info_args *ia)
 		cli_msg("--grid, --depth, --plot and --points go with --sigma-map");
 		return EXIT_USAGE;
 	}
+	if (ia->map && ia->camera != NULL && !ia->have_depth) {
+		cli_msg("--sigma-map of a rig's camera needs --depth Z: its pose is "
+		        "the rig's transform, whose origin (the reference "
+		        "camera's centre) is no working distance");
+		return EXIT_USAGE;
+	}
 	if (ia->map && ia->have_sensor) {
 		cli_msg("--sensor does not go with --sigma-map");
 		return EXIT_USAGE;

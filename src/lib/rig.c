@@ -38,6 +38,9 @@ enum { NS = CC_P_COUNT, LDA = 32 };
  * by the target's motion between instants.
  */
 #define CCI_RIG_SPREAD 3.0
+/* A camera's RMS in the rig above RATIO x its own + FLOOR px: refused. */
+#define CCI_RIG_RMS_RATIO 2.0
+#define CCI_RIG_RMS_FLOOR 0.1
 /* Degrees by which one instant may differ so before it is named. */
 #define CCI_RIG_OUTLIER 5.0
 
@@ -299,7 +302,8 @@ static double median(double *v, int n)
 static cc_status start_transform(const cc_camera *const *pose, int c,
                                  int ninst, double R[3][3], double t[3],
                                  double *spread, double *work,
-                                 const cc_rig_input *in, cc_error *err)
+                                 const cc_rig_input *in, cc_error *doubt,
+                                 cc_error *err)
 {
 	double (*Rs)[3][3] = (double (*)[3][3])work;
 	double *ts = work + 9 * (size_t)ninst;
@@ -355,13 +359,14 @@ static cc_status start_transform(const cc_camera *const *pose, int c,
 		}
 		*spread = median(v, m);
 		if (nout > 0 && *spread <= CCI_RIG_SPREAD)
-			cci_warn(err, "camera %s: at instant %d%s its pose relative to "
-			         "camera %s differs from the other instants' by %.3g "
-			         "degrees: a view of another instant, or the board's "
-			         "corners listed from the other end (a board turned "
-			         "by 180 degrees looks the same)?", in[c].name,
-			         first + 1, nout > 1 ? " and others" : "", in[0].name,
-			         worst);
+			cci_warn(doubt, "camera %s: at instant %d%s its pose relative "
+			         "to camera %s differs from the other instants' by "
+			         "%.3g degrees: a view (%s's or %s's) of another "
+			         "instant, or the board's corners listed from the "
+			         "other end in one of them (a board turned by 180 "
+			         "degrees looks the same)?", in[c].name, first + 1,
+			         nout > 1 ? " and others" : "", in[0].name, worst,
+			         in[c].name, in[0].name);
 	}
 	return CC_OK;
 }
@@ -750,7 +755,9 @@ typedef struct {
 	double (*Rt)[3][4];    /* the transforms' start */
 	double *work, *p;
 	size_t used;
-	int unpaired;          /* the relative poses disagree (warned) */
+	int unpaired;          /* the relative poses disagree */
+	cc_error doubt;        /* why: said only when the fit fails (far,
+	                          noisy views spread the start's poses too) */
 } rig_mem;
 
 static void mem_free(rig *g, rig_mem *m)
@@ -808,9 +815,9 @@ static cc_status setup(const cc_rig_input *in, int ncams, int ninst, rig *g,
 	for (int c = 1; s == CC_OK && c < ncams; c++) {
 		double R[3][3], t[3], spread = 0;
 		s = start_transform(m->pose, c, ninst, R, t, &spread, m->work, in,
-		                    err);
+		                    &m->doubt, err);
 		if (s == CC_OK && spread > CCI_RIG_SPREAD) {
-			cci_warn(err, "camera %s: its pose relative to camera %s "
+			cci_warn(&m->doubt, "camera %s: its pose relative to camera %s "
 			         "differs from instant to instant (by %.3g degrees, "
 			         "median): are the views paired by instant, the k-th "
 			         "view of every camera taken at one instant (or is its "
@@ -832,6 +839,43 @@ static cc_status setup(const cc_rig_input *in, int ncams, int ninst, rig *g,
 		return cci_fail(err, CC_ERR_TOOFEW, NULL, 0,
 		                "%zu points cannot determine the rig's %d "
 		                "parameters", m->used, g->n);
+	return CC_OK;
+}
+
+/* The start's doubts about the views, as warnings of a failed fit. */
+static void say_doubt(const rig_mem *m, cc_error *err)
+{
+	const char *p = m->doubt.warn;
+
+	while (*p != '\0') {
+		size_t len = strcspn(p, "\n");
+		cci_warn(err, "%.*s", (int)len, p);
+		p += len + (p[len] == '\n');
+	}
+}
+
+/*
+ * A rig fits each camera's views with fewer parameters than the camera's
+ * own calibration (the target's poses are shared), so its RMS there is a
+ * little higher.  Much higher means views that do not belong to one rig
+ * (not paired by instant, a board listed from the other end, a mirrored
+ * camera): refused, not returned as a camera.
+ */
+static cc_status consistent(const cc_rig *r, const cc_calib *jc,
+                            const rig_mem *m, cc_error *err)
+{
+	for (int c = 0; c < r->ncams; c++) {
+		double own = jc[c].final.rms, fit = r->cams[c].fit.rms;
+		if (!(fit > CCI_RIG_RMS_RATIO * own + CCI_RIG_RMS_FLOOR))
+			continue;
+		say_doubt(m, err);
+		return cci_fail(err, CC_ERR_DEGENERATE, NULL, 0,
+		                "camera %s: the rig fits its views with an RMS of "
+		                "%.4g px, its own calibration with %.4g px: its "
+		                "views and the other cameras' do not make one rig "
+		                "(paired by instant? the board's corners in the "
+		                "same order?)", r->cams[c].name, fit, own);
+	}
 	return CC_OK;
 }
 
@@ -872,6 +916,7 @@ cc_status cc_calibrate_rig(const cc_rig_input *in, int ncams, int ninst,
 			par.max_iter = in[c].opts.lm.max_iter;
 	s = cc_lm_solve(&pb, m.p, &par, NULL, C, &out->lm);
 	if (s != CC_OK) {
+		say_doubt(&m, err);
 		s = cci_fail(err, s, NULL, 0, "the rig's refinement failed: %s",
 		             cc_strerror(s));
 		goto done;
@@ -884,6 +929,7 @@ cc_status cc_calibrate_rig(const cc_rig_input *in, int ncams, int ninst,
 	                                             (size_t)g.n));
 	results(&g, m.p, out->lm.cov_ok ? C : NULL, m.jc, out, board);
 	if (!out->lm.converged) {
+		say_doubt(&m, err);
 		s = cci_fail(err, CC_ERR_NOCONV, NULL, 0,
 		             "the rig's refinement did not converge (%s after %d "
 		             "iterations)%s", cc_lm_reason_str(out->lm.reason),
@@ -892,6 +938,8 @@ cc_status cc_calibrate_rig(const cc_rig_input *in, int ncams, int ninst,
 		             "the views paired by instant?" : "");
 		goto done;
 	}
+	if ((s = consistent(out, m.jc, &m, err)) != CC_OK)
+		goto done;
 	if (!out->lm.cov_ok)
 		cci_warn(err, "the rig's parameters are not all determined by "
 		         "the data: no uncertainty is reported");
