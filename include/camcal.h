@@ -1125,7 +1125,10 @@ cc_status cc_stereo_rectify(const cc_camera *c1, const cc_camera *c2,
 /*
  * A rig's camera as a calibration result (intrinsics, distortion, the
  * pose from the reference frame, sigma, covariance, fit), for the
- * commands that take one camera.  k < r->ncams.
+ * commands that take one camera.  k < r->ncams.  The reference's
+ * covariance has no pose rows (its transform is fixed): to write it as a
+ * camera file with a pose, which camcal(5) wants to have them, add six
+ * zero rows rx..tz (the command line does).
  */
 void cc_rig_camera_calib(const cc_rig *r, int k, cc_calib *c);
 /* The camera called name, or -1. */

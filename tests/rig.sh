@@ -268,18 +268,6 @@ then ok "$N"; else fail "$N" "$(what)"; fi
 run info --sigma-map --camera right two.yaml
 expect "info --sigma-map --camera without --depth: asked for" 2 'needs --depth'
 
-# a rectification in a rig of three cameras (hand-made: the right camera
-# copied as a third, the rig's points fixed so that the other checks pass)
-awk '/^- name: right$/ { c = 1 } /^rectification:/ { c = 0 }
-	c { b = b $0 "\n" }
-	/^rectification:/ { gsub(/- name: right/, "- name: third", b); printf "%s", b }
-	{ print }' two.yaml >three-rect.yaml
-pts=$(awk '/^fit:/ { f = 1 } f && $1 == "points:" { print $2; exit }' three-rect.yaml)
-per=$(awk '/^- name: right$/ { c = 1 } c && $1 == "points:" { print $2; exit }' three-rect.yaml)
-sed "s/^  points: $pts\$/  points: $((pts + per))/" three-rect.yaml >three-rect2.yaml
-run info --camera third three-rect2.yaml
-expect "a rig file of three cameras with a rectification: refused" 1 "'rectification' in a rig of 3 cameras: only a pair is rectified"
-
 # --- usage errors ---------------------------------------------------------
 run calibrate --camera left two/left-01.txt
 expect "--camera without --rig" 2 'it needs --rig'

@@ -294,6 +294,21 @@ static int load_rig_camera(const char *path, const char *name, cc_calib *c,
 		return -1;
 	}
 	cc_rig_camera_calib(r, k, c);
+	if (c->cov.n > 0 && c->cov.idx[c->cov.n - 1] < CC_P_RX &&
+	    c->cov.n + 6 <= CC_P_ALL) {
+		/* the reference's transform is fixed: zero pose rows, as a
+		   camera file with a pose must have them (camcal(5)) */
+		int n = c->cov.n, m = n + 6;
+		static double C[CC_P_ALL * CC_P_ALL];
+		memset(C, 0, sizeof C);
+		for (int a = 0; a < n; a++)
+			for (int b = 0; b < n; b++)
+				C[a * m + b] = c->cov.C[a * n + b];
+		for (int j = 0; j < 6; j++)
+			c->cov.idx[n + j] = CC_P_RX + j;
+		memcpy(c->cov.C, C, sizeof C);
+		c->cov.n = m;
+	}
 	free(r);
 	return 0;
 }

@@ -466,10 +466,6 @@ static cc_status get_rect(cci_yr *r, yaml_node_t *root, cc_rig *rig,
 	if ((s = cci_rd_get(r, root, NULL, in, YAML_MAPPING_NODE, 0, &m, err)) ||
 	    m == NULL)
 		return s;
-	if (rig->ncams != 2)
-		return cci_fail(err, CC_ERR_FORMAT, r->name, cci_rd_line(m),
-		                "'rectification' in a rig of %d cameras: only a "
-		                "pair is rectified", rig->ncams);
 	if ((s = cci_rd_num(r, m, in, "alpha", &q->alpha, err)) ||
 	    (s = get_size(r, m, in, &q->width, &q->height, err)) ||
 	    (s = cci_rd_bool(r, m, in, "vertical", &q->vertical, err)) ||

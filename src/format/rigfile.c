@@ -54,21 +54,6 @@ void cc_rig_camera_calib(const cc_rig *r, int k, cc_calib *c)
 	memcpy(c->sigma, rc->sigma, sizeof c->sigma);
 	c->sigma_fy = rc->sigma_fy;
 	c->cov = rc->cov;
-	if (c->cov.n > 0 && c->cov.idx[c->cov.n - 1] < CC_P_RX &&
-	    c->cov.n + 6 <= CC_P_ALL) {
-		/* the reference's transform is fixed: its pose rows are zero,
-		   as a camera file with a pose has them (camcal(5)) */
-		int n = c->cov.n, m = n + 6;
-		double C[CC_P_ALL * CC_P_ALL];
-		memset(C, 0, sizeof C);
-		for (int a = 0; a < n; a++)
-			for (int b = 0; b < n; b++)
-				C[a * m + b] = rc->cov.C[a * n + b];
-		for (int j = 0; j < 6; j++)
-			c->cov.idx[n + j] = CC_P_RX + j;
-		memcpy(c->cov.C, C, sizeof C);
-		c->cov.n = m;
-	}
 	memcpy(c->camera_name, rc->name, sizeof rc->name);
 	c->camera_name[sizeof rc->name - 1] = '\0';
 }
