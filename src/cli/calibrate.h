@@ -76,6 +76,8 @@ int calibrate_rig(const options *o);
 void check_size(const options *o, const cc_corr *p, size_t n,
                 const char *name);
 
+/* DIR/NAME.yaml for the first len bytes of name (malloc'd, or NULL). */
+char *dir_yaml(const char *dir, const char *name, size_t len);
 /* DIR/NAME.yaml for input path (NAME its base name without extension). */
 char *batch_path(const char *dir, const char *path);
 

@@ -166,15 +166,10 @@ static int rig_write(const options *o, const cc_rig *r)
 	memset(&err, 0, sizeof err);
 	for (int k = 0; k < n && rc == 0; k++) {
 		char *path = NULL;
-		if (o->format == CC_FMT_ROS) {
-			size_t dl = strlen(o->outdir);
-			while (dl > 1 && o->outdir[dl - 1] == '/')
-				dl--;
-			if ((path = malloc(dl + strlen(r->cams[k].name) + 7)) == NULL)
-				return cli_msg("out of memory"), -1;
-			sprintf(path, "%.*s%s%s.yaml", (int)dl, o->outdir,
-			        o->outdir[dl - 1] == '/' ? "" : "/", r->cams[k].name);
-		}
+		if (o->format == CC_FMT_ROS &&
+		    (path = dir_yaml(o->outdir, r->cams[k].name,
+		                     strlen(r->cams[k].name))) == NULL)
+			return cli_msg("out of memory"), -1;
 		rc = cli_out_open(&out[k], path != NULL ? path
 		                           : o->output ? o->output : "-");
 		free(path);

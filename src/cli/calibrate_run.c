@@ -338,22 +338,28 @@ int calibrate_joint(const options *o, int nfiles, char **files)
 	return rc;
 }
 
-char *batch_path(const char *dir, const char *path)
+char *dir_yaml(const char *dir, const char *name, size_t len)
 {
-	const char *base = strrchr(path, '/'), *dot;
-	size_t len, dl = strlen(dir);
+	size_t dl = strlen(dir);
 	char *out;
 
-	base = base ? base + 1 : path;
-	dot = strrchr(base, '.');
-	len = dot && dot != base ? (size_t)(dot - base) : strlen(base);
 	while (dl > 1 && dir[dl - 1] == '/')
 		dl--; /* "cams/" and "cams" name one directory */
 	out = malloc(dl + len + 8);
 	if (out != NULL)
 		sprintf(out, "%.*s%s%.*s.yaml", (int)dl, dir,
-		        dir[dl - 1] == '/' ? "" : "/", (int)len, base);
+		        dir[dl - 1] == '/' ? "" : "/", (int)len, name);
 	return out;
+}
+
+char *batch_path(const char *dir, const char *path)
+{
+	const char *base = strrchr(path, '/'), *dot;
+
+	base = base ? base + 1 : path;
+	dot = strrchr(base, '.');
+	return dir_yaml(dir, base, dot && dot != base ? (size_t)(dot - base)
+	                                              : strlen(base));
 }
 
 /* One line of the batch table; file names escaped (tabs, newlines). */

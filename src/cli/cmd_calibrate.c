@@ -715,19 +715,13 @@ static int ros_targets(const options *o, const char **in, int nin)
 {
 	char *outs[CC_RIG_MAXCAMS];
 	const char *opt[CC_RIG_MAXCAMS];
-	size_t dl = strlen(o->outdir);
 	int rc = 0;
 
-	while (dl > 1 && o->outdir[dl - 1] == '/')
-		dl--;
 	for (int k = 0; k < o->ncams; k++) {
-		outs[k] = malloc(dl + strlen(o->cams[k].name) + 7);
+		outs[k] = dir_yaml(o->outdir, o->cams[k].name,
+		                   strlen(o->cams[k].name));
 		opt[k] = "-O";
-		if (outs[k] == NULL)
-			rc = -1;
-		else
-			sprintf(outs[k], "%.*s%s%s.yaml", (int)dl, o->outdir,
-			        o->outdir[dl - 1] == '/' ? "" : "/", o->cams[k].name);
+		rc |= outs[k] == NULL ? -1 : 0;
 	}
 	if (rc != 0)
 		cli_msg("out of memory"), rc = EXIT_FAIL;

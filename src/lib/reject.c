@@ -9,7 +9,7 @@
 #include "internal.h"
 #include "robust.h"
 
-static int cmp_double(const void *a, const void *b)
+int cci_cmp_double(const void *a, const void *b)
 {
 	double x = *(const double *)a, y = *(const double *)b;
 
@@ -26,7 +26,7 @@ double cci_robust_scale(double *e, size_t n)
 	 */
 	if (n == 0)
 		return 0;
-	qsort(e, n, sizeof *e, cmp_double);
+	qsort(e, n, sizeof *e, cci_cmp_double);
 	return 1.2011224087864498 * e[n / 2];
 }
 

@@ -29,6 +29,7 @@
 #include "rotation.h"
 #include "cov.h"
 #include "rig.h"
+#include "robust.h"
 
 enum { NS = CC_P_COUNT, LDA = 32 };
 /*
@@ -273,7 +274,7 @@ static int medoid_rotation(double (*R)[3][3], int n)
 					          R[a][1][i] * R[b][1][j] +
 					          R[a][2][i] * R[b][2][j];
 			cc_rotation_log(&D[0][0], w);
-			s += sqrt(cci_dot3(w, w));
+			s += cci_norm3(w);
 		}
 		if (s < bs)
 			bs = s, best = a;
@@ -281,16 +282,9 @@ static int medoid_rotation(double (*R)[3][3], int n)
 	return best;
 }
 
-static int cmp_double(const void *a, const void *b)
-{
-	double x = *(const double *)a, y = *(const double *)b;
-
-	return (x > y) - (x < y);
-}
-
 static double median(double *v, int n)
 {
-	qsort(v, (size_t)n, sizeof *v, cmp_double);
+	qsort(v, (size_t)n, sizeof *v, cci_cmp_double);
 	return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
 }
 
@@ -352,7 +346,7 @@ static cc_status start_transform(const cc_camera *const *pose, int c,
 				for (int y = 0; y < 3; y++)
 					D[x][y] = cci_dot3(Rs[k][x], R[y]);
 			cc_rotation_log(&D[0][0], w);
-			v[k] = cci_deg(sqrt(cci_dot3(w, w)));
+			v[k] = cci_deg(cci_norm3(w));
 			if (v[k] > CCI_RIG_OUTLIER && nout++ == 0)
 				first = i, worst = v[k];
 			k++;
@@ -476,7 +470,7 @@ static void cam_uncertainty(const rig *g, int c, const double *p,
 		}
 	}
 	if (k->ext >= 0 && cv->n > 0) {
-		double b = sqrt(cci_dot3(t, t)), v = 0;
+		double b = cci_norm3(t), v = 0;
 		int o = nr - 6;
 		for (int i = 0; i < 6; i++)
 			out->sigma_pose[i] = sqrt(cv->C[(o + i) * nr + o + i]);
@@ -714,7 +708,7 @@ static void results(const rig *g, const double *p, const double *C,
 		memcpy(rc->cam.dist.k, full + CC_P_D0, sizeof rc->cam.dist.k);
 		cam_pose(g, c, p, rc->cam.R, rc->cam.t, Jl);
 		rc->cam.width = g->in[c].width, rc->cam.height = g->in[c].height;
-		rc->baseline = sqrt(cci_dot3(rc->cam.t, rc->cam.t));
+		rc->baseline = cci_norm3(rc->cam.t);
 		cam_uncertainty(g, c, p, C, rc);
 		for (int i = 0; i < g->ninst; i++) {
 			const cc_view_data *vd = &g->in[c].views[i];

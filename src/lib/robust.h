@@ -61,6 +61,9 @@ cc_status cci_ransac(const cc_corr *pts, size_t n, const cci_ransac_par *par,
                      unsigned char *mask, cci_ransac_stats *st,
                      cc_error *err);
 
+/* qsort's order of doubles, ascending. */
+int cci_cmp_double(const void *a, const void *b);
+
 /*
  * The RMS point error implied by the median of e[0..n) (reordered):
  * 1.2011 x the median for isotropic Gaussian noise (design §8).
