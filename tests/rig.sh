@@ -268,6 +268,19 @@ then ok "$N"; else fail "$N" "$(what)"; fi
 run info --sigma-map --camera right two.yaml
 expect "info --sigma-map --camera without --depth: asked for" 2 'needs --depth'
 
+# a camera file or a rig file from a FIFO: read once (it cannot be opened
+# and read again), tried as a rig and then as a camera
+mkfifo cam.fifo
+cat "$ROOT/data/sample_truth.yaml" >cam.fifo &
+run project cam.fifo pts.txt
+wait
+N="project of a camera file from a FIFO"
+if [ "$rc" -eq 0 ] && [ "$(wc -l <out)" -eq 2 ]; then ok "$N"; else fail "$N" "$(what)"; fi
+cat two.yaml >cam.fifo &
+run project cam.fifo pts.txt
+wait
+expect "project of a rig file from a FIFO: its cameras named" 1 'a rig of 2 cameras (left, right)'
+
 # --- usage errors ---------------------------------------------------------
 run calibrate --camera left two/left-01.txt
 expect "--camera without --rig" 2 'it needs --rig'

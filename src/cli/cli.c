@@ -314,75 +314,114 @@ static int load_rig_camera(const char *path, const char *name, cc_calib *c,
 }
 
 /*
- * The rig at path (not standard input, which cannot be read twice): 1 and
- * *r (malloc'd) when it is one; 0 when the file is not a rig's layout
- * (read it as a camera); -1 after a message when it is a rig's, broken,
- * so that a damaged rig is never read as its first camera.
+ * The bytes of path ("-": standard input), read once: a file is tried as
+ * a rig and then as a camera, and a pipe or FIFO cannot be opened and
+ * read a second time.  At most one byte more than the readers' limit is
+ * kept, so that they still refuse a larger file.  NULL after a message.
  */
-int cli_try_rig(const char *path, cc_rig **r)
+static char *read_file(const char *path, size_t *len)
 {
+	size_t cap = ((size_t)1 << 20) + 1, n = 0;
+	char *buf = malloc(cap);
+	FILE *f = stdin;
+
+	if (buf == NULL)
+		return cli_msg("out of memory"), NULL;
+	if (strcmp(path, "-") != 0) /* a FIFO's open may be interrupted */
+		while ((f = fopen(path, "rb")) == NULL && errno == EINTR)
+			;
+	if (f == NULL) {
+		cli_msg("%s: cannot open: %s", path, strerror(errno));
+		free(buf);
+		return NULL;
+	}
+	while (n < cap && !ferror(f) && !feof(f))
+		n += fread(buf + n, 1, cap - n, f);
+	if (ferror(f)) {
+		cli_msg("%s: cannot read: %s", cli_display_name(path),
+		        strerror(errno));
+		free(buf);
+		buf = NULL;
+	}
+	if (f != stdin)
+		fclose(f);
+	*len = n;
+	return buf;
+}
+
+int cli_load_any(const char *path, cc_rig **r, cc_calib **c, cc_format *fmt)
+{
+	const char *name = strcmp(path, "-") == 0 ? "<stdin>" : path;
+	size_t len;
+	char *buf = read_file(path, &len);
+	FILE *f = buf != NULL ? fmemopen(buf, len, "rb") : NULL;
 	cc_error err;
 	cc_status s;
+	int rc = -1;
 
-	*r = NULL;
-	if (cli_is_stdin(path))
-		return 0;
-	if ((*r = malloc(sizeof **r)) == NULL)
-		return cli_msg("out of memory"), -1;
+	*r = NULL, *c = NULL;
+	if (buf != NULL && f == NULL)
+		cli_msg("%s: %s", cli_display_name(path), strerror(errno));
+	if (f == NULL)
+		goto done;
 	memset(&err, 0, sizeof err);
-	if ((s = cc_rig_load(path, *r, NULL, &err)) == CC_OK) {
-		cli_warnings(&err);
-		return 1;
+	if ((*r = malloc(sizeof **r)) == NULL ||
+	    (*c = malloc(sizeof **c)) == NULL) {
+		cli_msg("out of memory");
+		goto done;
 	}
-	free(*r);
-	*r = NULL;
-	if (err.why == CC_WHY_NOT_RIG)
-		return 0;
-	cli_error(&err, s, cli_display_name(path));
-	return -1;
+	if ((s = cc_rig_read(f, name, *r, fmt, &err)) == CC_OK) {
+		rc = 1;
+	} else if (err.why != CC_WHY_NOT_RIG) {
+		cli_error(&err, s, cli_display_name(path)); /* a broken rig */
+		goto done;
+	} else {
+		rewind(f);
+		memset(&err, 0, sizeof err);
+		if ((s = cc_camera_read(f, name, *c, fmt, &err)) != CC_OK) {
+			cli_error(&err, s, cli_display_name(path));
+			goto done;
+		}
+		rc = 0;
+	}
+	cli_warnings(&err);
+done:
+	if (rc != 1)
+		free(*r), *r = NULL;
+	if (rc != 0)
+		free(*c), *c = NULL;
+	if (f != NULL)
+		fclose(f);
+	free(buf);
+	return rc;
 }
 
 cc_calib *cli_load_camera_named(const char *path, const char *name,
                                 cc_format *fmt)
 {
-	cc_calib *c = malloc(sizeof *c);
-	cc_error err;
-	cc_status s;
-	cc_rig *r;
-	int rig;
+	cc_calib *c = NULL;
+	cc_rig *r = NULL;
+	char names[512];
 
-	if (c == NULL) {
-		cli_msg("out of memory");
-		return NULL;
-	}
 	if (name != NULL) {
+		if ((c = malloc(sizeof *c)) == NULL) {
+			cli_msg("out of memory");
+			return NULL;
+		}
 		if (load_rig_camera(path, name, c, fmt) != 0) {
 			free(c);
 			return NULL;
 		}
 		return c;
 	}
-	if ((rig = cli_try_rig(path, &r)) != 0) {
-		if (rig > 0) {
-			char names[512];
-			rig_names(r, names, sizeof names);
-			cli_msg("%s: a rig of %d cameras (%s): choose one with "
-			        "--camera NAME (a command without it takes one "
-			        "written by camcal convert --camera NAME)",
-			        cli_display_name(path), r->ncams, names);
-		}
+	if (cli_load_any(path, &r, &c, fmt) == 1) {
+		rig_names(r, names, sizeof names);
+		cli_msg("%s: a rig of %d cameras (%s): choose one with --camera "
+		        "NAME (a command without it takes one written by camcal "
+		        "convert --camera NAME)", cli_display_name(path), r->ncams,
+		        names);
 		free(r);
-		free(c);
-		return NULL;
 	}
-	memset(&err, 0, sizeof err);
-	s = cc_camera_load(path, c, fmt, &err);
-	if (s != CC_OK) {
-		cli_error(&err, s, cli_display_name(path));
-		free(c);
-		return NULL;
-	}
-	cli_warnings(&err);
 	return c;
 }
 

@@ -81,11 +81,12 @@ cc_calib *cli_load_camera(const char *path, cc_format *fmt);
 cc_calib *cli_load_camera_named(const char *path, const char *name,
                                 cc_format *fmt);
 /*
- * The rig at path: 1 and a malloc'd *r; 0 when it is not a rig's file
- * (or standard input); -1 after a message for a rig's file that is
- * broken.
+ * The file at path ("-": standard input), read once, as a rig (1 and a
+ * malloc'd *r) or, when it is not a rig's layout, as a camera (0 and a
+ * malloc'd *c); -1 after a message, a broken rig's file included (never
+ * read as its first camera).
  */
-int cli_try_rig(const char *path, cc_rig **r);
+int cli_load_any(const char *path, cc_rig **r, cc_calib **c, cc_format *fmt);
 /*
  * A warning when rig r goes to Kalibr's or ROS's layout (which take
  * metres) with a baseline above 10 of the target's units.

@@ -44,40 +44,45 @@ static int set_size(cc_calib *c, const char *path, const int size[2])
 }
 
 /*
- * A rig's file, whole, into another rig layout; -1 when path is not a
- * rig (convert it as a camera), else the exit status.
+ * Rig r in layout fmt (camera k for ROS) to output: the exit status.  A
+ * refusal is about the rig (name the input), a write error about the
+ * output.
  */
-static int convert_rig(const char *path, cc_format fmt, const char *output,
-                       const int size[2])
+static int write_rig(const cc_rig *r, cc_format fmt, int k, const char *path,
+                     const char *output)
 {
-	cc_rig *r;
 	cli_out out;
 	cc_error err;
 	cc_status s;
-	int rc = EXIT_FAIL, rig = cli_try_rig(path, &r);
 
-	if (rig <= 0)
-		return rig == 0 ? -1 : EXIT_FAIL;
+	if (cli_out_open(&out, output) != 0)
+		return EXIT_FAIL;
 	memset(&err, 0, sizeof err);
-	if (size[0] != 0)
-		rc = EXIT_USAGE, cli_msg("--image-size does not apply to a rig: "
-		                         "its cameras carry their sizes");
-	else if (fmt == CC_FMT_ROS)
+	cli_rig_units(fmt, r);
+	if ((s = cc_rig_write(out.f, r, fmt, k, &err)) != CC_OK) {
+		cli_out_abort(&out);
+		cli_error(&err, s, s == CC_ERR_IO ? (output ? output : "<stdout>")
+		                                  : cli_display_name(path));
+		return EXIT_FAIL;
+	}
+	return cli_out_commit(&out) == 0 ? EXIT_OK : EXIT_FAIL;
+}
+
+/* A rig's file, whole, into another rig layout. */
+static int convert_rig(const cc_rig *r, const char *path, cc_format fmt,
+                       const char *output, const int size[2])
+{
+	if (size[0] != 0) {
+		cli_msg("--image-size does not apply to a rig: its cameras carry "
+		        "their sizes");
+		return EXIT_USAGE;
+	}
+	if (fmt == CC_FMT_ROS) {
 		cli_msg("%s: ROS files are per camera: convert --camera NAME",
 		        cli_display_name(path));
-	else if (cli_out_open(&out, output) == 0) {
-		cli_rig_units(fmt, r);
-		if ((s = cc_rig_write(out.f, r, fmt, 0, &err)) != CC_OK) {
-			cli_out_abort(&out);
-			cli_error(&err, s, s == CC_ERR_IO ? (output ? output
-			                                            : "<stdout>")
-			                                  : cli_display_name(path));
-		} else if (cli_out_commit(&out) == 0) {
-			rc = EXIT_OK;
-		}
+		return EXIT_FAIL;
 	}
-	free(r);
-	return rc;
+	return write_rig(r, fmt, 0, path, output);
 }
 
 /*
@@ -89,7 +94,6 @@ static int rig_camera_ros(const char *path, const char *camera,
                           const char *output)
 {
 	cc_rig *r = malloc(sizeof *r);
-	cli_out out;
 	cc_error err;
 	cc_status s;
 	int k, rc = EXIT_FAIL;
@@ -97,22 +101,13 @@ static int rig_camera_ros(const char *path, const char *camera,
 	if (r == NULL)
 		return cli_msg("out of memory"), EXIT_FAIL;
 	memset(&err, 0, sizeof err);
-	if ((s = cc_rig_load(path, r, NULL, &err)) != CC_OK) {
+	if ((s = cc_rig_load(path, r, NULL, &err)) != CC_OK)
 		cli_error(&err, s, cli_display_name(path));
-	} else if ((k = cc_rig_find(r, camera)) < 0) {
+	else if ((k = cc_rig_find(r, camera)) < 0)
 		cli_msg("%s: no camera '%s' in the rig", cli_display_name(path),
 		        camera);
-	} else if (cli_out_open(&out, output) == 0) {
-		cli_rig_units(CC_FMT_ROS, r);
-		if ((s = cc_rig_write(out.f, r, CC_FMT_ROS, k, &err)) != CC_OK) {
-			cli_out_abort(&out);
-			cli_error(&err, s, s == CC_ERR_IO ? (output ? output
-			                                            : "<stdout>")
-			                                  : cli_display_name(path));
-		} else if (cli_out_commit(&out) == 0) {
-			rc = EXIT_OK;
-		}
-	}
+	else
+		rc = write_rig(r, CC_FMT_ROS, k, path, output);
 	free(r);
 	return rc;
 }
@@ -126,13 +121,21 @@ static int convert(const char *path, const char *camera, cc_format fmt,
 	cc_status s;
 	int rc = EXIT_FAIL;
 
-	if (camera == NULL && (rc = convert_rig(path, fmt, output, size)) >= 0)
-		return rc;
 	if (camera != NULL && fmt == CC_FMT_ROS && size[0] == 0)
 		return rig_camera_ros(path, camera, output);
-	rc = EXIT_FAIL;
-	if ((c = cli_load_camera_named(path, camera, NULL)) == NULL)
+	if (camera == NULL) {
+		cc_rig *r;
+		int any = cli_load_any(path, &r, &c, NULL);
+		if (any == 1) {
+			rc = convert_rig(r, path, fmt, output, size);
+			free(r);
+			return rc;
+		}
+		if (any < 0)
+			return EXIT_FAIL;
+	} else if ((c = cli_load_camera_named(path, camera, NULL)) == NULL) {
 		return EXIT_FAIL;
+	}
 	if (set_size(c, path, size) != 0)
 		goto done;
 	memset(&err, 0, sizeof err);
