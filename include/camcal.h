@@ -452,7 +452,9 @@ typedef struct {
 	 * pose per view).  When set (and there are two blocks or more),
 	 * steps eliminate the blocks (Schur complement) instead of factoring
 	 * the whole matrix, and cov receives only its leading shared block
-	 * (the rest is zero).  Zero for a dense problem.
+	 * (the rest is zero).  The solver then zeroes only the blocks
+	 * before each call: the callback must leave the rest of JtJ alone
+	 * (it stays zero).  Zero for a dense problem.
 	 */
 	int arrow_shared, arrow_block;
 } cc_lm_problem;

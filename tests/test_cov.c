@@ -11,6 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <lapacke.h>
+
 #include "cov.h"
 #include "testutil.h"
 #include "suite_main.h"
@@ -629,6 +631,67 @@ START_TEST(test_monte_carlo_joint)
 }
 END_TEST
 
+/*
+ * The arrow solver by blocks against LAPACK's dense Cholesky on random
+ * positive definite arrow matrices (J^T J of a random J with the arrow's
+ * zeros), and its condition estimate against dpocon's.
+ */
+START_TEST(test_arrow_blocks)
+{
+	static const int shape[][2] = { { 0, 2 }, { 3, 2 }, { 6, 5 },
+	                                { 12, 9 } };
+	int ns = shape[_i][0], nb = shape[_i][1], nf = ns + 6 * nb, nr = 3;
+	size_t nn = (size_t)nf * (size_t)nf;
+	double *H = calloc(4 * nn + 2 * (size_t)nf * nr, sizeof *H);
+	double *D = H + nn, *F = D + nn, *J = F + nn, *B = J + nn;
+	double *X = B + (size_t)nf * nr, anorm = 0, rc_arrow, rc_dense;
+	tu_rng r;
+
+	ck_assert_ptr_nonnull(H);
+	tu_seed(&r, 42 + (uint64_t)_i);
+	/* nf rows of J per block, each touching the shared columns and one
+	   block's; H = J^T J */
+	for (int row = 0; row < nf; row++) {
+		double jr[80] = { 0 }; /* nf <= 80 */
+		int k = row % (nb > 0 ? nb : 1), o = ns + 6 * k;
+		for (int c = 0; c < ns; c++)
+			jr[c] = tu_uniform(&r, -1, 1);
+		for (int c = 0; c < 6; c++)
+			jr[o + c] = tu_uniform(&r, -1, 1) * (1 + 100 * (c == 3));
+		for (int a = 0; a < nf; a++)
+			for (int b = 0; b < nf; b++)
+				H[a + (size_t)nf * b] += jr[a] * jr[b];
+	}
+	for (int a = 0; a < nf; a++)
+		H[a + (size_t)nf * a] += 1e-3; /* well away from singular */
+	for (int c = 0; c < nf * nr; c++)
+		B[c] = X[c] = tu_uniform(&r, -1, 1);
+	memcpy(D, H, nn * sizeof *D);
+	memcpy(F, H, nn * sizeof *F);
+	for (int j = 0; j < nf; j++) {
+		double col = 0;
+		for (int i = 0; i < nf; i++)
+			col += fabs(H[i + (size_t)nf * j]);
+		anorm = fmax(anorm, col);
+	}
+	ck_assert_int_eq(LAPACKE_dposv(LAPACK_COL_MAJOR, 'U', nf, nr, D, nf, B,
+	                               nf), 0);
+	ck_assert_int_eq(cci_cov_arrow_factor(F, nf, ns), 0);
+	ck_assert_int_eq(cci_cov_arrow_apply(F, nf, ns, X, nr), 0);
+	ck_assert_double_le(tu_reldiff(X, B, nf * nr, 1e-12), 1e-10);
+	ck_assert_int_eq(LAPACKE_dpocon(LAPACK_COL_MAJOR, 'U', nf, D, nf, anorm,
+	                                &rc_dense), 0);
+	ck_assert_int_eq(cci_cov_arrow_rcond(F, nf, ns, anorm, &rc_arrow), 0);
+	ck_assert(rc_dense > 0);
+	/* the same estimator on the same matrix: equal but for rounding */
+	ck_assert_double_le(fabs(rc_arrow / rc_dense - 1), 1e-8);
+	/* and cci_cov_arrow_solve is the two steps */
+	memcpy(F, H, nn * sizeof *F);
+	ck_assert_int_eq(cci_cov_arrow_solve(F, nf, ns, X, nr), 0);
+	free(H);
+}
+END_TEST
+
 static Suite *cov_suite(void)
 {
 	Suite *s = suite_create("cov");
@@ -643,6 +706,7 @@ static Suite *cov_suite(void)
 	tcase_add_test(t, test_monte_carlo_single);
 	tcase_add_test(t, test_monte_carlo_joint);
 	tcase_add_test(t, test_diff_vs_sigma);
+	tcase_add_loop_test(t, test_arrow_blocks, 0, 4);
 	tcase_set_timeout(t, 120);
 	suite_add_tcase(s, t);
 	return s;

@@ -43,52 +43,58 @@ static int chol_solve(int n, const double *a, int ld, int nrhs, double *b,
 }
 
 /*
- * X = H^-1 B by blocks: H (nf x nf, column-major, destroyed) has the arrow
- * shape of design §4.5, ns shared parameters then blocks of 6.  With
- * V_k the pose blocks and W_k the couplings: Y_k = V_k^-1 W_k^T,
- * S = U - sum W_k Y_k, X_s = S^-1 (B_s - sum W_k V_k^-1 B_k),
- * X_k = V_k^-1 B_k - Y_k X_s.  B is nf x nrhs and becomes X.
+ * The factor of H by blocks (design §4.5): ns shared parameters, then
+ * blocks of 6.  With V_k the pose blocks and W_k the couplings:
+ * Y_k = V_k^-1 W_k^T (kept in the lower coupling block),
+ * S = U - sum W_k Y_k (its Cholesky factor in the upper shared block)
+ * and each V_k's factor in place.
  */
-int cci_cov_arrow_solve(double *H, int nf, int ns, double *B, int nrhs)
+int cci_cov_arrow_factor(double *H, int nf, int ns)
 {
 	int nb = (nf - ns) / 6;
-	double *Y = malloc(((size_t)6 * (size_t)(ns > 0 ? ns : 1)) * sizeof *Y);
-	int bad = Y == NULL || nf != ns + 6 * nb;
+	int bad = nf != ns + 6 * nb;
 
 	for (int k = 0; k < nb && !bad; k++) {
 		int o = ns + 6 * k;
-		double *V = &CM(H, nf, o, o), *Bk = &CM(B, nf, o, 0);
-		if (chol(6, V, nf)) {
-			bad = 1;
-			break;
-		}
-		for (int i = 0; i < 6; i++)   /* Y = W_k^T, then V^-1 W_k^T */
-			for (int j = 0; j < ns; j++)
-				Y[i + 6 * j] = CM(H, nf, o + i, j);
-		bad |= ns > 0 && chol_solve(6, V, nf, ns, Y, 6);
-		bad |= chol_solve(6, V, nf, nrhs, Bk, nf); /* V^-1 B_k */
-		for (int i = 0; i < ns; i++) {
+		double *V = &CM(H, nf, o, o), *Y = &CM(H, nf, o, 0);
+		if (chol(6, V, nf) || (ns > 0 && chol_solve(6, V, nf, ns, Y, nf)))
+			return -1;
+		for (int i = 0; i < ns; i++)
 			for (int j = 0; j <= i; j++) {
 				double s = 0;
 				for (int a = 0; a < 6; a++)
-					s += CM(H, nf, j, o + a) * Y[a + 6 * i];
+					s += CM(H, nf, j, o + a) * CM(H, nf, o + a, i);
 				CM(H, nf, j, i) -= s;
 			}
+	}
+	return bad || (ns > 0 && chol(ns, H, nf)) ? -1 : 0;
+}
+
+/*
+ * B = H^-1 B with H's factor: X_s = S^-1 (B_s - sum W_k V_k^-1 B_k),
+ * X_k = V_k^-1 B_k - Y_k X_s.  B is nf x nrhs (leading dimension nf).
+ */
+int cci_cov_arrow_apply(const double *H, int nf, int ns, double *B,
+                        int nrhs)
+{
+	int nb = (nf - ns) / 6;
+
+	for (int k = 0; k < nb; k++) {
+		int o = ns + 6 * k;
+		if (chol_solve(6, &CM(H, nf, o, o), nf, nrhs, &CM(B, nf, o, 0),
+		               nf))
+			return -1;
+		for (int i = 0; i < ns; i++)
 			for (int c = 0; c < nrhs; c++) {
 				double s = 0;
 				for (int a = 0; a < 6; a++)
 					s += CM(H, nf, i, o + a) * CM(B, nf, o + a, c);
 				CM(B, nf, i, c) -= s;
 			}
-		}
-		/* keep Y_k in the (unused) lower coupling block W_k^T */
-		for (int i = 0; i < 6; i++)
-			for (int j = 0; j < ns; j++)
-				CM(H, nf, o + i, j) = Y[i + 6 * j];
 	}
-	if (!bad && ns > 0)
-		bad = chol(ns, H, nf) || chol_solve(ns, H, nf, nrhs, B, nf);
-	for (int k = 0; k < nb && !bad; k++) {
+	if (ns > 0 && chol_solve(ns, H, nf, nrhs, B, nf))
+		return -1;
+	for (int k = 0; k < nb; k++) {
 		int o = ns + 6 * k;
 		for (int i = 0; i < 6; i++)
 			for (int c = 0; c < nrhs; c++) {
@@ -98,8 +104,36 @@ int cci_cov_arrow_solve(double *H, int nf, int ns, double *B, int nrhs)
 				CM(B, nf, o + i, c) -= s;
 			}
 	}
-	free(Y);
+	return 0;
+}
+
+int cci_cov_arrow_rcond(const double *H, int nf, int ns, double anorm,
+                        double *rc)
+{
+	double est = 0, *v = malloc(2 * (size_t)nf * sizeof *v +
+	                            (size_t)nf * sizeof(lapack_int));
+	double *x = v + nf;
+	lapack_int kase = 0, isave[3], *isgn = (lapack_int *)(x + nf);
+	int bad = v == NULL;
+
+	*rc = 0;
+	/* H^-1 is symmetric: both of dlacn2's products are a solve */
+	do {
+		if (bad)
+			break;
+		LAPACKE_dlacn2_work(nf, v, x, isgn, &est, &kase, isave);
+		bad = kase != 0 && cci_cov_arrow_apply(H, nf, ns, x, 1) != 0;
+	} while (kase != 0);
+	free(v);
+	if (!bad && est > 0 && anorm > 0)
+		*rc = 1 / (anorm * est);
 	return bad ? -1 : 0;
+}
+
+int cci_cov_arrow_solve(double *H, int nf, int ns, double *B, int nrhs)
+{
+	return cci_cov_arrow_factor(H, nf, ns) != 0 ||
+	       cci_cov_arrow_apply(H, nf, ns, B, nrhs) != 0 ? -1 : 0;
 }
 
 /* [a]x b for the pose rows: d Xc / d r = -[Xc - t]x, d Xc / d dt = I. */

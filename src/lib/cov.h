@@ -15,6 +15,18 @@
  * memory fails).
  */
 int cci_cov_arrow_solve(double *H, int nf, int ns, double *B, int nrhs);
+/* The same in two steps: factor H in place (0, or -1 as above), then
+   B = H^-1 B with the factor, as often as needed. */
+int cci_cov_arrow_factor(double *H, int nf, int ns);
+int cci_cov_arrow_apply(const double *H, int nf, int ns, double *B,
+                        int nrhs);
+/*
+ * The reciprocal 1-norm condition number of H from its factor and
+ * anorm = |H|_1, estimated as LAPACK's dpocon does (Higham's dlacn2, its
+ * solves by blocks); 0, or -1 when a solve or memory fails.
+ */
+int cci_cov_arrow_rcond(const double *H, int nf, int ns, double anorm,
+                        double *rc);
 
 /*
  * Whether C (n x n, row-major) can be a covariance (design §4.13): 0;

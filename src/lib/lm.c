@@ -31,6 +31,7 @@
 #include <lapacke.h>
 
 #include "internal.h"
+#include "lm.h"
 
 typedef struct {
 	const cc_lm_problem *pb;
@@ -221,6 +222,38 @@ static int eval_sse(lm_ws *w, const double *p, double *r, double *sse)
 	return isfinite(*sse) ? 0 : 1;
 }
 
+static int arrow(const lm_ws *w)
+{
+	const cc_lm_problem *pb = w->pb;
+
+	/* two blocks at least: the elimination's scratch lives in F */
+	return !w->dense && pb->arrow_block > 0 && pb->arrow_shared >= 0 &&
+	       w->n - pb->arrow_shared >= 2 * pb->arrow_block &&
+	       (w->n - pb->arrow_shared) % pb->arrow_block == 0;
+}
+
+/*
+ * Zero the normal matrix a before the callback accumulates into it.  With
+ * arrow structure only the shared rows and columns and the diagonal
+ * blocks: the rest was zeroed once (cci_lm_solve) and the callback never
+ * writes there, and at a thousand views the rest is 99% of the matrix.
+ */
+static void clear_normal(const lm_ws *w, double *a)
+{
+	int n = w->n, ns = w->pb->arrow_shared, b = w->pb->arrow_block;
+
+	if (!arrow(w)) {
+		memset(a, 0, sizeof(double) * (size_t)n * (size_t)n);
+		return;
+	}
+	memset(a, 0, sizeof(double) * (size_t)n * (size_t)ns);
+	for (int o = ns; o < n; o += b)
+		for (int j = o; j < o + b; j++) {
+			memset(&CM(a, n, 0, j), 0, sizeof(double) * (size_t)ns);
+			memset(&CM(a, n, o, j), 0, sizeof(double) * (size_t)b);
+		}
+}
+
 /*
  * Linearise at p: g = J^T r, diag(A) (and A itself in normal form; in
  * dense form the QR of J is kept in w->J / w->tau with qtr = Q^T r).
@@ -230,7 +263,7 @@ static int linearise(lm_ws *w, const double *p, double *sse)
 	int n = w->n, m = w->m;
 
 	if (!w->dense) {
-		memset(w->A, 0, sizeof(double) * (size_t)n * (size_t)n);
+		clear_normal(w, w->A);
 		memset(w->g, 0, sizeof(double) * (size_t)n);
 		if (w->pb->normal(p, sse, w->A, w->g, w->pb->ctx) != 0)
 			return 1;
@@ -265,16 +298,6 @@ static int linearise(lm_ws *w, const double *p, double *sse)
 			CM(w->A, n, j, k) = s;
 		}
 	return isfinite(*sse) ? 0 : 1;
-}
-
-static int arrow(const lm_ws *w)
-{
-	const cc_lm_problem *pb = w->pb;
-
-	/* two blocks at least: the elimination's scratch lives in F */
-	return !w->dense && pb->arrow_block > 0 && pb->arrow_shared >= 0 &&
-	       w->n - pb->arrow_shared >= 2 * pb->arrow_block &&
-	       (w->n - pb->arrow_shared) % pb->arrow_block == 0;
 }
 
 /*
@@ -542,7 +565,7 @@ static int trial(lm_ws *w, double *sse)
 
 	if (w->dense)
 		return eval_sse(w, w->pnew, w->rnew, sse);
-	memset(w->A2, 0, sizeof(double) * (size_t)n * (size_t)n);
+	clear_normal(w, w->A2);
 	memset(w->g2, 0, sizeof(double) * (size_t)n);
 	if (w->pb->normal(w->pnew, sse, w->A2, w->g2, w->pb->ctx) != 0)
 		return 1;
@@ -667,6 +690,14 @@ cc_status cc_lm_solve(const cc_lm_problem *pb, double *p,
                       const cc_lm_params *par, void *work, double *cov,
                       cc_lm_info *info)
 {
+	return cci_lm_solve(pb, p, par, work, cov, NULL, info);
+}
+
+/* Declared in lm.h. */
+cc_status cci_lm_solve(const cc_lm_problem *pb, double *p,
+                       const cc_lm_params *par, void *work, double *cov,
+                       double *A, cc_lm_info *info)
+{
 	cc_lm_params def = cc_lm_default_params();
 	cc_lm_info dummy;
 	void *own = NULL;
@@ -685,8 +716,14 @@ cc_status cc_lm_solve(const cc_lm_problem *pb, double *p,
 	if (work == NULL && (own = work = malloc(bytes)) == NULL)
 		return CC_ERR_NOMEM;
 	ws_carve(&w, pb, work);
+	if (arrow(&w)) { /* clear_normal() zeroes only the blocks */
+		memset(w.A, 0, sizeof(double) * (size_t)w.n * (size_t)w.n);
+		memset(w.A2, 0, sizeof(double) * (size_t)w.n * (size_t)w.n);
+	}
 	info->reason = iterate(&w, p, par, info);
 	info->converged = is_converged(info->reason);
+	if (A != NULL && !w.dense && info->reason != CC_LM_BAD_START)
+		memcpy(A, w.A, sizeof(double) * (size_t)w.n * (size_t)w.n);
 	if (cov != NULL && info->reason != CC_LM_BAD_START) {
 		double s2 = pb->m > pb->n ? info->sse / (pb->m - pb->n) : 0;
 		info->cov_ok = covariance(&w, p, cov, s2) == 0;

@@ -24,6 +24,7 @@
 #include "rotation.h"
 #include "distort.h"
 #include "cov.h"
+#include "lm.h"
 
 /* The shared entries of the full vector, in the order of CC_P_*. */
 enum { NS = CC_NI + CC_ND };
@@ -207,10 +208,13 @@ static int normal_eq(const double *p, double *sse, double *JtJ, double *Jtr,
 	for (int v = 0; v < pr->nviews; v++)
 		if (view_normal(pr, v, p, &sh, &cost, JtJ, Jtr) != 0)
 			return -1;
-	if (JtJ != NULL)
-		for (int a = 0; a < nf; a++)
-			for (int b = a + 1; b < nf; b++)
+	if (JtJ != NULL) /* the lower triangle of the blocks written */
+		for (int a = 0; a < nf; a++) {
+			int end = a < pr->ns ? nf
+			        : pr->ns + (a - pr->ns) / CC_NPOSE * CC_NPOSE + CC_NPOSE;
+			for (int b = a + 1; b < end; b++)
 				JtJ[b + (size_t)nf * a] = JtJ[a + (size_t)nf * b];
+		}
 	*sse = cost;
 	return isfinite(cost) ? 0 : -1;
 }
@@ -451,26 +455,24 @@ static int cov_map(const problem *pr, const double *p, int nf,
  * J^T W J formed again at the solution and solved by blocks (§4.5), so
  * that the poses of a joint calibration are not left out.
  */
-static void stored_cov(const problem *pr, const double *p,
+static void stored_cov(const problem *pr, const double *p, double *H,
                        cci_refine_result *res)
 {
 	int nf = res->nfree, nr;
-	size_t nn = (size_t)nf * (size_t)nf, nb = (size_t)nf * CC_P_ALL;
+	size_t nb = (size_t)nf * CC_P_ALL;
 	cc_covariance *cv = &res->cov;
-	double *H = calloc(nn + 2 * nb + (size_t)nf, sizeof *H), sse = 0;
-	double *B = H + nn, *X = B + nb, *g = X + nb;
+	double *B = calloc(2 * nb, sizeof *B), *X = B + nb;
 	double s2 = res->sigma_hat * res->sigma_hat;
 
 	cv->n = 0;
-	if (H == NULL || !res->lm.cov_ok) {
-		free(H);
+	if (B == NULL || !res->lm.cov_ok) {
+		free(B);
 		return;
 	}
 	nr = cov_map(pr, p, nf, cv, B);
 	memcpy(X, B, (size_t)nf * (size_t)nr * sizeof *X);
-	if (normal_eq(p, &sse, H, g, (void *)pr) != 0 ||
-	    cci_cov_arrow_solve(H, nf, pr->ns, X, nr) != 0) {
-		free(H);
+	if (cci_cov_arrow_solve(H, nf, pr->ns, X, nr) != 0) {
+		free(B);
 		return;
 	}
 	for (int a = 0; a < nr; a++)
@@ -494,7 +496,7 @@ static void stored_cov(const problem *pr, const double *p,
 		     cci_cov_validate(cv->C, nr, &bi, &bj, &eig) != 0))
 			cv->n = 0;
 	}
-	free(H);
+	free(B);
 }
 
 /*
@@ -617,6 +619,69 @@ static double cost_at(const problem *pr, const double *q)
 }
 
 /*
+ * The Jacobi-scaled normal matrix D A D (D = dsc) factored in place, and
+ * the reciprocal of its 1-norm condition number, estimated as LAPACK's
+ * dpocon does.  One view: the dense Cholesky.  Several: by blocks
+ * (cci_cov_arrow_factor), touching only the arrow's nonzero blocks, and
+ * the estimate's solves by blocks too.
+ */
+/* Column j's nonzero rows in the arrow: [0, *end), then [*lo2, *hi2). */
+static void arrow_rows(const problem *pr, int nf, int j, int *end, int *lo2,
+                       int *hi2)
+{
+	*end = j < pr->ns ? nf : pr->ns;
+	*lo2 = *hi2 = *end;
+	if (j >= pr->ns) {
+		*lo2 = pr->ns + (j - pr->ns) / CC_NPOSE * CC_NPOSE;
+		*hi2 = *lo2 + CC_NPOSE;
+	}
+}
+
+static int scaled_solve(const problem *pr, const double *A, int nf,
+                        double *x)
+{
+	if (pr->nviews < 2)
+		return LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', nf, 1, A, nf, x,
+		                           nf) != 0;
+	return cci_cov_arrow_apply(A, nf, pr->ns, x, 1);
+}
+
+static int scaled_factor(const problem *pr, double *A, int nf,
+                         const double *dsc, double *rc)
+{
+	double anorm = 0;
+
+	if (pr->nviews < 2) {
+		for (int j = 0; j < nf; j++)
+			for (int i = 0; i <= j; i++)
+				A[i + (size_t)nf * j] *= dsc[i] * dsc[j];
+		for (int j = 0; j < nf; j++) {
+			double col = 0;
+			for (int i = 0; i < nf; i++)
+				col += fabs(i <= j ? A[i + (size_t)nf * j]
+				                   : A[j + (size_t)nf * i]);
+			anorm = fmax(anorm, col);
+		}
+		return LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', nf, A, nf) != 0 ||
+		       LAPACKE_dpocon(LAPACK_COL_MAJOR, 'U', nf, A, nf, anorm,
+		                      rc) != 0;
+	}
+	for (int j = 0; j < nf; j++) {
+		int end, lo2, hi2;
+		double col = 0;
+		arrow_rows(pr, nf, j, &end, &lo2, &hi2);
+		for (int i = end > 0 ? 0 : lo2; i < hi2; i = i + 1 == end ? lo2 : i + 1) {
+			A[i + (size_t)nf * j] *= dsc[i] * dsc[j];
+			col += fabs(A[i + (size_t)nf * j]);
+		}
+		anorm = fmax(anorm, col);
+	}
+	if (cci_cov_arrow_factor(A, nf, pr->ns) != 0)
+		return -1;
+	return cci_cov_arrow_rcond(A, nf, pr->ns, anorm, rc);
+}
+
+/*
  * Does the linearised covariance describe the cost at the 1 sigma scale
  * (design §4.7)?  At a minimum the quadratic model is
  * S(p + d) = S + d' A d (A = J^T J), and the step that moves free shared
@@ -632,14 +697,13 @@ static double cost_at(const problem *pr, const double *q)
  * has found a lower minimum: it goes to lower (when not NULL), and the
  * caller refines from there.
  */
-static void linearity(const problem *pr, const double *p, double sse,
-                      size_t m, const cc_lm_params *lp,
+static void linearity(const problem *pr, const double *p, const double *H,
+                      double sse, size_t m, const cc_lm_params *lp,
                       cci_refine_result *res, double *lower, int *found)
 {
 	int nf = pr->ns + CC_NPOSE * pr->nviews;
 	size_t nn = (size_t)nf * (size_t)nf;
-	double *A, *g, *x, *q, *dsc, s2, worst = HUGE_VAL, s0, best = sse;
-	double anorm = 0, rc = 0;
+	double *A, *x, *q, *dsc, s2, worst = HUGE_VAL, best = sse, rc = 0;
 
 	res->lin_ratio = 1;
 	res->lin_param = -1;
@@ -648,38 +712,25 @@ static void linearity(const problem *pr, const double *p, double sse,
 	if (pr->ns == 0 || m <= (size_t)nf || nf > 2000)
 		return;
 	s2 = sse / (double)(m - (size_t)nf);
-	A = calloc(nn + 4 * (size_t)nf, sizeof *A);
+	A = malloc((nn + 3 * (size_t)nf) * sizeof *A);
 	if (A == NULL || !(s2 > 0))
 		goto out;
-	g = A + nn, x = g + nf, q = x + nf, dsc = q + nf;
-	if (normal_eq(p, &s0, A, g, (void *)pr) != 0)
-		goto out;
+	x = A + nn, q = x + nf, dsc = q + nf;
+	memcpy(A, H, nn * sizeof *A);
 	for (int j = 0; j < nf; j++) {
 		double d = A[j + (size_t)nf * j];
 		if (!(d > 0))
 			goto out;
 		dsc[j] = 1 / sqrt(d);
 	}
-	for (int j = 0; j < nf; j++)
-		for (int i = 0; i <= j; i++)
-			A[i + (size_t)nf * j] *= dsc[i] * dsc[j];
-	for (int j = 0; j < nf; j++) {
-		double col = 0;
-		for (int i = 0; i < nf; i++)
-			col += fabs(i <= j ? A[i + (size_t)nf * j]
-			                   : A[j + (size_t)nf * i]);
-		anorm = fmax(anorm, col);
-	}
-	if (LAPACKE_dpotrf_work(LAPACK_COL_MAJOR, 'U', nf, A, nf) != 0 ||
-	    LAPACKE_dpocon(LAPACK_COL_MAJOR, 'U', nf, A, nf, anorm, &rc) != 0)
+	if (scaled_factor(pr, A, nf, dsc, &rc) != 0)
 		goto out;
 	res->lin_cond = rc > 0 ? 1 / rc : HUGE_VAL;
 	for (int i = 0; i < pr->ns; i++) {
 		double cii, di, mean = 0;
 		memset(x, 0, (size_t)nf * sizeof *x);
 		x[i] = dsc[i];
-		if (LAPACKE_dpotrs_work(LAPACK_COL_MAJOR, 'U', nf, 1, A, nf, x,
-		                        nf) != 0)
+		if (scaled_solve(pr, A, nf, x) != 0)
 			goto out;
 		for (int j = 0; j < nf; j++)
 			x[j] *= dsc[j]; /* x = C e_i */
@@ -731,7 +782,7 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 	int nf = pr->ns + CC_NPOSE * pr->nviews;
 	size_t m = 2 * count_used(pr->views, pr->nviews);
 	double *cov = malloc((size_t)nf * (size_t)nf * sizeof *cov), *lower;
-	double *cv[2];
+	double *cv[2], *H = NULL, sse;
 	cc_lm_problem pb = { nf, 0, NULL, normal_eq, pr, 0, 0 };
 	cc_status s;
 	int cur = 0;
@@ -751,7 +802,12 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 		pb.arrow_block = CC_NPOSE;
 	}
 	lower = malloc(((size_t)nf * (size_t)nf + (size_t)nf) * sizeof *lower);
-	if (lower == NULL) {
+	/* J^T J at the solution, as the solver made it: for the linearity
+	   probe and the stored covariance */
+	if (lower != NULL)
+		H = malloc((size_t)nf * (size_t)nf * sizeof *H);
+	if (lower == NULL || H == NULL) {
+		free(lower);
 		free(cov);
 		return cci_fail(err, CC_ERR_NOMEM, NULL, 0, "out of memory");
 	}
@@ -762,19 +818,25 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 	 * again from the lower point, a few times at most, keeping it only
 	 * when it converges lower still.
 	 */
-	s = cc_lm_solve(&pb, p, &o->lm, NULL, cv[0], &res->lm);
+	s = cci_lm_solve(&pb, p, &o->lm, NULL, cv[0], H, &res->lm);
 	res->lin_ratio = 1; /* not measured (quick) until linearity() runs */
 	res->lin_param = -1;
 	for (int again = 0; s == CC_OK && res->lm.converged && !o->quick;
 	     again++) {
 		cc_lm_info li;
 		int found = 0;
-		linearity(pr, p, res->lm.sse, m, &o->lm, res,
+		linearity(pr, p, H, res->lm.sse, m, &o->lm, res,
 		          again < RESTARTS ? lower : NULL, &found);
-		if (!found ||
-		    cc_lm_solve(&pb, lower, &o->lm, NULL, cv[1 - cur], &li) !=
-		    CC_OK || !li.converged || !(li.sse < res->lm.sse))
+		if (!found)
 			break;
+		if (cci_lm_solve(&pb, lower, &o->lm, NULL, cv[1 - cur], H, &li) !=
+		    CC_OK || !li.converged || !(li.sse < res->lm.sse)) {
+			/* H is the refused point's: remake p's */
+			memset(H, 0, (size_t)nf * (size_t)nf * sizeof *H);
+			if (normal_eq(p, &sse, H, lower, pr) != 0)
+				res->lm.cov_ok = 0;
+			break;
+		}
 		memcpy(p, lower, (size_t)nf * sizeof *p);
 		li.iterations += res->lm.iterations;
 		li.jacobians += res->lm.jacobians;
@@ -787,8 +849,9 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 		collect(pr, p, o);
 		uncertainty(pr, p, cv[cur], res);
 		if (!o->quick)
-			stored_cov(pr, p, res);
+			stored_cov(pr, p, H, res);
 	}
+	free(H);
 	free(lower);
 	free(cov);
 	return s;
