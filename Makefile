@@ -111,7 +111,7 @@ LIB_SRC = src/lib/status.c src/lib/points.c src/lib/text.c src/lib/corr.c \
           src/lib/spread.c src/lib/rotation.c src/lib/camera.c \
           src/lib/poly.c src/lib/radial.c src/lib/fisheye.c \
           src/lib/distort.c src/lib/model.c src/lib/reproj.c src/lib/dlt.c \
-          src/lib/decompose.c src/lib/lm.c src/lib/refine.c \
+          src/lib/decompose.c src/lib/lm.c src/lib/normal.c src/lib/refine.c \
           src/lib/ransac.c src/lib/reject.c src/lib/affine.c \
           src/lib/planar.c src/lib/fisheye_init.c src/lib/calib.c \
           src/lib/joint.c src/lib/board.c src/lib/weak.c src/lib/cov.c \

@@ -7,6 +7,7 @@
 #include <stdlib.h>
 
 #include "model.h"
+#include "normal.h"
 #include "testutil.h"
 #include "suite_main.h"
 
@@ -458,6 +459,122 @@ START_TEST(test_unproject_fails)
 }
 END_TEST
 
+/*
+ * normal.c's blocks against the per-point model: J^T J, J^T r and the
+ * cost of a view's points, for each lens the blocks take (fp with one to
+ * three terms, brown, rational; mirrored, in a shifted and scaled view
+ * frame, some points masked, a last block part full).  model.c's
+ * Jacobian is checked against central differences above, so this checks
+ * the blocks' against them too.
+ */
+START_TEST(test_normal_blocks)
+{
+	static const lens lenses[] = { { CC_DIST_FP, 0 }, { CC_DIST_BROWN, 0 },
+	                               { CC_DIST_RATIONAL, 0 } };
+	lens L = lenses[_i % 3];
+	enum { N = 37, LD = 32 };
+	cc_corr pts[N];
+	unsigned char mask[N];
+	double v[CC_NVIEW], R0[9], A[LD * CC_NVIEW] = { 0 }, g[CC_NVIEW] = { 0 };
+	double Ar[CC_NVIEW][CC_NVIEW] = { { 0 } }, gr[CC_NVIEW] = { 0 };
+	double cost = 0, cost_ref = 0, scale = 0;
+	int col[CC_NVIEW], m = 0, nk;
+	cci_model_view mv;
+	tu_rng r;
+
+	tu_seed(&r, 900 + (unsigned)_i);
+	random_params(&r, L, v, v + CC_NI, v + CC_NI + CC_ND, R0, _i % 2);
+	if (L.dm == CC_DIST_FP && _i >= 3)
+		v[CC_NI + 2] = 0, v[CC_NI + 1] *= _i >= 6 ? 0 : 1;
+	for (int k = 0; k < N; k++) {
+		ck_assert_int_eq(random_point(&r, L, v, v + CC_NI,
+		                              v + CC_NI + CC_ND, R0, &pts[k]), 0);
+		mask[k] = k % 7 != 3;
+	}
+	cci_model_prepare(L.dm, L.flags, v, v + CC_NI, v + CC_NI + CC_ND, R0,
+	                  &mv);
+	ck_assert(cci_normal_fast(&mv));
+	/* a view frame: P' = s (P - c), the same camera points */
+	mv.c[0] = 0.25, mv.c[1] = -0.5, mv.c[2] = 0.125, mv.s = 0.5;
+	for (int k = 0; k < N; k++) {
+		pts[k].X = pts[k].X / mv.s + mv.c[0];
+		pts[k].Y = pts[k].Y / mv.s + mv.c[1];
+		pts[k].Z = pts[k].Z / mv.s + mv.c[2];
+	}
+	nk = mv.d.nk;
+	for (int j = 0; j < CC_NVIEW; j++)
+		if (j < CC_J_DIST + nk || j >= CC_J_POSE)
+			col[m++] = j;
+	ck_assert_int_eq(cci_normal_view(&mv, pts, mask, N, m, col, LD, A, g,
+	                                 &cost), 0);
+	for (int k = 0; k < N; k++) {
+		double res[2], J[2][CC_NVIEW];
+		if (!mask[k])
+			continue;
+		ck_assert_int_eq(cci_model_residual_v(&mv, &pts[k], res, J), 0);
+		cost_ref += res[0] * res[0] + res[1] * res[1];
+		for (int b = 0; b < m; b++) {
+			gr[b] += J[0][col[b]] * res[0] + J[1][col[b]] * res[1];
+			for (int a = 0; a <= b; a++)
+				Ar[a][b] += J[0][col[a]] * J[0][col[b]] +
+				            J[1][col[a]] * J[1][col[b]];
+		}
+	}
+	ck_assert_double_le(fabs(cost - cost_ref), 1e-12 * cost_ref);
+	for (int b = 0; b < m; b++) {
+		double sb = sqrt(Ar[b][b]);
+		ck_assert_double_le(fabs(g[b] - gr[b]), 1e-10 * sb * sqrt(cost_ref));
+		for (int a = 0; a <= b; a++) {
+			double e = fabs(A[a + LD * b] - Ar[a][b]) /
+			           (sqrt(Ar[a][a]) * sb);
+			scale = fmax(scale, e);
+		}
+	}
+	ck_assert_msg(scale < 1e-10, "%s: J^T J differs by %.3g", 
+	              cc_dist_name(L.dm), scale);
+	/* the cost alone is the same cost */
+	{
+		double c2 = 0;
+		ck_assert_int_eq(cci_normal_view(&mv, pts, mask, N, m, col, LD,
+		                                 NULL, NULL, &c2), 0);
+		ck_assert_double_eq(c2, cost);
+	}
+	/* a point behind the camera: outside the domain, as for model.c */
+	{
+		double Xc[3] = { 0.1, -0.2, -5 }, res[2];
+		for (int i = 0; i < 3; i++) {
+			double Pv = 0;
+			for (int j = 0; j < 3; j++)
+				Pv += mv.R[j][i] * (Xc[j] - mv.t[j]); /* R^T (Xc - t) */
+			(&pts[N - 1].X)[i] = Pv / mv.s + mv.c[i];
+		}
+		ck_assert_int_ne(cci_model_residual_v(&mv, &pts[N - 1], res, NULL),
+		                 0);
+		ck_assert_int_eq(cci_normal_view(&mv, pts, NULL, N, m, col, LD, A,
+		                                 g, &cost), -1);
+	}
+}
+END_TEST
+
+/* The blocks take only the models they compute. */
+START_TEST(test_normal_models)
+{
+	double v[CC_NVIEW] = { 800, 800, 3.14159265358979323846 / 2, 320, 240 };
+	double R0[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+	static const lens no[] = { { CC_DIST_BROWN, CC_DIST_THIN_PRISM },
+	                           { CC_DIST_RATIONAL, CC_DIST_TILT },
+	                           { CC_DIST_FISHEYE, 0 }, { CC_DIST_NONE, 0 } };
+	cci_model_view mv;
+
+	v[CC_NI + CC_ND + 5] = 5;
+	for (size_t i = 0; i < sizeof no / sizeof no[0]; i++) {
+		cci_model_prepare(no[i].dm, no[i].flags, v, v + CC_NI,
+		                  v + CC_NI + CC_ND, R0, &mv);
+		ck_assert(!cci_normal_fast(&mv));
+	}
+}
+END_TEST
+
 static Suite *model_suite(void)
 {
 	Suite *s = suite_create("model");
@@ -470,6 +587,8 @@ static Suite *model_suite(void)
 	tcase_add_loop_test(j, test_jacobian_rational, 0, 16);
 	tcase_add_loop_test(j, test_jacobian_fisheye, 0, 20);
 	tcase_add_test(j, test_jacobian_zero_rotation);
+	tcase_add_loop_test(j, test_normal_blocks, 0, 12);
+	tcase_add_test(j, test_normal_models);
 	tcase_add_test(p, test_behind);
 	tcase_add_loop_test(p, test_project_consistent, 0, 8);
 	tcase_add_test(p, test_fp_no_inverse);

@@ -86,21 +86,6 @@ static void fp(const cci_model_view *mv, const cc_corr *c, const double n[2],
 }
 
 
-/* d Xc / d pose (3 x 6): d(R P) = -[R P]x Jl dw, d t = I. */
-static void pose_jacobian(const double RP[3], double Jl[3][3],
-                          double dX[3][6])
-{
-	double S[3][3] = { { 0, RP[2], -RP[1] }, { -RP[2], 0, RP[0] },
-	                   { RP[1], -RP[0], 0 } }; /* -[RP]x */
-
-	for (int i = 0; i < 3; i++)
-		for (int j = 0; j < 3; j++) {
-			dX[i][j] = S[i][0] * Jl[0][j] + S[i][1] * Jl[1][j] +
-			           S[i][2] * Jl[2][j];
-			dX[i][3 + j] = i == j;
-		}
-}
-
 static void intrinsics_k5(const double in[CC_NI], double k5[5],
                           double dk5[5][3])
 {
@@ -142,9 +127,15 @@ static void pixel_by_X(const double dp[2], const distorted *o,
 		v[b] = dn[0] * dn_dX[0][b] + dn[1] * dn_dX[1][b];
 }
 
+/*
+ * The residual's Jacobian (minus the pixel's).  The pose: d Xc = -[R P]x
+ * Jl dw + dt, so a row v of d pixel / d Xc gives (R P x v)^T Jl for the
+ * rotation and v for the translation (RP and Jl NULL: the Xc columns
+ * only, in the translation's).
+ */
 static void jacobian(const cci_model_view *mv, const distorted *o,
-                     const double Xc[3], double dX[3][6],
-                     double J[2][CC_NVIEW])
+                     const double Xc[3], const double RP[3],
+                     const double (*Jl)[3], double J[2][CC_NVIEW])
 {
 	const double *k5 = mv->k5;
 	const double (*dk5)[3] = mv->dk5;
@@ -169,9 +160,16 @@ static void jacobian(const cci_model_view *mv, const distorted *o,
 			                        dp_dxd[i][1] * o->dxd_dk[1][j]);
 		/* d pixel / d Xc, then through the pose */
 		pixel_by_X(dp_dxd[i], o, Xc, ray, v);
-		for (int j = 0; j < CC_NPOSE; j++)
-			J[i][CC_J_POSE + j] = -(v[0] * dX[0][j] + v[1] * dX[1][j] +
-			                        v[2] * dX[2][j]);
+		for (int j = 0; j < 3; j++)
+			J[i][CC_J_POSE + 3 + j] = -v[j];
+		if (RP != NULL) {
+			double u[3] = { RP[1] * v[2] - RP[2] * v[1],
+			                RP[2] * v[0] - RP[0] * v[2],
+			                RP[0] * v[1] - RP[1] * v[0] }; /* RP x v */
+			for (int j = 0; j < 3; j++)
+				J[i][CC_J_POSE + j] = -(u[0] * Jl[0][j] + u[1] * Jl[1][j] +
+				                        u[2] * Jl[2][j]);
+		}
 	}
 }
 
@@ -242,8 +240,7 @@ int cci_model_residual_v(const cci_model_view *v, const cc_corr *c, double r[2],
                         double J[2][CC_NVIEW])
 {
 	double P[3] = { v->s * (c->X - v->c[0]), v->s * (c->Y - v->c[1]),
-	                v->s * (c->Z - v->c[2]) }, RP[3], Xc[3], dX[3][6];
-	cci_model_view *mv = (cci_model_view *)v; /* pose_jacobian() reads only */
+	                v->s * (c->Z - v->c[2]) }, RP[3], Xc[3];
 	distorted o;
 
 	for (int i = 0; i < 3; i++) {
@@ -254,10 +251,8 @@ int cci_model_residual_v(const cci_model_view *v, const cc_corr *c, double r[2],
 		return -1;
 	r[0] = c->x - (v->k5[FX] * o.xd[0] + v->k5[SK] * o.xd[1] + v->k5[CX]);
 	r[1] = c->y - (v->k5[FY] * o.xd[1] + v->k5[CY]);
-	if (J != NULL) {
-		pose_jacobian(RP, mv->Jl, dX);
-		jacobian(v, &o, Xc, dX, J);
-	}
+	if (J != NULL)
+		jacobian(v, &o, Xc, RP, v->Jl, J);
 	return 0;
 }
 
@@ -364,14 +359,12 @@ int cci_project_jac(const cc_camera *cam, const double Xc[3], double p[2],
 	{
 		/* the residual's Jacobian is minus the projection's */
 		cci_model_view mv;
-		double J2[2][CC_NVIEW], I6[3][6] = { { 0 } };
+		double J2[2][CC_NVIEW];
 		memset(&mv, 0, sizeof mv);
 		mv.d = d;
 		memcpy(mv.k5, k5, sizeof k5);
 		memcpy(mv.dk5, dk5, sizeof dk5);
-		for (int i = 0; i < 3; i++)
-			I6[i][3 + i] = 1; /* d Xc / d t: the Xc columns */
-		jacobian(&mv, &o, Xc, I6, J2);
+		jacobian(&mv, &o, Xc, NULL, NULL, J2); /* d Xc = d t */
 		for (int i = 0; i < 2; i++) {
 			for (int j = 0; j < CC_NI + CC_ND; j++)
 				J[i][j] = j < CC_NI + d.nk ? -J2[i][j] : 0;

@@ -25,6 +25,7 @@
 #include "distort.h"
 #include "cov.h"
 #include "lm.h"
+#include "normal.h"
 
 /* The shared entries of the full vector, in the order of CC_P_*. */
 enum { NS = CC_NI + CC_ND };
@@ -162,14 +163,27 @@ static int view_normal(const problem *pr, int v, const double *p,
 	int base = pr->ns + CC_NPOSE * v, nf = pr->ns + CC_NPOSE * pr->nviews;
 	int col[NCOL], idx[NCOL], m;
 	double cf[NCOL], A[LDA * NCOL], g[NCOL];
+	/* a point's two Jacobian rows over the view's columns, zero past m:
+	   column b of A is updated in whole groups of 4 rows, the rows past
+	   b are never read (cci_scatter_sums takes the upper triangle), and
+	   fixed-length groups are what the compiler vectorises */
+	double f0[LDA] = { 0 }, f1[LDA] = { 0 };
 	cci_model_view mv;
 
 	prepare(pr, v, sh, p, &mv);
 	m = view_columns(pr, base, col, idx, cf);
 	memset(A, 0, (size_t)LDA * (size_t)m * sizeof *A);
 	memset(g, 0, sizeof g);
+	if (!pr->warp && pr->loss == CC_LOSS_NONE && cci_normal_fast(&mv)) {
+		if (cci_normal_view(&mv, vw->pts, vw->mask, vw->n, m, col, LDA,
+		                    JtJ ? A : NULL, g, cost) != 0)
+			return -1;
+		if (JtJ != NULL)
+			cci_scatter_sums(m, idx, cf, A, LDA, g, nf, JtJ, Jtr);
+		return 0;
+	}
 	for (size_t k = 0; k < vw->n; k++) {
-		double r[2], J[2][CC_NVIEW], Jw[2][2], w, f0[NCOL], f1[NCOL];
+		double r[2], J[2][CC_NVIEW], Jw[2][2], w;
 		if (vw->mask && !vw->mask[k])
 			continue;
 		if (residual(pr, p, &mv, &vw->pts[k], r, JtJ ? J : NULL, Jw))
@@ -183,10 +197,11 @@ static int view_normal(const problem *pr, int v, const double *p,
 			f1[a] = c < CC_NVIEW ? J[1][c] : Jw[1][c - CC_NVIEW];
 		}
 		for (int b = 0; b < m; b++) {
-			double u = w * f0[b], t = w * f1[b];
+			double u = w * f0[b], t = w * f1[b], *Ab = A + LDA * b;
 			g[b] += u * r[0] + t * r[1];
-			for (int a = 0; a <= b; a++)
-				A[a + LDA * b] += f0[a] * u + f1[a] * t;
+			for (int a0 = 0; a0 <= b; a0 += 4)
+				for (int a = a0; a < a0 + 4; a++)
+					Ab[a] += f0[a] * u + f1[a] * t;
 		}
 	}
 	if (JtJ != NULL)
