@@ -86,14 +86,19 @@ static inline int pose(const cci_model_view *mv, block *B, int nb)
 	return 0;
 }
 
-/* Brown's and the rational model's polynomial (radial.h), jac: dk too. */
-static inline int radial(const cci_model_view *mv, block *B, int nb, int jac)
+/*
+ * Brown's and the rational model's polynomial (radial.h), jac: dk too.
+ * Called with constant jac and rational (radial()), so that each case
+ * is a loop without branches.
+ */
+static inline int radial_loops(const cci_model_view *mv, block *B, int nb,
+                               const int jac, const int rational)
 {
 	const double *k = mv->d.k;
 	double k1 = k[CCI_K1], k2 = k[CCI_K2], k3 = k[CCI_K3];
 	double p1 = k[CCI_P1], p2 = k[CCI_P2];
 	double k4 = k[CCI_K4], k5 = k[CCI_K5], k6 = k[CCI_K6];
-	int rational = mv->d.desc->model == CC_DIST_RATIONAL, bad = 0;
+	int bad = 0;
 	double den[KB], rad[KB], r2v[KB];
 
 	for (int q = 0; q < nb; q++) {
@@ -131,23 +136,34 @@ static inline int radial(const cci_model_view *mv, block *B, int nb, int jac)
 		B->dk[1][CCI_K1][q] = yi * r2, B->dk[1][CCI_K2][q] = yi * r4;
 		B->dk[1][CCI_K3][q] = yi * r6;
 	}
-	for (int j = CCI_K4; j < mv->d.nk && j <= CCI_K6; j++)
+	if (rational && mv->d.nk > CCI_K6) /* -rad r2^j / den, j = 1, 2, 3 */
 		for (int q = 0; q < nb; q++) {
-			double g = 0;
-			if (rational) { /* -rad r2^(j - K4 + 1) / den */
-				g = -rad[q] / den[q] * r2v[q];
-				for (int e = CCI_K4; e < j; e++)
-					g *= r2v[q];
-			}
-			B->dk[0][j][q] = B->n0[q] * g;
-			B->dk[1][j][q] = B->n1[q] * g;
+			double r2 = r2v[q], g = -rad[q] / den[q] * r2;
+			B->dk[0][CCI_K4][q] = B->n0[q] * g;
+			B->dk[1][CCI_K4][q] = B->n1[q] * g;
+			B->dk[0][CCI_K5][q] = B->n0[q] * (g * r2);
+			B->dk[1][CCI_K5][q] = B->n1[q] * (g * r2);
+			B->dk[0][CCI_K6][q] = B->n0[q] * (g * r2 * r2);
+			B->dk[1][CCI_K6][q] = B->n1[q] * (g * r2 * r2);
 		}
+	for (int j = CCI_K4; !rational && j < mv->d.nk && j <= CCI_K6; j++)
+		for (int q = 0; q < nb; q++)
+			B->dk[0][j][q] = B->dk[1][j][q] = 0;
 	return 0;
 }
 
+static inline int radial(const cci_model_view *mv, block *B, int nb, int jac)
+{
+	if (mv->d.desc->model == CC_DIST_RATIONAL)
+		return jac ? radial_loops(mv, B, nb, 1, 1)
+		           : radial_loops(mv, B, nb, 0, 1);
+	return jac ? radial_loops(mv, B, nb, 1, 0) : radial_loops(mv, B, nb, 0, 0);
+}
+
 /* The fp model (model.c's fp()): xd = n / lambda, lambda of the observed
-   pixel's normalised radius, which moves with K. */
-static inline void fp(const cci_model_view *mv, block *B, int nb, int jac)
+   pixel's normalised radius, which moves with K; jac constant (fp()). */
+static inline void fp_loop(const cci_model_view *mv, block *B, int nb,
+                           const int jac)
 {
 	const double *kap = mv->d.k, *k5 = mv->k5;
 	const double *K = &mv->K[0][0];
@@ -185,14 +201,69 @@ static inline void fp(const cci_model_view *mv, block *B, int nb, int jac)
 	}
 }
 
-/* The pixel, the residuals and (jac) the Jacobian rows of the block. */
-static inline void chain(const cci_model_view *mv, block *B, int nb, int jac)
+static inline void fp(const cci_model_view *mv, block *B, int nb, int jac)
+{
+	if (jac)
+		fp_loop(mv, B, nb, 1);
+	else
+		fp_loop(mv, B, nb, 0);
+}
+
+/*
+ * Row i of the Jacobian (i, isfp constant: chain()): minus d pixel_i by
+ * the intrinsics (K's own entries and, for fp, through lambda), the
+ * distortion and, through d Xc = -[R P]x Jl dw + dt, the pose (model.c's
+ * jacobian()).  Separate loops, each without branches.
+ */
+static inline void row(const cci_model_view *mv, block *B, int nb,
+                       const int i, const int isfp)
 {
 	const double *k5 = mv->k5;
 	const double (*dk5)[3] = mv->dk5;
 	const double (*Jl)[3] = mv->Jl;
-	double e[2][2] = { { k5[FX], k5[SK] }, { 0, k5[FY] } };
-	int nk = mv->d.nk, isfp = mv->d.desc->model == CC_DIST_FP;
+	double e0 = i == 0 ? k5[FX] : 0, e1 = i == 0 ? k5[SK] : k5[FY];
+	double (*J)[KB] = B->J[i];
+
+	for (int q = 0; q < nb; q++) {
+		double g[5] = { i == 0 ? B->xd0[q] : 0, i == 0 ? B->xd1[q] : 0,
+		                i == 1 ? B->xd1[q] : 0, i == 0, i == 1 };
+		if (isfp) {
+			double s = e0 * B->xd0[q] + e1 * B->xd1[q];
+			for (int j = 0; j < 5; j++)
+				g[j] += s * B->dl[j][q];
+		}
+		J[CC_J_IN + 0][q] = -(g[FX] * dk5[FX][0] + g[SK] * dk5[SK][0]);
+		J[CC_J_IN + 1][q] = -(g[FY] * dk5[FY][1]);
+		J[CC_J_IN + 2][q] = -(g[SK] * dk5[SK][2] + g[FY] * dk5[FY][2]);
+		J[CC_J_IN + 3][q] = -g[CX];
+		J[CC_J_IN + 4][q] = -g[CY];
+	}
+	for (int j = 0; j < mv->d.nk; j++)
+		for (int q = 0; q < nb; q++)
+			J[CC_J_DIST + j][q] = -(e0 * B->dk[0][j][q] +
+			                        e1 * B->dk[1][j][q]);
+	for (int q = 0; q < nb; q++) {
+		double dn0 = e0 * B->a[q] + e1 * B->b[q];
+		double dn1 = e0 * B->b[q] + e1 * B->c[q];
+		double v0 = dn0 * B->iz[q], v1 = dn1 * B->iz[q];
+		double v2 = -(dn0 * B->X[0][q] + dn1 * B->X[1][q]) * B->iz[q] *
+		            B->iz[q];
+		double u0 = B->RP[1][q] * v2 - B->RP[2][q] * v1;
+		double u1 = B->RP[2][q] * v0 - B->RP[0][q] * v2;
+		double u2 = B->RP[0][q] * v1 - B->RP[1][q] * v0;
+		for (int j = 0; j < 3; j++)
+			J[CC_J_POSE + j][q] = -(u0 * Jl[0][j] + u1 * Jl[1][j] +
+			                        u2 * Jl[2][j]);
+		J[CC_J_POSE + 3][q] = -v0;
+		J[CC_J_POSE + 4][q] = -v1;
+		J[CC_J_POSE + 5][q] = -v2;
+	}
+}
+
+/* The pixel, the residuals and (jac) the Jacobian rows of the block. */
+static inline void chain(const cci_model_view *mv, block *B, int nb, int jac)
+{
+	const double *k5 = mv->k5;
 
 	for (int q = 0; q < nb; q++) {
 		B->r0[q] = B->ox[q] - (k5[FX] * B->xd0[q] + k5[SK] * B->xd1[q] +
@@ -201,68 +272,57 @@ static inline void chain(const cci_model_view *mv, block *B, int nb, int jac)
 	}
 	if (!jac)
 		return;
-	for (int i = 0; i < 2; i++) {
-		double e0 = e[i][0], e1 = e[i][1];
-		double (*J)[KB] = B->J[i];
-		for (int q = 0; q < nb; q++) {
-			/* d pixel_i / d k5: K's own entries, and through lambda */
-			double g[5] = { i == 0 ? B->xd0[q] : 0, i == 0 ? B->xd1[q] : 0,
-			                i == 1 ? B->xd1[q] : 0, i == 0, i == 1 };
-			double dn0, dn1, v0, v1, v2, u0, u1, u2;
-			if (isfp) {
-				double s = e0 * B->xd0[q] + e1 * B->xd1[q];
-				for (int j = 0; j < 5; j++)
-					g[j] += s * B->dl[j][q];
-			}
-			J[CC_J_IN + 0][q] = -(g[FX] * dk5[FX][0] + g[SK] * dk5[SK][0]);
-			J[CC_J_IN + 1][q] = -(g[FY] * dk5[FY][1]);
-			J[CC_J_IN + 2][q] = -(g[SK] * dk5[SK][2] + g[FY] * dk5[FY][2]);
-			J[CC_J_IN + 3][q] = -g[CX];
-			J[CC_J_IN + 4][q] = -g[CY];
-			for (int j = 0; j < nk; j++)
-				J[CC_J_DIST + j][q] = -(e0 * B->dk[0][j][q] +
-				                        e1 * B->dk[1][j][q]);
-			/* d pixel_i / d Xc, then the pose (model.c's jacobian()) */
-			dn0 = e0 * B->a[q] + e1 * B->b[q];
-			dn1 = e0 * B->b[q] + e1 * B->c[q];
-			v0 = dn0 * B->iz[q];
-			v1 = dn1 * B->iz[q];
-			v2 = -(dn0 * B->X[0][q] + dn1 * B->X[1][q]) * B->iz[q] *
-			     B->iz[q];
-			u0 = B->RP[1][q] * v2 - B->RP[2][q] * v1;
-			u1 = B->RP[2][q] * v0 - B->RP[0][q] * v2;
-			u2 = B->RP[0][q] * v1 - B->RP[1][q] * v0;
-			for (int j = 0; j < 3; j++)
-				J[CC_J_POSE + j][q] = -(u0 * Jl[0][j] + u1 * Jl[1][j] +
-				                        u2 * Jl[2][j]);
-			J[CC_J_POSE + 3][q] = -v0;
-			J[CC_J_POSE + 4][q] = -v1;
-			J[CC_J_POSE + 5][q] = -v2;
-		}
+	if (mv->d.desc->model == CC_DIST_FP) {
+		row(mv, B, nb, 0, 1);
+		row(mv, B, nb, 1, 1);
+	} else {
+		row(mv, B, nb, 0, 0);
+		row(mv, B, nb, 1, 0);
 	}
 }
 
-/* The block's points into A and g over the columns col (model.c's
-   layout), as refine.c's per-point loop adds them. */
+/*
+ * The block's points into A and g over the columns col (model.c's
+ * layout).  Each point's two rows are gathered into rows of F0, F1 (zero
+ * past m); A's upper triangle is formed by tiles of 4 x 4 entries, each
+ * summing the block's points in registers before it is added to A.
+ * Entries below the diagonal of the diagonal tiles are scratch.
+ */
 static inline void accumulate(const block *B, int nb, int m, const int *col,
-                       int lda, double *A, double *g)
+                              int lda, double *A, double *g)
 {
-	double f0[64] = { 0 }, f1[64] = { 0 };
+	double F0[KB][32], F1[KB][32];
+	int m4 = (m + 3) & ~3;
 
 	for (int q = 0; q < nb; q++) {
-		double r0 = B->r0[q], r1 = B->r1[q];
 		for (int a = 0; a < m; a++) {
-			f0[a] = B->J[0][col[a]][q];
-			f1[a] = B->J[1][col[a]][q];
+			F0[q][a] = B->J[0][col[a]][q];
+			F1[q][a] = B->J[1][col[a]][q];
 		}
-		for (int b = 0; b < m; b++) {
-			double u = f0[b], t = f1[b], *Ab = A + (size_t)lda * b;
-			g[b] += u * r0 + t * r1;
-			for (int a0 = 0; a0 <= b; a0 += 4)
-				for (int a = a0; a < a0 + 4; a++)
-					Ab[a] += f0[a] * u + f1[a] * t;
-		}
+		for (int a = m; a < m4; a++)
+			F0[q][a] = F1[q][a] = 0;
 	}
+	for (int b0 = 0; b0 < m4; b0 += 4) {
+		double s[4] = { 0, 0, 0, 0 };
+		for (int q = 0; q < nb; q++)
+			for (int j = 0; j < 4; j++)
+				s[j] += F0[q][b0 + j] * B->r0[q] + F1[q][b0 + j] * B->r1[q];
+		for (int j = 0; j < 4 && b0 + j < m; j++)
+			g[b0 + j] += s[j];
+	}
+	for (int b0 = 0; b0 < m4; b0 += 4)
+		for (int a0 = 0; a0 <= b0; a0 += 4) {
+			double t[4][4] = { { 0 } };
+			for (int q = 0; q < nb; q++)
+				for (int jb = 0; jb < 4; jb++) {
+					double u = F0[q][b0 + jb], w = F1[q][b0 + jb];
+					for (int ja = 0; ja < 4; ja++)
+						t[jb][ja] += F0[q][a0 + ja] * u + F1[q][a0 + ja] * w;
+				}
+			for (int jb = 0; jb < 4 && b0 + jb < m; jb++)
+				for (int ja = 0; ja < 4; ja++)
+					A[a0 + ja + (size_t)lda * (b0 + jb)] += t[jb][ja];
+		}
 }
 
 CCI_CLONES
