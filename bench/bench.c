@@ -54,9 +54,10 @@
 /* Targets printed next to the figures. */
 #define T_N500_BROWN_MS 0.3
 #define T_PROC_MS       3.0
-#define T_1E6_WALL_S    5.0
-#define T_1E6_RSS_MB    (2 * 40e6 / MB + 32) /* 112 */
-#define T_BATCH_PER_S   1000.0
+#define T_1E6_WALL_S    1.0  /* parse + calibrate + write */
+#define T_1E6_RSS_MB    (2 * 40e6 / MB + 32) /* 2 x parsed bytes + 32 MB */
+#define T_BATCH_PER_S   2500.0 /* on one core */
+#define T_JOINT200_MS   100.0  /* section 5, 200 views */
 
 static const char *camcal_path = "./camcal";
 static const char *sample_path = "data/sample.txt";
@@ -298,6 +299,7 @@ fail:
 typedef struct {
 	double wall;   /* seconds, fork to reaped */
 	long maxrss;   /* KiB, ru_maxrss of the child */
+	double cpu;    /* seconds of CPU, user + system, of the child */
 	int status;    /* wait status */
 } proc;
 
@@ -330,6 +332,8 @@ static void reap(pid_t pid, double t0, proc *p)
 	}
 	p->wall = now() - t0;
 	p->maxrss = ru.ru_maxrss;
+	p->cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+	         (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
 }
 
 /*
@@ -695,7 +699,7 @@ static void section_batch(void)
 	enum { ROUNDS = 3 };
 	char outdir[4200], b1[64], b2[32];
 	char **argv;
-	double t[ROUNDS], med;
+	double t[ROUNDS], cpu[ROUNDS], med;
 	long bytes;
 
 	printf("== 3. Batch: one `camcal calibrate -O DIR f1 ... f%d` call, "
@@ -718,16 +722,20 @@ static void section_batch(void)
 			goto out;
 		}
 		t[k] = pr.wall;
-		printf("   call %d: %s  (%.0f calibrations/s, peak RSS %.1f MB)\n",
-		       k + 1, fmt_time(pr.wall, b1), NBATCH / pr.wall,
-		       pr.maxrss * 1024 / MB);
+		cpu[k] = pr.cpu;
+		printf("   call %d: %s  (%.0f calibrations/s, %.0f per CPU second, "
+		       "peak RSS %.1f MB)\n", k + 1, fmt_time(pr.wall, b1),
+		       NBATCH / pr.wall, NBATCH / pr.cpu, pr.maxrss * 1024 / MB);
 	}
 	med = median(t, ROUNDS);
 	printf("   inputs: %.1f MB in %d files; median %s per call = %s per "
 	       "calibration\n", bytes / MB, NBATCH, fmt_time(med, b1),
 	       fmt_time(med / NBATCH, b2));
-	printf("   target: batch >= %.0f calibrations/s: %.0f/s  %s\n\n",
-	       T_BATCH_PER_S, NBATCH / med, verdict(NBATCH / med >= T_BATCH_PER_S));
+	printf("   camcal is single-threaded: the call runs on one core "
+	       "(CPU time / wall, median: %.2f)\n", median(cpu, ROUNDS) / med);
+	printf("   target: batch >= %.0f calibrations/s on one core (wall): "
+	       "%.0f/s  %s\n\n", T_BATCH_PER_S, NBATCH / med,
+	       verdict(NBATCH / med >= T_BATCH_PER_S));
 out:
 	batch_clear(outdir);
 	batch_free(argv);
@@ -851,10 +859,11 @@ static void section_million(void)
 		printf("   in-process breakdown failed: %s\n", br.msg);
 	printf("   parsed points: %.1f MB (40 B/point); RSS / parsed = %.2f\n",
 	       N * 40 / MB, rss_mb / (N * 40 / MB));
-	printf("   target: wall <= %.1f s: %.3f s  %s\n", T_1E6_WALL_S, med,
-	       verdict(med <= T_1E6_WALL_S));
-	printf("   target: RSS <= 2 x 40 MB + 32 MB = %.0f MB: %.1f MB  %s\n\n",
-	       T_1E6_RSS_MB, rss_mb, verdict(rss_mb <= T_1E6_RSS_MB));
+	printf("   target: wall <= %.1f s, parsing included: %.3f s  %s\n",
+	       T_1E6_WALL_S, med, verdict(med <= T_1E6_WALL_S));
+	printf("   target: RSS <= 2 x parsed bytes + 32 MB = 2 x 40 MB + 32 MB "
+	       "= %.0f MB: %.1f MB  %s\n\n", T_1E6_RSS_MB, rss_mb,
+	       verdict(rss_mb <= T_1E6_RSS_MB));
 out:
 	unlink(path);
 	unlink(out);
@@ -1276,6 +1285,7 @@ static void board_views(tu_rng *r, int nv, cc_corr *pts, cc_view_data *d)
 static void section_joint(void)
 {
 	static const int sizes[] = { 3, 20, 200 };
+	double t200 = -1;
 
 	printf("== 5. Joint calibration of V views of a 10 x 7 board (brown k1 "
 	       "k2, zero skew,\n   0.2 px noise; Zhang's closed form, then one "
@@ -1283,7 +1293,7 @@ static void section_joint(void)
 	printf("      views  points  free   runs   time/calib   iter   rms_px  "
 	       "  fx +- sigma\n");
 	for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
-		int nv = sizes[s], runs = 0;
+		int nv = sizes[s], runs = 0, failed = 0;
 		cc_corr *pts = xmalloc((size_t)nv * BNB * sizeof *pts);
 		cc_view_data *d = xmalloc((size_t)nv * sizeof *d);
 		cc_view_result *vr = xmalloc((size_t)nv * sizeof *vr);
@@ -1299,19 +1309,27 @@ static void section_joint(void)
 			double a = now();
 			if (cc_calibrate_joint(d, nv, &o, c, vr, NULL) != CC_OK) {
 				printf("%11d  failed\n", nv);
+				failed = 1;
 				break;
 			}
 			t[runs++] = now() - a;
 		}
-		if (runs > 0)
+		if (runs > 0 && !failed)
 			printf("%11d %7d %5d %6d %12s %6d %8.4f  %.3f +- %.3f\n", nv,
 			       nv * BNB, c->nfree, runs,
 			       fmt_time(median(t, (size_t)runs), buf),
 			       c->lm.iterations, c->final.rms, c->cam.in.alpha,
 			       c->sigma[CC_P_ALPHA]);
+		if (runs > 0 && !failed && nv == 200)
+			t200 = median(t, (size_t)runs);
 		free(pts), free(d), free(vr), free(c);
 	}
-	printf("\n");
+	printf("\n   target: 200 views <= %.0f ms: ", T_JOINT200_MS);
+	if (t200 < 0)
+		printf("n/a (the calibration failed)\n\n");
+	else
+		printf("%.3f ms  %s\n\n", t200 * 1e3,
+		       verdict(t200 * 1e3 <= T_JOINT200_MS));
 }
 
 /*
