@@ -1471,12 +1471,17 @@ static void lens_points(const lens_row *L, cc_corr *pts, size_t n)
 	tu_points(&r, &cam, 1, n, 0.2, pts);
 }
 
+#define T_LENS_RATIO 1.5 /* a pinhole model's time / brown k1 k2's */
+
 static void section_lens(void)
 {
 	static const lens_row rows[] = {
-		{ "fp q=2", CC_DIST_FP, 0, 0 },
 		{ "brown k1 k2", CC_DIST_BROWN, 0, 0 },
+		{ "fp q=2", CC_DIST_FP, 0, 0 },
 		{ "brown k1 k2 p1 p2 k3", CC_DIST_BROWN, 0, 0 },
+		{ "brown + thin prism (12)", CC_DIST_BROWN, CC_DIST_THIN_PRISM, 0 },
+		{ "brown + prism + tilt (14)", CC_DIST_BROWN,
+		  CC_DIST_THIN_PRISM | CC_DIST_TILT, 0 },
 		{ "rational (8)", CC_DIST_RATIONAL, 0, 0 },
 		{ "rational + thin prism (12)", CC_DIST_RATIONAL,
 		  CC_DIST_THIN_PRISM, 0 },
@@ -1485,33 +1490,63 @@ static void section_lens(void)
 		{ "fisheye, 160 deg", CC_DIST_FISHEYE, 0, 160 },
 		{ "fisheye, 190 deg", CC_DIST_FISHEYE, 0, 190 },
 	};
-	enum { N = 500 };
+	enum { N = 500, NR = sizeof rows / sizeof rows[0] };
 	cc_corr *pts = xmalloc(N * sizeof *pts);
+	cell ce[NR];
+	double ref;
+	int pass = 0, judged = 0;
 
 	printf("== 7. Time per calibration of each lens model: one rig of %d "
 	       "points, 0.2 px noise,\n   skew fixed (wide-angle pinhole rig "
-	       "for OpenCV's models, a fisheye rig for the fisheye)\n\n", N);
+	       "for OpenCV's models, a fisheye rig for the fisheye).\n", N);
+	printf("   ratio = the model's time / brown k1 k2's, both measured "
+	       "here (brown k1 k2 is timed\n   first and again last, its "
+	       "figure the mean of both medians).  Target: the pinhole\n"
+	       "   models within %.1fx of brown k1 k2; the fisheye rows (another "
+	       "rig, another start)\n   have no target.\n\n", T_LENS_RATIO);
 	printf("   model                          free   runs   time/calib   "
-	       "iter   rms_px\n");
-	for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
-		const lens_row *L = &rows[i];
+	       "iter   rms_px   ratio  target\n");
+	for (size_t i = 0; i <= NR; i++) {
+		const lens_row *L = &rows[i % NR]; /* brown k1 k2 again, last */
 		cc_calib_opts o = cc_calib_default_opts();
-		char buf[32];
-		cell ce;
+		cell again, *c = i < NR ? &ce[i] : &again;
 		cc_calib_opts_dist(&o, L->dist);
-		if (i == 2)
+		if (strcmp(L->name, "brown k1 k2 p1 p2 k3") == 0)
 			o.nrad = 3, o.tangential = 1;
 		o.dist_flags = L->flags;
 		o.fix = CC_FIX_SKEW;
 		lens_points(L, pts, N);
-		time_calib(pts, N, &o, min_time, &ce);
-		if (ce.status != CC_OK)
-			printf("   %-30s failed: %s\n", L->name, ce.msg);
-		else
-			printf("   %-30s %4d %6ld %12s %6d %8.4f\n", L->name, ce.nfree,
-			       ce.runs, fmt_time(ce.med, buf), ce.iterations, ce.rms);
+		time_calib(pts, N, &o, min_time, c);
+		if (i == NR && again.status == CC_OK && ce[0].status == CC_OK)
+			ce[0].med = (ce[0].med + again.med) / 2;
 	}
-	printf("\n");
+	ref = ce[0].status == CC_OK ? ce[0].med : NAN;
+	for (size_t i = 0; i < NR; i++) {
+		const lens_row *L = &rows[i];
+		const cell *c = &ce[i];
+		char buf[32], tg[32] = "-";
+		double ratio = c->med / ref;
+		if (c->status != CC_OK) {
+			printf("   %-30s failed: %s\n", L->name, c->msg);
+			continue;
+		}
+		if (i > 0 && L->fov == 0 && isfinite(ratio)) {
+			int ok = ratio <= T_LENS_RATIO;
+			snprintf(tg, sizeof tg, "<= %.1fx %s", T_LENS_RATIO,
+			         verdict(ok));
+			pass += ok;
+			judged++;
+		} else if (L->fov > 0)
+			snprintf(tg, sizeof tg, "(no target)");
+		else
+			snprintf(tg, sizeof tg, "(reference)");
+		printf("   %-30s %4d %6ld %12s %6d %8.4f %6.2fx  %s\n", L->name,
+		       c->nfree, c->runs, fmt_time(c->med, buf), c->iterations,
+		       c->rms, ratio, tg);
+	}
+	printf("\n   target: pinhole models within %.1fx of brown k1 k2: %d of "
+	       "%d rows  %s\n\n", T_LENS_RATIO, pass, judged,
+	       verdict(judged > 0 && pass == judged));
 	free(pts);
 }
 
