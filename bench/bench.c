@@ -1237,6 +1237,81 @@ static int one(const char *path)
 	return 0;
 }
 
+/*
+ * --one-joint FILE...: one view a file (X Y Z x y, the board's points
+ * with Z = 0), calibrated jointly with OpenCV's model, as --one.
+ */
+static int one_joint(char **files, int nv)
+{
+	cc_points *pts = xmalloc((size_t)nv * sizeof *pts);
+	cc_view_data *d = xmalloc((size_t)nv * sizeof *d);
+	cc_view_result *vr = xmalloc((size_t)nv * sizeof *vr);
+	cc_calib *c = xmalloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	size_t n = 0, cap = 1024;
+	double *t = xmalloc(cap * sizeof *t), total = 0, mn, K[3][3];
+	long runs = 0;
+	cc_error err;
+	int rc = 1;
+
+	memset(pts, 0, (size_t)nv * sizeof *pts);
+	for (int v = 0; v < nv; v++) {
+		memset(&err, 0, sizeof err);
+		if (cc_points_load(files[v], &pts[v], &err) != CC_OK) {
+			fprintf(stderr, "bench: %s: %s\n", files[v], err.msg);
+			goto out;
+		}
+		d[v].pts = pts[v].p;
+		d[v].n = pts[v].n;
+		n += pts[v].n;
+	}
+	/* OpenCV's model: fx, fy, cx, cy, k1, k2 free; no skew, p = k3 = 0 */
+	o.dist = CC_DIST_BROWN;
+	o.nrad = 2;
+	o.tangential = 0;
+	o.fix = CC_FIX_SKEW;
+	/* one untimed warm-up, then >= 3 runs and >= min_time seconds */
+	for (long k = -1; k < 3 || total < min_time; k++) {
+		double t0 = now(), dt;
+		memset(&err, 0, sizeof err);
+		if (cc_calibrate_joint(d, nv, &o, c, vr, &err) != CC_OK) {
+			fprintf(stderr, "bench: joint calibration of %d views: %s\n",
+			        nv, err.msg);
+			goto out;
+		}
+		dt = now() - t0;
+		if (k < 0)
+			continue;
+		if ((size_t)runs == cap && (t = realloc(t, (cap *= 2) *
+		                                            sizeof *t)) == NULL) {
+			fprintf(stderr, "bench: out of memory\n");
+			exit(1);
+		}
+		t[runs++] = dt;
+		total += dt;
+	}
+	mn = t[0];
+	for (long i = 1; i < runs; i++)
+		mn = t[i] < mn ? t[i] : mn;
+	cc_camera_K(&c->cam.in, K);
+	printf("camcal_one_joint views=%d n=%zu runs=%ld median_ms=%.6f "
+	       "min_ms=%.6f rms_px=%.17g iterations=%d jacobians=%d "
+	       "nfree=%d fx=%.17g fy=%.17g cx=%.17g cy=%.17g k1=%.17g "
+	       "k2=%.17g sigma_fx=%.6g sigma_fy=%.6g sigma_cx=%.6g "
+	       "sigma_cy=%.6g sigma_k1=%.6g sigma_k2=%.6g\n", nv, n, runs,
+	       median(t, (size_t)runs) * 1e3, mn * 1e3, c->final.rms,
+	       c->lm.iterations, c->lm.jacobians, c->nfree, K[0][0], K[1][1],
+	       K[0][2], K[1][2], c->cam.dist.k[0], c->cam.dist.k[1],
+	       c->sigma[CC_P_ALPHA], c->sigma_fy, c->sigma[CC_P_X0],
+	       c->sigma[CC_P_Y0], c->sigma[CC_P_D0], c->sigma[CC_P_D0 + 1]);
+	rc = 0;
+out:
+	for (int v = 0; v < nv; v++)
+		cc_points_free(&pts[v]);
+	free(pts), free(d), free(vr), free(c), free(t);
+	return rc;
+}
+
 /* ------------------------------------------------------------------ */
 
 /*
@@ -1911,12 +1986,15 @@ static void usage(FILE *f)
 	           "[--min-time SECONDS] [--only 123456789r]\n"
 	           "             [--static CAMCAL_STATIC]\n"
 	           "             [--release OLD_CAMCAL OLD_BENCH]\n"
-	           "       bench --one FILE [--min-time SECONDS]\n");
+	           "       bench --one FILE [--min-time SECONDS]\n"
+	           "       bench --one-joint FILE... [--min-time SECONDS]\n");
 }
 
 int main(int argc, char **argv)
 {
 	const char *onefile = NULL, *td;
+	char **jointfiles = NULL;
+	int njoint = 0;
 	double t0 = now();
 
 	for (int i = 1; i < argc; i++) {
@@ -1926,6 +2004,11 @@ int main(int argc, char **argv)
 			sample_path = argv[++i];
 		else if (strcmp(argv[i], "--one") == 0 && i + 1 < argc)
 			onefile = argv[++i];
+		else if (strcmp(argv[i], "--one-joint") == 0 && i + 1 < argc) {
+			jointfiles = argv + i + 1;
+			while (i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0)
+				i++, njoint++;
+		}
 		else if (strcmp(argv[i], "--min-time") == 0 && i + 1 < argc)
 			min_time = atof(argv[++i]);
 		else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc)
@@ -1947,6 +2030,13 @@ int main(int argc, char **argv)
 	}
 	if (onefile != NULL)
 		return one(onefile);
+	if (jointfiles != NULL) {
+		if (njoint == 0) {
+			usage(stderr);
+			return 2;
+		}
+		return one_joint(jointfiles, njoint);
+	}
 	/* section 6 reruns this binary's --one: a bare name came from PATH */
 	self_path = strchr(argv[0], '/') ? argv[0] : "/proc/self/exe";
 

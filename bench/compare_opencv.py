@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
-"""Compare camcal with OpenCV's cv2.calibrateCamera on one single-view,
-non-coplanar rig (data/sample.txt by default); see bench/README.md.
+"""Compare camcal with OpenCV's cv2.calibrateCamera: on one single-view,
+non-coplanar rig (data/sample.txt by default), then on a joint calibration
+of 13 synthetic views of a 9 x 6 chessboard; see bench/README.md.
 
     bench/compare_opencv.py [--camcal ./camcal] [--bench build/bench]
                             [--image-size WxH] [--min-time S] [FILE]
@@ -14,7 +15,9 @@ rejects a 3D rig).  camcal's time is measured in-process by
 time.perf_counter() around cv2.calibrateCamera (which includes the Python
 binding's argument conversion).  Both RMS figures are per point,
 sqrt(sum |e_i|^2 / n) in pixels; this script checks that OpenCV's return
-value is that.
+value is that.  Each part prints the time ratio OpenCV / camcal against
+the target (>= 20x); the joint part also checks that both reach the same
+minimum.
 
 Exits 0 without comparing when cv2 cannot be imported.
 """
@@ -115,6 +118,13 @@ def camcal_inprocess(args):
     return kv
 
 
+T_RATIO = 20.0  # OpenCV's time / camcal's, at least (both parts)
+
+
+def verdict(ok):
+    return "PASS" if ok else "FAIL"
+
+
 def timed(fn, min_time, min_runs=10):
     t, total = [], 0.0
     while len(t) < min_runs or total < min_time:
@@ -129,6 +139,154 @@ def timed(fn, min_time, min_runs=10):
 def rms_per_point(img, proj, np):
     d = img - proj.reshape(-1, 2)
     return math.sqrt(float(np.sum(d * d)) / len(img))
+
+# Part 2: joint calibration of a planar board, as OpenCV's calibration
+# sample does it (left01..13.jpg: 13 views of a 9 x 6 chessboard, 640 x 480).
+JW, JH = 640, 480
+JCOLS, JROWS, JSQUARE = 9, 6, 25.0  # inner corners, mm
+JVIEWS = 13
+JNOISE = 0.2  # px
+JSEED = 20240613
+# the camera: fx ~ fy ~ 530 as OpenCV's sample gives, brown k1 k2
+JK = (531.2, 529.7, 322.4, 241.7)
+JDIST = (-0.28, 0.09)
+
+
+def joint_views(cv2, np):
+    """The 13 views: each a seeded pose of the board (tilted up to ~35
+    degrees about x and y, turned up to ~17 about z, 300..500 mm away,
+    every corner inside the image), projected by cv2.projectPoints, with
+    0.2 px of seeded noise; rounded to float32 (calibrateCamera's type), so
+    that both libraries fit the same numbers."""
+    rng = np.random.default_rng(JSEED)
+    K = np.array([[JK[0], 0, JK[2]], [0, JK[1], JK[3]], [0, 0, 1.0]])
+    dist = np.array([JDIST[0], JDIST[1], 0, 0, 0])
+    k = np.arange(JCOLS * JROWS)
+    obj = np.stack([JSQUARE * (k % JCOLS), JSQUARE * (k // JCOLS),
+                    np.zeros(len(k))], axis=1)
+    centre = np.array([JSQUARE * (JCOLS - 1) / 2, JSQUARE * (JROWS - 1) / 2,
+                       0])
+    views, tries = [], 0
+    while len(views) < JVIEWS:
+        tries += 1
+        ax, ay, az = rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), \
+            rng.uniform(-0.3, 0.3)
+        R = cv2.Rodrigues(np.array([ax, ay, az]))[0]
+        pos = np.array([rng.uniform(-60, 60), rng.uniform(-40, 40),
+                        rng.uniform(300, 500)])
+        t = pos - R @ centre
+        proj, _ = cv2.projectPoints(obj, cv2.Rodrigues(R)[0], t, K, dist)
+        proj = proj.reshape(-1, 2)
+        noisy = proj + rng.normal(0, JNOISE, proj.shape)
+        cam = obj @ R.T + t
+        if (cam[:, 2] <= 0).any() or (noisy[:, 0] < 5).any() or \
+                (noisy[:, 0] > JW - 6).any() or (noisy[:, 1] < 5).any() or \
+                (noisy[:, 1] > JH - 6).any():
+            continue  # a corner outside the image: draw another pose
+        views.append(noisy.astype(np.float32))
+    return obj.astype(np.float32), views, tries
+
+
+def camcal_joint(args, files):
+    cmd = [args.bench, "--one-joint"] + files + ["--min-time",
+                                                 str(args.min_time)]
+    r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       text=True)
+    if r.returncode != 0 or "camcal_one_joint" not in r.stdout:
+        sys.exit("compare_opencv: %s failed: %s" % (" ".join(cmd[:2]),
+                                                   r.stderr.strip()))
+    return dict(t.split("=", 1) for t in r.stdout.split()[1:])
+
+
+def joint(args, cv2, np):
+    obj, views, tries = joint_views(cv2, np)
+    n = len(obj) * len(views)
+    with tempfile.TemporaryDirectory() as d:
+        files = []
+        for v, img in enumerate(views):
+            path = os.path.join(d, "view%02d.txt" % (v + 1))
+            with open(path, "w") as f:
+                f.write("# X Y Z x y (float32 values, exactly)\n")
+                for P, p in zip(obj, img):
+                    f.write("%r %r %r %r %r\n" % (float(P[0]), float(P[1]),
+                            float(P[2]), float(p[0]), float(p[1])))
+            files.append(path)
+        one = camcal_joint(args, files)
+    objs = [obj.reshape(-1, 1, 3)] * len(views)
+    imgs = [img.reshape(-1, 1, 2) for img in views]
+    flags = cv2.CALIB_ZERO_TANGENT_DIST | cv2.CALIB_FIX_K3
+
+    def run():
+        return cv2.calibrateCamera(objs, imgs, (JW, JH), None, None,
+                                   flags=flags)
+
+    med, mn, runs, res = timed(run, args.min_time)
+    rms_cv, K, dist, rvecs, tvecs = res
+    # OpenCV's RMS recomputed: sqrt(sum over all views |e|^2 / n)
+    sse, obj64 = 0.0, obj.astype(np.float64)  # float32 in, float32 out
+    for img, rv, tv in zip(views, rvecs, tvecs):
+        proj, _ = cv2.projectPoints(obj64, rv, tv, K, dist)
+        e = img.astype(np.float64) - proj.reshape(-1, 2)
+        sse += float(np.sum(e * e))
+    rms_cv_check = math.sqrt(sse / n)
+    dist = dist.ravel()
+    cam_ms, cv_ms = float(one["median_ms"]), med * 1e3
+    rms_cam = float(one["rms_px"])
+
+    print()
+    print("camcal vs OpenCV %s: joint calibration, %d views of a %d x %d "
+          "chessboard (%g mm squares)," % (cv2.__version__, len(views),
+                                          JCOLS, JROWS, JSQUARE))
+    print("  %d points, image %dx%d.  Synthetic, numpy seed %d: camera fx "
+          "%g fy %g cx %g cy %g," % (n, JW, JH, JSEED, *JK))
+    print("  brown k1 %g k2 %g; %d board poses (%d drawn; a pose with a "
+          "corner outside the image" % (JDIST[0], JDIST[1], len(views),
+                                        tries))
+    print("  is drawn again) projected by cv2.projectPoints, %.1f px of "
+          "noise, rounded to float32" % JNOISE)
+    print("  for both libraries.")
+    print("  model: fx fy cx cy, zero skew, brown k1 k2 (camcal --joint "
+          "--distortion brown --radial 2")
+    print("  --zero-skew, in-process `bench --one-joint`; OpenCV "
+          "calibrateCamera, CALIB_ZERO_TANGENT_DIST |")
+    print("  CALIB_FIX_K3, no intrinsic guess (OpenCV starts from its own "
+          "planar initialisation),")
+    print("  default criteria).  Median over >= %g s and >= 10 calls each."
+          % args.min_time)
+    print()
+    print("  %-34s %18s %18s %12s" % ("", "camcal", "OpenCV", "|diff|/sigma"))
+    print("  %-34s %15.4f ms %15.4f ms" % ("time per calibration (median)",
+                                           cam_ms, cv_ms))
+    print("  %-34s %15.4f ms %15.4f ms" % ("  fastest run",
+                                           float(one["min_ms"]), mn * 1e3))
+    print("  %-34s %18s %18d" % ("  runs", one["runs"], runs))
+    print("  %-34s %18.9f %18.9f" % ("RMS px (per point)", rms_cam, rms_cv))
+    worst = 0.0
+    rows = (("fx", K[0, 0], "sigma_fx"), ("fy", K[1, 1], "sigma_fy"),
+            ("cx", K[0, 2], "sigma_cx"), ("cy", K[1, 2], "sigma_cy"),
+            ("k1", dist[0], "sigma_k1"), ("k2", dist[1], "sigma_k2"))
+    for name, cv, sig in rows:
+        cam = float(one[name])
+        z = abs(cam - cv) / float(one[sig])
+        worst = max(worst, z)
+        print("  %-34s %18.9f %18.9f %12.2e" % (name, cam, cv, z))
+    print("  %-34s %18s %18s" % ("iterations", one["iterations"],
+                                 "<= 30 (not reported)"))
+    print()
+    rel = abs(rms_cam - rms_cv) / rms_cv
+    same = rel <= 1e-6 and worst <= 1e-3
+    print("  RMS check: OpenCV's return value %.9f px, recomputed with "
+          "projectPoints %.9f px" % (rms_cv, rms_cv_check))
+    print("  same minimum? RMS differs by %.2e relative (<= 1e-6), the "
+          "parameters by at most" % rel)
+    print("    %.2e of camcal's 1-sigma (<= 1e-3): %s" % (
+        worst, "yes" if same else "NO"))
+    print("  time ratio OpenCV / camcal: %.2f (camcal %s)" %
+          (cv_ms / cam_ms, "faster" if cv_ms > cam_ms else "slower"))
+    print("  target: joint, OpenCV / camcal >= %.0fx: %.2fx  %s" %
+          (T_RATIO, cv_ms / cam_ms, verdict(cv_ms / cam_ms >= T_RATIO)))
+    print("  target: the same minimum (RMS and parameters above): %s" %
+          verdict(same))
 
 
 def main():
@@ -235,6 +393,8 @@ def main():
     print()
     print("  time ratio OpenCV / camcal: %.2f (camcal %s)" %
           (cv_ms / cam_ms, "faster" if cv_ms > cam_ms else "slower"))
+    print("  target: single view, OpenCV / camcal >= %.0fx: %.2fx  %s" %
+          (T_RATIO, cv_ms / cam_ms, verdict(cv_ms / cam_ms >= T_RATIO)))
     print("  RMS check: OpenCV's return value %.6f px, recomputed with "
           "projectPoints as" % rms_cv)
     print("    sqrt(sum |e_i|^2 / n) = %.6f px: %s" % (
@@ -248,6 +408,7 @@ def main():
                       else "the models differ"))
     print("  RMS difference camcal - OpenCV: %+.3g px" %
           (float(one["rms_px"]) - rms_cv))
+    joint(args, cv2, np)
     return 0
 
 
