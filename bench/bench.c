@@ -44,6 +44,16 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+#ifdef __linux__
+#include <stdint.h>
+#include <sys/ioctl.h>
+#include <sys/syscall.h>
+/* the kernel's header has C11 anonymous unions */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpedantic"
+#include <linux/perf_event.h>
+#pragma GCC diagnostic pop
+#endif
 
 #include "camcal.h"
 #include "robust.h" /* section 8: what RANSAC's test did */
@@ -1966,6 +1976,334 @@ static void section_small(void)
 	unlink(cam);
 }
 
+/* ------------------------------------------------------------------ */
+/* l. Limits: the hot loop against the machine                         */
+
+/*
+ * Hardware counters of this thread, user space only, through
+ * perf_event_open(2): instructions and cycles, or why there are none.
+ */
+typedef struct {
+	int fd[2];      /* instructions, cycles; -1 when not open */
+	char why[256];  /* why not, when fd[0] < 0 */
+} hw_counters;
+
+static void hw_open(hw_counters *h)
+{
+	h->fd[0] = h->fd[1] = -1;
+	h->why[0] = '\0';
+#ifdef __linux__
+	{
+		static const uint64_t cfg[2] = { PERF_COUNT_HW_INSTRUCTIONS,
+		                                 PERF_COUNT_HW_CPU_CYCLES };
+		for (int k = 0; k < 2; k++) {
+			struct perf_event_attr a;
+			long fd;
+			memset(&a, 0, sizeof a);
+			a.size = sizeof a;
+			a.type = PERF_TYPE_HARDWARE;
+			a.config = cfg[k];
+			a.disabled = 1;
+			a.exclude_kernel = 1;
+			a.exclude_hv = 1;
+			fd = syscall(SYS_perf_event_open, &a, 0, -1, -1, 0);
+			if (fd >= 0) {
+				h->fd[k] = (int)fd;
+				continue;
+			}
+			if (errno == ENOENT || errno == EOPNOTSUPP || errno == ENODEV) {
+				snprintf(h->why, sizeof h->why, "perf_event_open: %s: the "
+				         "kernel offers no hardware %s counter here (a "
+				         "virtual machine without a virtual PMU, say)",
+				         strerror(errno), k ? "cycle" : "instruction");
+			} else if (errno == EACCES || errno == EPERM) {
+				FILE *f = fopen("/proc/sys/kernel/perf_event_paranoid",
+				                "r");
+				int par = 99;
+				if (f != NULL) {
+					if (fscanf(f, "%d", &par) != 1)
+						par = 99;
+					fclose(f);
+				}
+				snprintf(h->why, sizeof h->why, "perf_event_open: %s: not "
+				         "permitted (kernel.perf_event_paranoid = %d; a "
+				         "process's own user-space counts need <= 2, or "
+				         "CAP_PERFMON)", strerror(errno), par);
+			} else if (errno == ENOSYS)
+				snprintf(h->why, sizeof h->why, "perf_event_open: %s: no "
+				         "kernel support, or a seccomp filter refuses it",
+				         strerror(errno));
+			else
+				snprintf(h->why, sizeof h->why, "perf_event_open: %s",
+				         strerror(errno));
+			if (h->fd[0] >= 0)
+				close(h->fd[0]);
+			h->fd[0] = h->fd[1] = -1;
+			return;
+		}
+	}
+#else
+	snprintf(h->why, sizeof h->why, "perf_event_open(2) is Linux's");
+#endif
+}
+
+static void hw_start(hw_counters *h)
+{
+#ifdef __linux__
+	for (int k = 0; k < 2 && h->fd[0] >= 0; k++) {
+		ioctl(h->fd[k], PERF_EVENT_IOC_RESET, 0);
+		ioctl(h->fd[k], PERF_EVENT_IOC_ENABLE, 0);
+	}
+#else
+	(void)h;
+#endif
+}
+
+/* Counts since hw_start, added to v[0] (instructions), v[1] (cycles). */
+static void hw_stop(hw_counters *h, double v[2])
+{
+#ifdef __linux__
+	for (int k = 0; k < 2 && h->fd[0] >= 0; k++) {
+		uint64_t c = 0;
+		ioctl(h->fd[k], PERF_EVENT_IOC_DISABLE, 0);
+		if (read(h->fd[k], &c, sizeof c) == (ssize_t)sizeof c)
+			v[k] += (double)c;
+	}
+#else
+	(void)h, (void)v;
+#endif
+}
+
+static void hw_close(hw_counters *h)
+{
+	for (int k = 0; k < 2; k++)
+		if (h->fd[k] >= 0)
+			close(h->fd[k]);
+}
+
+/*
+ * The peak: NCHAIN independent chains x = x a + b (a multiply and an add
+ * each, 2 flops), kept in registers and vectorised by the compiler with
+ * the flags the library is built with.  a and b are volatile so that the
+ * loop is not folded.
+ */
+enum { NCHAIN = 24 };
+static volatile double peak_a = 0.9999999, peak_b = 1e-7;
+
+static double peak_kernel(long reps)
+{
+	double x[NCHAIN], a = peak_a, b = peak_b, s = 0;
+
+	for (int i = 0; i < NCHAIN; i++)
+		x[i] = 1 + i * 1e-3;
+	for (long r = 0; r < reps; r++)
+		for (int i = 0; i < NCHAIN; i++)
+			x[i] = x[i] * a + b;
+	for (int i = 0; i < NCHAIN; i++)
+		s += x[i];
+	return s;
+}
+
+/* The instruction sets the compiler may use in this file. */
+static const char *isa(void)
+{
+#if defined(__AVX512F__)
+	return "AVX-512";
+#elif defined(__AVX2__) && defined(__FMA__)
+	return "AVX2 + FMA";
+#elif defined(__AVX__)
+	return "AVX";
+#elif defined(__SSE2__)
+	return "SSE2 (2 doubles a vector, no FMA)";
+#elif defined(__ARM_NEON)
+	return "NEON";
+#else
+	return "the target's baseline";
+#endif
+}
+
+/*
+ * The analytic count, brown k1 k2 (five slots computed), zero skew, one
+ * view without warp, mask or loss: the +, -, x, / on doubles per point
+ * of one normal-equation evaluation, counted in the source (see
+ * bench/README.md "l").  m: the view's free columns.
+ */
+typedef struct {
+	const char *what;
+	int flops;
+} flop_row;
+
+static const flop_row MODEL_FLOPS[] = {
+	{ "model.c: P' = s (P - c); Xc = R P' + t", 6 + 18 },
+	{ "model.c: n = Xc / Xc2", 2 },
+	{ "radial.h: r^2, radial factor, its slope, u, du/dn", 64 },
+	{ "radial.h: du/dk for k1..k3, p1, p2", 22 },
+	{ "model.c: residual r = x - K u", 8 },
+	{ "model.c: dXc/dpose, 3 x 3 of -[RP]x Jl", 45 },
+	{ "model.c: J rows: 3 intrinsics, 5 slots, pixel_by_X, 6 pose", 144 },
+	{ "refine.c: loss, |r|^2 into the cost", 4 },
+};
+
+static int accumulation_flops(int m)
+{
+	/* u = w f0, t = w f1: 2m; g += u r0 + t r1: 4m; the upper triangle
+	   A[a][b] += f0[a] u + f1[a] t: 4 m (m + 1) / 2 */
+	return 6 * m + 2 * m * (m + 1);
+}
+
+typedef struct {
+	double med, min;   /* seconds per calibration */
+	long runs;
+	double hw[2];      /* instructions, cycles per calibration */
+	int iterations, nfree, status;
+	double rms;
+	char msg[512];
+} limits_cell;
+
+static void limits_time(const cc_corr *p, size_t n, const cc_calib_opts *o,
+                        hw_counters *h, limits_cell *lc)
+{
+	cc_calib *c = xmalloc(sizeof *c);
+	double t[256], t0 = now();
+	cc_error err;
+
+	memset(lc, 0, sizeof *lc);
+	while (lc->runs < 256 && (lc->runs < 3 || now() - t0 < min_time)) {
+		double a;
+		memset(&err, 0, sizeof err);
+		hw_start(h);
+		a = now();
+		lc->status = cc_calibrate(p, n, o, c, &err);
+		t[lc->runs] = now() - a;
+		hw_stop(h, lc->hw);
+		if (lc->status != CC_OK) {
+			snprintf(lc->msg, sizeof lc->msg, "%s", err.msg);
+			free(c);
+			return;
+		}
+		lc->runs++;
+	}
+	lc->hw[0] /= (double)lc->runs;
+	lc->hw[1] /= (double)lc->runs;
+	lc->min = t[0];
+	for (long i = 1; i < lc->runs; i++)
+		lc->min = t[i] < lc->min ? t[i] : lc->min;
+	lc->med = median(t, (size_t)lc->runs);
+	lc->iterations = c->nonlinear ? c->lm.iterations : 0;
+	lc->nfree = c->nonlinear ? c->nfree : 0;
+	lc->rms = c->final.rms;
+	free(c);
+}
+
+static void section_limits(void)
+{
+	enum { N = 100000, PEAK_ROUNDS = 7 };
+	cc_corr *pts = bench_points(N);
+	cc_calib_opts lm = cc_calib_default_opts(), lin;
+	hw_counters h;
+	limits_cell full, base;
+	double gf[PEAK_ROUNDS], peak, peak_med, sink = 0, t_lm, per, flops;
+	double ach;
+	long reps = 1000;
+	int L, m, fl = 0;
+	char b1[32], b2[32], b3[32];
+
+	printf("== l. Limits: the calibration's hot loop against the machine "
+	       "(one core)\n");
+	printf("   (a) brown k1 k2, zero skew, %d points (section 1's camera "
+	       "and stream), cc_calibrate\n   with quick = 1 (the LM alone: "
+	       "no linearity probe), less the linear start\n   (nonlinear = 0) "
+	       "on the same points.  Median of >= 3 runs and >= %.2f s.\n",
+	       N, min_time);
+	lm.dist = CC_DIST_BROWN, lm.nrad = 2, lm.tangential = 0;
+	lm.fix = CC_FIX_SKEW;
+	lm.quick = 1;
+	lin = lm;
+	lin.nonlinear = 0;
+	hw_open(&h);
+	limits_time(pts, N, &lin, &h, &base);
+	limits_time(pts, N, &lm, &h, &full);
+	hw_close(&h);
+	free(pts);
+	if (base.status != CC_OK || full.status != CC_OK) {
+		printf("   n/a: the calibration failed: %s\n\n",
+		       base.status != CC_OK ? base.msg : full.msg);
+		return;
+	}
+	/* lm.c evaluates the normal equations (J^T J too) at the start and
+	   at every trial point: one a step, unless a step was refused before
+	   its evaluation (too long, or J^T J + mu D^2 not factored) */
+	L = 1 + full.iterations;
+	m = full.nfree; /* one view: all its columns are free */
+	t_lm = full.med - base.med;
+	per = t_lm / ((double)N * L);
+	printf("\n   LM: %d trial steps, so L = %d normal-equation evaluations "
+	       "(1 + steps: lm.c makes\n   J^T J at every trial point), m = %d "
+	       "free columns, rms %.4f px\n", full.iterations, L, m, full.rms);
+	printf("   time: calibration %s, linear start %s, LM %s (%ld and %ld "
+	       "runs)\n", fmt_time(full.med, b1), fmt_time(base.med, b2),
+	       fmt_time(t_lm, b3), full.runs, base.runs);
+	printf("   per point and evaluation: %.2f ns (the LM's time / (n L); "
+	       "its two cost-only\n   passes, the 12 x 12 solves and the "
+	       "covariance are inside, and small)\n", per * 1e9);
+	if (h.fd[0] >= 0) {
+		double in = (full.hw[0] - base.hw[0]) / ((double)N * L);
+		double cy = (full.hw[1] - base.hw[1]) / ((double)N * L);
+		printf("   hardware counters (perf_event_open, user space): %.1f "
+		       "instructions and %.1f cycles\n   per point and evaluation, "
+		       "%.2f instructions a cycle; clock %.2f GHz (cycles / time)\n",
+		       in, cy, in / cy, cy / (per * 1e9));
+	} else
+		printf("   hardware counters: n/a: %s\n", h.why);
+	printf("   FP-operation counters: n/a: there is no generic perf event "
+	       "for them (they are\n   model-specific raw events), so the flops "
+	       "come from the count below\n\n");
+	printf("   analytic count, from the code (+ - x / on doubles per point "
+	       "of one evaluation,\n   as written; the compiler may merge a "
+	       "few common subexpressions):\n");
+	for (size_t i = 0; i < sizeof MODEL_FLOPS / sizeof MODEL_FLOPS[0]; i++) {
+		printf("     %-62s %5d\n", MODEL_FLOPS[i].what, MODEL_FLOPS[i].flops);
+		fl += MODEL_FLOPS[i].flops;
+	}
+	printf("     %-62s %5d\n", "refine.c view_normal: J^T J, J^T r over "
+	       "the m free columns,", accumulation_flops(m));
+	printf("       6m + 2m(m+1) with m = %d (2 rows x m(m+1)/2 "
+	       "multiply-adds: %d flops)\n", m, 2 * m * (m + 1));
+	fl += accumulation_flops(m);
+	printf("     %-62s %5d\n", "total per point and evaluation", fl);
+	flops = (double)fl * N * L;
+	if (h.fd[0] >= 0)
+		printf("     = %.2f flops per instruction, %.2f per cycle\n",
+		       fl / ((full.hw[0] - base.hw[0]) / ((double)N * L)),
+		       fl / ((full.hw[1] - base.hw[1]) / ((double)N * L)));
+
+	/* (b) the peak: about 0.1 s a round */
+	for (double tk = 0; tk < 0.05; reps *= 2) {
+		double a = now();
+		sink += peak_kernel(reps);
+		tk = now() - a;
+	}
+	for (int k = 0; k < PEAK_ROUNDS; k++) {
+		double a = now(), dt;
+		sink += peak_kernel(reps);
+		dt = now() - a;
+		gf[k] = 2.0 * NCHAIN * (double)reps / dt * 1e-9;
+	}
+	peak_med = median(gf, PEAK_ROUNDS);
+	peak = gf[PEAK_ROUNDS - 1]; /* median() sorted them */
+	ach = flops / t_lm * 1e-9;
+	printf("\n   (b) peak: %d independent chains x = x a + b (a multiply "
+	       "and an add), in registers,\n   vectorised by the compiler with "
+	       "the library's flags (%s),\n   %ld steps a round, %d rounds: "
+	       "%.2f GFLOP/s fastest, %.2f median (checksum %.3g)\n", NCHAIN,
+	       isa(), reps, PEAK_ROUNDS, peak, peak_med, sink);
+	printf("   the calibration's LM: %d flops x %d points x %d evaluations "
+	       "/ %s = %.2f GFLOP/s\n", fl, N, L, fmt_time(t_lm, b1), ach);
+	printf("   = %.1f %% of the peak; at the peak an evaluation would take "
+	       "%.2f ns a point (%.2f ns now)\n\n", 100 * ach / peak,
+	       fl / peak, per * 1e9);
+}
+
 static void print_load(const char *when, double own)
 {
 	FILE *f = fopen("/proc/loadavg", "r");
@@ -1983,7 +2321,7 @@ static void print_load(const char *when, double own)
 static void usage(FILE *f)
 {
 	fprintf(f, "usage: bench [--camcal PATH] [--sample FILE] "
-	           "[--min-time SECONDS] [--only 123456789r]\n"
+	           "[--min-time SECONDS] [--only 123456789rl]\n"
 	           "             [--static CAMCAL_STATIC]\n"
 	           "             [--release OLD_CAMCAL OLD_BENCH]\n"
 	           "       bench --one FILE [--min-time SECONDS]\n"
@@ -2079,6 +2417,8 @@ int main(int argc, char **argv)
 		release_dispatch();
 	if (want(9))
 		section_small();
+	if (only == NULL || strchr(only, 'l') != NULL)
+		section_limits();
 	rmdir(tmpdir);
 	print_load("at the end", 1);
 	printf("total benchmark time %.1f s\n", now() - t0);
