@@ -364,11 +364,12 @@ uninstall:
 	    $(DESTDIR)$(INCDIR)/camcal.h $(DESTDIR)$(PCDIR)/camcal.pc \
 	    $(DESTDIR)$(MANDIR)/man1/camcal.1 $(DESTDIR)$(MANDIR)/man5/camcal.5
 
-# The benchmark (bench/README.md); not part of check.
+# The benchmark (bench/README.md); not part of check.  It wraps
+# cc_lm_solve to count the LM's evaluations (section l).
 $(B)/bench: bench/bench.c tests/testutil.c tests/testutil.h $(B)/libinternal.a
 	@mkdir -p $(B)
-	$(CC) $(TEST_CFLAGS) $(LDFLAGS) -o $@ bench/bench.c tests/testutil.c \
-	    $(B)/libinternal.a $(LDLIBS)
+	$(CC) $(TEST_CFLAGS) $(LDFLAGS) -Wl,--wrap=cc_lm_solve -o $@ \
+	    bench/bench.c tests/testutil.c $(B)/libinternal.a $(LDLIBS)
 
 # bench/release.sh builds the previous release (CAMCAL_RELEASE=REV) and
 # compares; when it cannot, it says so and the rest still runs.
@@ -379,6 +380,7 @@ bench: deps
 	-sh bench/release.sh ./camcal ./$(B)/bench
 	python3 bench/compare_opencv.py --camcal ./camcal --bench ./$(B)/bench \
 	    data/sample.txt
+	python3 bench/count_ops.py --bench ./$(B)/bench
 
 # libFuzzer targets (clang): make fuzz FUZZ_SECONDS=600
 FUZZ_SECONDS = 60

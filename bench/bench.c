@@ -2082,6 +2082,79 @@ static void hw_close(hw_counters *h)
 }
 
 /*
+ * The LM's evaluations, counted: the Makefile links the benchmark with
+ * -Wl,--wrap=cc_lm_solve, so that the library's calls of cc_lm_solve come
+ * here: the callback goes through a counter on its way, and the time (and
+ * with lm_hw, the hardware counts) inside the solver are added up.
+ */
+static long lm_evals_j, lm_evals_cost; /* with J (J^T J), cost only */
+static double lm_time;                 /* seconds inside cc_lm_solve */
+static hw_counters *lm_hw;             /* NULL, or counting inside it */
+static double lm_hwv[2];               /* its instructions, cycles */
+
+cc_status __real_cc_lm_solve(const cc_lm_problem *pb, double *p,
+                             const cc_lm_params *par, void *work,
+                             double *cov, cc_lm_info *info);
+cc_status __wrap_cc_lm_solve(const cc_lm_problem *pb, double *p,
+                             const cc_lm_params *par, void *work,
+                             double *cov, cc_lm_info *info);
+
+typedef struct {
+	const cc_lm_problem *pb;
+} lm_count_ctx;
+
+static int count_normal(const double *p, double *sse, double *JtJ,
+                        double *Jtr, void *ctx)
+{
+	const lm_count_ctx *c = ctx;
+
+	if (JtJ != NULL)
+		lm_evals_j++;
+	else
+		lm_evals_cost++;
+	return c->pb->normal(p, sse, JtJ, Jtr, c->pb->ctx);
+}
+
+static int count_residual(const double *p, double *r, double *J, void *ctx)
+{
+	const lm_count_ctx *c = ctx;
+
+	if (J != NULL)
+		lm_evals_j++;
+	else
+		lm_evals_cost++;
+	return c->pb->residual(p, r, J, c->pb->ctx);
+}
+
+cc_status __wrap_cc_lm_solve(const cc_lm_problem *pb, double *p,
+                             const cc_lm_params *par, void *work,
+                             double *cov, cc_lm_info *info)
+{
+	cc_lm_problem q;
+	lm_count_ctx c;
+	cc_status s;
+	double t0;
+
+	if (pb == NULL)
+		return __real_cc_lm_solve(pb, p, par, work, cov, info);
+	q = *pb;
+	c.pb = pb;
+	q.ctx = &c;
+	if (pb->normal != NULL)
+		q.normal = count_normal;
+	if (pb->residual != NULL)
+		q.residual = count_residual;
+	if (lm_hw != NULL)
+		hw_start(lm_hw);
+	t0 = now();
+	s = __real_cc_lm_solve(&q, p, par, work, cov, info);
+	lm_time += now() - t0;
+	if (lm_hw != NULL)
+		hw_stop(lm_hw, lm_hwv);
+	return s;
+}
+
+/*
  * The peak: NCHAIN independent chains x = x a + b (a multiply and an add
  * each, 2 flops), kept in registers and vectorised by the compiler with
  * the flags the library is built with.  a and b are volatile so that the
@@ -2154,8 +2227,11 @@ static int accumulation_flops(int m)
 typedef struct {
 	double med, min;   /* seconds per calibration */
 	long runs;
-	double hw[2];      /* instructions, cycles per calibration */
+	double hw[2];      /* instructions, cycles inside cc_lm_solve, a
+	                      calibration */
+	double lm_med;     /* seconds inside cc_lm_solve, median */
 	int iterations, nfree, status;
+	long evals_j, evals_cost; /* the LM's evaluations, counted */
 	double rms;
 	char msg[512];
 } limits_cell;
@@ -2164,100 +2240,150 @@ static void limits_time(const cc_corr *p, size_t n, const cc_calib_opts *o,
                         hw_counters *h, limits_cell *lc)
 {
 	cc_calib *c = xmalloc(sizeof *c);
-	double t[256], t0 = now();
+	double t[256], tl[256], t0 = now();
 	cc_error err;
 
 	memset(lc, 0, sizeof *lc);
+	lm_hw = h->fd[0] >= 0 ? h : NULL;
 	while (lc->runs < 256 && (lc->runs < 3 || now() - t0 < min_time)) {
 		double a;
 		memset(&err, 0, sizeof err);
-		hw_start(h);
+		lm_evals_j = lm_evals_cost = 0;
+		lm_time = 0;
 		a = now();
 		lc->status = cc_calibrate(p, n, o, c, &err);
 		t[lc->runs] = now() - a;
-		hw_stop(h, lc->hw);
+		tl[lc->runs] = lm_time;
+		lc->evals_j = lm_evals_j, lc->evals_cost = lm_evals_cost;
 		if (lc->status != CC_OK) {
 			snprintf(lc->msg, sizeof lc->msg, "%s", err.msg);
+			lm_hw = NULL;
 			free(c);
 			return;
 		}
 		lc->runs++;
 	}
-	lc->hw[0] /= (double)lc->runs;
-	lc->hw[1] /= (double)lc->runs;
+	lm_hw = NULL;
+	lc->hw[0] = lm_hwv[0] / (double)lc->runs;
+	lc->hw[1] = lm_hwv[1] / (double)lc->runs;
+	lm_hwv[0] = lm_hwv[1] = 0;
 	lc->min = t[0];
 	for (long i = 1; i < lc->runs; i++)
 		lc->min = t[i] < lc->min ? t[i] : lc->min;
 	lc->med = median(t, (size_t)lc->runs);
+	lc->lm_med = median(tl, (size_t)lc->runs);
 	lc->iterations = c->nonlinear ? c->lm.iterations : 0;
 	lc->nfree = c->nonlinear ? c->nfree : 0;
 	lc->rms = c->final.rms;
 	free(c);
 }
 
+/* The calibrations section l and count_ops.py measure, as options. */
+static void limits_opts(cc_calib_opts *lm, cc_calib_opts *lin)
+{
+	*lm = cc_calib_default_opts();
+	lm->dist = CC_DIST_BROWN, lm->nrad = 2, lm->tangential = 0;
+	lm->fix = CC_FIX_SKEW;
+	lm->quick = 1;
+	*lin = *lm;
+	lin->nonlinear = 0;
+}
+
+/*
+ * --limits-one lm|lin N: one such calibration of the first N points of
+ * section 1's stream, nothing timed; section l runs it under valgrind
+ * when the CPU's counters are not there.  Prints the LM's trial steps.
+ */
+static int limits_one(const char *which, long n)
+{
+	cc_calib_opts lm, lin;
+	cc_calib *c = xmalloc(sizeof *c);
+	cc_corr *pts;
+	cc_error err;
+	int lmrun = strcmp(which, "lm") == 0;
+
+	if ((!lmrun && strcmp(which, "lin") != 0) || n < 100) {
+		fprintf(stderr, "bench: --limits-one lm|lin N (N >= 100)\n");
+		return 2;
+	}
+	limits_opts(&lm, &lin);
+	pts = bench_points((size_t)n);
+	memset(&err, 0, sizeof err);
+	lm_evals_j = lm_evals_cost = 0;
+	if (cc_calibrate(pts, (size_t)n, lmrun ? &lm : &lin, c, &err) != CC_OK) {
+		fprintf(stderr, "bench: %s\n", err.msg);
+		return 1;
+	}
+	printf("limits_one which=%s n=%ld iterations=%d nfree=%d evals_j=%ld "
+	       "evals_cost=%ld\n", which, n, c->nonlinear ? c->lm.iterations : 0,
+	       c->nonlinear ? c->nfree : 0, lm_evals_j, lm_evals_cost);
+	free(pts);
+	free(c);
+	return 0;
+}
+
 static void section_limits(void)
 {
 	enum { N = 100000, PEAK_ROUNDS = 7 };
 	cc_corr *pts = bench_points(N);
-	cc_calib_opts lm = cc_calib_default_opts(), lin;
+	cc_calib_opts lm, lin;
 	hw_counters h;
-	limits_cell full, base;
+	limits_cell full;
 	double gf[PEAK_ROUNDS], peak, peak_med, sink = 0, t_lm, per, flops;
 	double ach;
 	long reps = 1000;
 	int L, m, fl = 0;
-	char b1[32], b2[32], b3[32];
+	char b1[32], b2[32];
 
 	printf("== l. Limits: the calibration's hot loop against the machine "
 	       "(one core)\n");
 	printf("   (a) brown k1 k2, zero skew, %d points (section 1's camera "
-	       "and stream), cc_calibrate\n   with quick = 1 (the LM alone: "
-	       "no linearity probe), less the linear start\n   (nonlinear = 0) "
-	       "on the same points.  Median of >= 3 runs and >= %.2f s.\n",
+	       "and stream), cc_calibrate\n   with quick = 1 (no linearity "
+	       "probe).  The benchmark wraps cc_lm_solve (-Wl,--wrap): it\n"
+	       "   counts the LM's evaluations and times the solver (its "
+	       "evaluations, its small\n   solves, the covariance) apart from "
+	       "the linear start.  Median of >= 3 runs and\n   >= %.2f s.\n",
 	       N, min_time);
-	lm.dist = CC_DIST_BROWN, lm.nrad = 2, lm.tangential = 0;
-	lm.fix = CC_FIX_SKEW;
-	lm.quick = 1;
-	lin = lm;
-	lin.nonlinear = 0;
+	limits_opts(&lm, &lin);
 	hw_open(&h);
-	limits_time(pts, N, &lin, &h, &base);
 	limits_time(pts, N, &lm, &h, &full);
 	hw_close(&h);
 	free(pts);
-	if (base.status != CC_OK || full.status != CC_OK) {
-		printf("   n/a: the calibration failed: %s\n\n",
-		       base.status != CC_OK ? base.msg : full.msg);
+	if (full.status != CC_OK) {
+		printf("   n/a: the calibration failed: %s\n\n", full.msg);
 		return;
 	}
-	/* lm.c evaluates the normal equations (J^T J too) at the start and
-	   at every trial point: one a step, unless a step was refused before
-	   its evaluation (too long, or J^T J + mu D^2 not factored) */
-	L = 1 + full.iterations;
+	L = (int)full.evals_j;
 	m = full.nfree; /* one view: all its columns are free */
-	t_lm = full.med - base.med;
+	if (L < 1) {
+		printf("   n/a: no LM evaluation was counted (is the benchmark "
+		       "linked with -Wl,--wrap=cc_lm_solve?)\n\n");
+		return;
+	}
+	t_lm = full.lm_med;
 	per = t_lm / ((double)N * L);
-	printf("\n   LM: %d trial steps, so L = %d normal-equation evaluations "
-	       "(1 + steps: lm.c makes\n   J^T J at every trial point), m = %d "
-	       "free columns, rms %.4f px\n", full.iterations, L, m, full.rms);
-	printf("   time: calibration %s, linear start %s, LM %s (%ld and %ld "
-	       "runs)\n", fmt_time(full.med, b1), fmt_time(base.med, b2),
-	       fmt_time(t_lm, b3), full.runs, base.runs);
-	printf("   per point and evaluation: %.2f ns (the LM's time / (n L); "
-	       "its two cost-only\n   passes, the 12 x 12 solves and the "
-	       "covariance are inside, and small)\n", per * 1e9);
+	printf("\n   LM: %d trial steps, L = %d normal-equation evaluations with "
+	       "J^T J (%ld of the cost\n   alone), m = %d free columns, rms "
+	       "%.4f px\n", full.iterations, L, full.evals_cost, m, full.rms);
+	printf("   time: calibration %s, of which in cc_lm_solve %s (%ld "
+	       "runs)\n", fmt_time(full.med, b1), fmt_time(t_lm, b2), full.runs);
+	printf("   per point and evaluation: %.2f ns (the solver's time / "
+	       "(n L))\n", per * 1e9);
 	if (h.fd[0] >= 0) {
-		double in = (full.hw[0] - base.hw[0]) / ((double)N * L);
-		double cy = (full.hw[1] - base.hw[1]) / ((double)N * L);
-		printf("   hardware counters (perf_event_open, user space): %.1f "
-		       "instructions and %.1f cycles\n   per point and evaluation, "
-		       "%.2f instructions a cycle; clock %.2f GHz (cycles / time)\n",
-		       in, cy, in / cy, cy / (per * 1e9));
+		double in = full.hw[0] / ((double)N * L);
+		double cy = full.hw[1] / ((double)N * L);
+		printf("   hardware counters (perf_event_open, user space, inside "
+		       "cc_lm_solve): %.1f\n   instructions and %.1f cycles per "
+		       "point and evaluation, %.2f instructions\n   a cycle; clock "
+		       "%.2f GHz (cycles / time)\n", in, cy, in / cy,
+		       cy / (per * 1e9));
 	} else
-		printf("   hardware counters: n/a: %s\n", h.why);
+		printf("   hardware counters: n/a:\n      %s;\n      without "
+		       "them bench/count_ops.py counts instructions and flops "
+		       "under valgrind\n      (make bench runs it)\n", h.why);
 	printf("   FP-operation counters: n/a: there is no generic perf event "
-	       "for them (they are\n   model-specific raw events), so the flops "
-	       "come from the count below\n\n");
+	       "for them (they are\n   model-specific raw events): "
+	       "bench/count_ops.py counts them from the code run\n\n");
 	printf("   analytic count, from the code (+ - x / on doubles per point "
 	       "of one evaluation,\n   as written; the compiler may merge a "
 	       "few common subexpressions):\n");
@@ -2272,10 +2398,16 @@ static void section_limits(void)
 	fl += accumulation_flops(m);
 	printf("     %-62s %5d\n", "total per point and evaluation", fl);
 	flops = (double)fl * N * L;
+	if (full.evals_cost > 0) { /* residuals, radial part and loss only */
+		int fc = 24 + 2 + 64 + 8 + 4;
+		printf("     and %d a point for each of the %ld cost-only "
+		       "evaluations\n", fc, full.evals_cost);
+		flops += (double)fc * N * (double)full.evals_cost;
+	}
 	if (h.fd[0] >= 0)
 		printf("     = %.2f flops per instruction, %.2f per cycle\n",
-		       fl / ((full.hw[0] - base.hw[0]) / ((double)N * L)),
-		       fl / ((full.hw[1] - base.hw[1]) / ((double)N * L)));
+		       fl / (full.hw[0] / ((double)N * L)),
+		       fl / (full.hw[1] / ((double)N * L)));
 
 	/* (b) the peak: about 0.1 s a round */
 	for (double tk = 0; tk < 0.05; reps *= 2) {
@@ -2299,6 +2431,8 @@ static void section_limits(void)
 	       isa(), reps, PEAK_ROUNDS, peak, peak_med, sink);
 	printf("   the calibration's LM: %d flops x %d points x %d evaluations "
 	       "/ %s = %.2f GFLOP/s\n", fl, N, L, fmt_time(t_lm, b1), ach);
+	if (full.evals_cost > 0)
+		printf("   (with the cost-only evaluations' flops)\n");
 	printf("   = %.1f %% of the peak; at the peak an evaluation would take "
 	       "%.2f ns a point (%.2f ns now)\n\n", 100 * ach / peak,
 	       fl / peak, per * 1e9);
@@ -2342,6 +2476,8 @@ int main(int argc, char **argv)
 			sample_path = argv[++i];
 		else if (strcmp(argv[i], "--one") == 0 && i + 1 < argc)
 			onefile = argv[++i];
+		else if (strcmp(argv[i], "--limits-one") == 0 && i + 2 < argc)
+			return limits_one(argv[i + 1], atol(argv[i + 2]));
 		else if (strcmp(argv[i], "--one-joint") == 0 && i + 1 < argc) {
 			jointfiles = argv + i + 1;
 			while (i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0)
