@@ -21,10 +21,18 @@
  *          rational with thin-prism and tilt terms, fisheye).
  *       8. --ransac in-process on 2000, 20000 and 200000 points with 80%
  *          outliers: time, samples drawn, the sequential test's work.
+ *       9. small machines: the static binary's start-up, memory, streams.
+ *       l. limits: the LM's time, instructions and cycles per point and
+ *          evaluation (brown k1 k2, 10^5 points), the analytic flop count,
+ *          a peak kernel and the share of it the LM reaches.
  *   build/bench --one FILE [--min-time S]
  *       in-process median time and RMS of one calibration of FILE with
  *       brown k1 k2, zero skew (the model OpenCV's calibrateCamera fits);
  *       one key=value line, read by bench/compare_opencv.py.
+ *   build/bench --one-joint FILE... [--min-time S]
+ *       the same for a joint calibration, a view a file.
+ *   build/bench --limits-one lm|lin N
+ *       section l's calibration once, for bench/count_ops.py.
  *
  * All data are synthetic and seeded: the same binary prints the same
  * numbers except for the times.  Times are CLOCK_MONOTONIC.
