@@ -140,6 +140,7 @@ def rms_per_point(img, proj, np):
     d = img - proj.reshape(-1, 2)
     return math.sqrt(float(np.sum(d * d)) / len(img))
 
+
 # Part 2: joint calibration of a planar board, as OpenCV's calibration
 # sample does it (left01..13.jpg: 13 views of a 9 x 6 chessboard, 640 x 480).
 JW, JH = 640, 480
@@ -169,6 +170,8 @@ def joint_views(cv2, np):
     views, tries = [], 0
     while len(views) < JVIEWS:
         tries += 1
+        if tries > 1000:
+            sys.exit("compare_opencv: no 13 board poses inside the image")
         ax, ay, az = rng.uniform(-0.6, 0.6), rng.uniform(-0.6, 0.6), \
             rng.uniform(-0.3, 0.3)
         R = cv2.Rodrigues(np.array([ax, ay, az]))[0]
