@@ -2534,16 +2534,15 @@ int main(int argc, char **argv)
 	       sysconf(_SC_NPROCESSORS_ONLN));
 	print_load("at start", 0);
 	printf("\n");
+	/*
+	 * The sections that report other processes' peak RSS come first,
+	 * while this process is small: a child's ru_maxrss includes its
+	 * forked copy of this process before the exec, which carries the
+	 * heap the in-process sections leave behind (12 MB after them).
+	 * Section 1 runs each size in a child of its own.
+	 */
 	if (want(1))
 		section_inprocess();
-	if (want(5))
-		section_joint();
-	if (only == NULL || strchr(only, 'r') != NULL)
-		section_rig();
-	if (want(7))
-		section_lens();
-	if (want(8))
-		section_ransac();
 	if (!want(2) && !want(3) && !want(4))
 		;
 	else if (!exists_exec(camcal_path))
@@ -2557,10 +2556,18 @@ int main(int argc, char **argv)
 		if (want(4))
 			section_million();
 	}
-	if (want(6))
-		release_dispatch();
 	if (want(9))
 		section_small();
+	if (want(5))
+		section_joint();
+	if (only == NULL || strchr(only, 'r') != NULL)
+		section_rig();
+	if (want(7))
+		section_lens();
+	if (want(8))
+		section_ransac();
+	if (want(6))
+		release_dispatch();
 	if (only == NULL || strchr(only, 'l') != NULL)
 		section_limits();
 	rmdir(tmpdir);
