@@ -2225,6 +2225,15 @@ static const flop_row MODEL_FLOPS[] = {
 	{ "refine.c: loss, |r|^2 into the cost", 4 },
 };
 
+static int model_flops(void)
+{
+	int f = 0;
+
+	for (size_t i = 0; i < sizeof MODEL_FLOPS / sizeof MODEL_FLOPS[0]; i++)
+		f += MODEL_FLOPS[i].flops;
+	return f;
+}
+
 static int accumulation_flops(int m)
 {
 	/* u = w f0, t = w f1: 2m; g += u r0 + t r1: 4m; the upper triangle
@@ -2323,8 +2332,10 @@ static int limits_one(const char *which, long n)
 		return 1;
 	}
 	printf("limits_one which=%s n=%ld iterations=%d nfree=%d evals_j=%ld "
-	       "evals_cost=%ld\n", which, n, c->nonlinear ? c->lm.iterations : 0,
-	       c->nonlinear ? c->nfree : 0, lm_evals_j, lm_evals_cost);
+	       "evals_cost=%ld analytic_flops=%d\n", which, n,
+	       c->nonlinear ? c->lm.iterations : 0, c->nonlinear ? c->nfree : 0,
+	       lm_evals_j, lm_evals_cost,
+	       c->nonlinear ? model_flops() + accumulation_flops(c->nfree) : 0);
 	free(pts);
 	free(c);
 	return 0;

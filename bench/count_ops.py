@@ -214,6 +214,13 @@ def main():
         fd / (n * L), fd / (ir + other) if ir + other else 0))
     print("   (the solver's small solves and covariance are inside, spread "
           "over n L)")
+    an = int(kv.get("analytic_flops", 0))
+    if an > 0:
+        r = fd / (n * L) / an
+        print("   section l's analytic count: %d flops; counted / analytic = "
+              "%.3f%s" % (an, r, "" if 0.85 <= r <= 1.15 else
+                          "  (more than 15 %% apart: the code has changed "
+                          "since the count, MODEL_FLOPS in bench.c)"))
     print()
     print("   by function (callgrind's, after inlining), per point and "
           "evaluation:")
