@@ -21,10 +21,18 @@
  *          rational with thin-prism and tilt terms, fisheye).
  *       8. --ransac in-process on 2000, 20000 and 200000 points with 80%
  *          outliers: time, samples drawn, the sequential test's work.
+ *       9. small machines: the static binary's start-up, memory, streams.
+ *       l. limits: the LM's time, instructions and cycles per point and
+ *          evaluation (brown k1 k2, 10^5 points), the analytic flop count,
+ *          a peak kernel and the share of it the LM reaches.
  *   build/bench --one FILE [--min-time S]
  *       in-process median time and RMS of one calibration of FILE with
  *       brown k1 k2, zero skew (the model OpenCV's calibrateCamera fits);
  *       one key=value line, read by bench/compare_opencv.py.
+ *   build/bench --one-joint FILE... [--min-time S]
+ *       the same for a joint calibration, a view a file.
+ *   build/bench --limits-one lm|lin N
+ *       section l's calibration once, for bench/count_ops.py.
  *
  * All data are synthetic and seeded: the same binary prints the same
  * numbers except for the times.  Times are CLOCK_MONOTONIC.
@@ -44,6 +52,16 @@
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
+#ifdef __linux__
+#include <stdint.h>
+#include <sys/ioctl.h>
+#include <sys/syscall.h>
+/* the kernel's header has C11 anonymous unions */
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpedantic"
+#include <linux/perf_event.h>
+#pragma GCC diagnostic pop
+#endif
 
 #include "camcal.h"
 #include "robust.h" /* section 8: what RANSAC's test did */
@@ -54,9 +72,10 @@
 /* Targets printed next to the figures. */
 #define T_N500_BROWN_MS 0.3
 #define T_PROC_MS       3.0
-#define T_1E6_WALL_S    5.0
-#define T_1E6_RSS_MB    (2 * 40e6 / MB + 32) /* 112 */
-#define T_BATCH_PER_S   1000.0
+#define T_1E6_WALL_S    1.0  /* parse + calibrate + write */
+#define T_1E6_RSS_MB    (2 * 40e6 / MB + 32) /* 2 x parsed bytes + 32 MB */
+#define T_BATCH_PER_S   2500.0 /* on one core */
+#define T_JOINT200_MS   100.0  /* section 5, 200 views */
 
 static const char *camcal_path = "./camcal";
 static const char *sample_path = "data/sample.txt";
@@ -298,6 +317,7 @@ fail:
 typedef struct {
 	double wall;   /* seconds, fork to reaped */
 	long maxrss;   /* KiB, ru_maxrss of the child */
+	double cpu;    /* seconds of CPU, user + system, of the child */
 	int status;    /* wait status */
 } proc;
 
@@ -330,6 +350,8 @@ static void reap(pid_t pid, double t0, proc *p)
 	}
 	p->wall = now() - t0;
 	p->maxrss = ru.ru_maxrss;
+	p->cpu = (double)ru.ru_utime.tv_sec + 1e-6 * (double)ru.ru_utime.tv_usec +
+	         (double)ru.ru_stime.tv_sec + 1e-6 * (double)ru.ru_stime.tv_usec;
 }
 
 /*
@@ -695,7 +717,7 @@ static void section_batch(void)
 	enum { ROUNDS = 3 };
 	char outdir[4200], b1[64], b2[32];
 	char **argv;
-	double t[ROUNDS], med;
+	double t[ROUNDS], cpu[ROUNDS], med;
 	long bytes;
 
 	printf("== 3. Batch: one `camcal calibrate -O DIR f1 ... f%d` call, "
@@ -718,16 +740,20 @@ static void section_batch(void)
 			goto out;
 		}
 		t[k] = pr.wall;
-		printf("   call %d: %s  (%.0f calibrations/s, peak RSS %.1f MB)\n",
-		       k + 1, fmt_time(pr.wall, b1), NBATCH / pr.wall,
-		       pr.maxrss * 1024 / MB);
+		cpu[k] = pr.cpu;
+		printf("   call %d: %s  (%.0f calibrations/s, %.0f per CPU second, "
+		       "peak RSS %.1f MB)\n", k + 1, fmt_time(pr.wall, b1),
+		       NBATCH / pr.wall, NBATCH / pr.cpu, pr.maxrss * 1024 / MB);
 	}
 	med = median(t, ROUNDS);
 	printf("   inputs: %.1f MB in %d files; median %s per call = %s per "
 	       "calibration\n", bytes / MB, NBATCH, fmt_time(med, b1),
 	       fmt_time(med / NBATCH, b2));
-	printf("   target: batch >= %.0f calibrations/s: %.0f/s  %s\n\n",
-	       T_BATCH_PER_S, NBATCH / med, verdict(NBATCH / med >= T_BATCH_PER_S));
+	printf("   camcal is single-threaded: the call runs on one core "
+	       "(CPU time / wall, median: %.2f)\n", median(cpu, ROUNDS) / med);
+	printf("   target: batch >= %.0f calibrations/s on one core (wall): "
+	       "%.0f/s  %s\n\n", T_BATCH_PER_S, NBATCH / med,
+	       verdict(NBATCH / med >= T_BATCH_PER_S));
 out:
 	batch_clear(outdir);
 	batch_free(argv);
@@ -851,10 +877,11 @@ static void section_million(void)
 		printf("   in-process breakdown failed: %s\n", br.msg);
 	printf("   parsed points: %.1f MB (40 B/point); RSS / parsed = %.2f\n",
 	       N * 40 / MB, rss_mb / (N * 40 / MB));
-	printf("   target: wall <= %.1f s: %.3f s  %s\n", T_1E6_WALL_S, med,
-	       verdict(med <= T_1E6_WALL_S));
-	printf("   target: RSS <= 2 x 40 MB + 32 MB = %.0f MB: %.1f MB  %s\n\n",
-	       T_1E6_RSS_MB, rss_mb, verdict(rss_mb <= T_1E6_RSS_MB));
+	printf("   target: wall <= %.1f s, parsing included: %.3f s  %s\n",
+	       T_1E6_WALL_S, med, verdict(med <= T_1E6_WALL_S));
+	printf("   target: RSS <= 2 x parsed bytes + 32 MB = 2 x 40 MB + 32 MB "
+	       "= %.0f MB: %.1f MB  %s\n\n", T_1E6_RSS_MB, rss_mb,
+	       verdict(rss_mb <= T_1E6_RSS_MB));
 out:
 	unlink(path);
 	unlink(out);
@@ -1228,6 +1255,81 @@ static int one(const char *path)
 	return 0;
 }
 
+/*
+ * --one-joint FILE...: one view a file (X Y Z x y, the board's points
+ * with Z = 0), calibrated jointly with OpenCV's model, as --one.
+ */
+static int one_joint(char **files, int nv)
+{
+	cc_points *pts = xmalloc((size_t)nv * sizeof *pts);
+	cc_view_data *d = xmalloc((size_t)nv * sizeof *d);
+	cc_view_result *vr = xmalloc((size_t)nv * sizeof *vr);
+	cc_calib *c = xmalloc(sizeof *c);
+	cc_calib_opts o = cc_calib_default_opts();
+	size_t n = 0, cap = 1024;
+	double *t = xmalloc(cap * sizeof *t), total = 0, mn, K[3][3];
+	long runs = 0;
+	cc_error err;
+	int rc = 1;
+
+	memset(pts, 0, (size_t)nv * sizeof *pts);
+	for (int v = 0; v < nv; v++) {
+		memset(&err, 0, sizeof err);
+		if (cc_points_load(files[v], &pts[v], &err) != CC_OK) {
+			fprintf(stderr, "bench: %s: %s\n", files[v], err.msg);
+			goto out;
+		}
+		d[v].pts = pts[v].p;
+		d[v].n = pts[v].n;
+		n += pts[v].n;
+	}
+	/* OpenCV's model: fx, fy, cx, cy, k1, k2 free; no skew, p = k3 = 0 */
+	o.dist = CC_DIST_BROWN;
+	o.nrad = 2;
+	o.tangential = 0;
+	o.fix = CC_FIX_SKEW;
+	/* one untimed warm-up, then >= 3 runs and >= min_time seconds */
+	for (long k = -1; k < 3 || total < min_time; k++) {
+		double t0 = now(), dt;
+		memset(&err, 0, sizeof err);
+		if (cc_calibrate_joint(d, nv, &o, c, vr, &err) != CC_OK) {
+			fprintf(stderr, "bench: joint calibration of %d views: %s\n",
+			        nv, err.msg);
+			goto out;
+		}
+		dt = now() - t0;
+		if (k < 0)
+			continue;
+		if ((size_t)runs == cap && (t = realloc(t, (cap *= 2) *
+		                                            sizeof *t)) == NULL) {
+			fprintf(stderr, "bench: out of memory\n");
+			exit(1);
+		}
+		t[runs++] = dt;
+		total += dt;
+	}
+	mn = t[0];
+	for (long i = 1; i < runs; i++)
+		mn = t[i] < mn ? t[i] : mn;
+	cc_camera_K(&c->cam.in, K);
+	printf("camcal_one_joint views=%d n=%zu runs=%ld median_ms=%.6f "
+	       "min_ms=%.6f rms_px=%.17g iterations=%d jacobians=%d "
+	       "nfree=%d fx=%.17g fy=%.17g cx=%.17g cy=%.17g k1=%.17g "
+	       "k2=%.17g sigma_fx=%.6g sigma_fy=%.6g sigma_cx=%.6g "
+	       "sigma_cy=%.6g sigma_k1=%.6g sigma_k2=%.6g\n", nv, n, runs,
+	       median(t, (size_t)runs) * 1e3, mn * 1e3, c->final.rms,
+	       c->lm.iterations, c->lm.jacobians, c->nfree, K[0][0], K[1][1],
+	       K[0][2], K[1][2], c->cam.dist.k[0], c->cam.dist.k[1],
+	       c->sigma[CC_P_ALPHA], c->sigma_fy, c->sigma[CC_P_X0],
+	       c->sigma[CC_P_Y0], c->sigma[CC_P_D0], c->sigma[CC_P_D0 + 1]);
+	rc = 0;
+out:
+	for (int v = 0; v < nv; v++)
+		cc_points_free(&pts[v]);
+	free(pts), free(d), free(vr), free(c), free(t);
+	return rc;
+}
+
 /* ------------------------------------------------------------------ */
 
 /*
@@ -1276,6 +1378,7 @@ static void board_views(tu_rng *r, int nv, cc_corr *pts, cc_view_data *d)
 static void section_joint(void)
 {
 	static const int sizes[] = { 3, 20, 200 };
+	double t200 = -1;
 
 	printf("== 5. Joint calibration of V views of a 10 x 7 board (brown k1 "
 	       "k2, zero skew,\n   0.2 px noise; Zhang's closed form, then one "
@@ -1283,7 +1386,7 @@ static void section_joint(void)
 	printf("      views  points  free   runs   time/calib   iter   rms_px  "
 	       "  fx +- sigma\n");
 	for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
-		int nv = sizes[s], runs = 0;
+		int nv = sizes[s], runs = 0, failed = 0;
 		cc_corr *pts = xmalloc((size_t)nv * BNB * sizeof *pts);
 		cc_view_data *d = xmalloc((size_t)nv * sizeof *d);
 		cc_view_result *vr = xmalloc((size_t)nv * sizeof *vr);
@@ -1299,19 +1402,27 @@ static void section_joint(void)
 			double a = now();
 			if (cc_calibrate_joint(d, nv, &o, c, vr, NULL) != CC_OK) {
 				printf("%11d  failed\n", nv);
+				failed = 1;
 				break;
 			}
 			t[runs++] = now() - a;
 		}
-		if (runs > 0)
+		if (runs > 0 && !failed)
 			printf("%11d %7d %5d %6d %12s %6d %8.4f  %.3f +- %.3f\n", nv,
 			       nv * BNB, c->nfree, runs,
 			       fmt_time(median(t, (size_t)runs), buf),
 			       c->lm.iterations, c->final.rms, c->cam.in.alpha,
 			       c->sigma[CC_P_ALPHA]);
+		if (runs > 0 && !failed && nv == 200)
+			t200 = median(t, (size_t)runs);
 		free(pts), free(d), free(vr), free(c);
 	}
-	printf("\n");
+	printf("\n   target: 200 views <= %.0f ms: ", T_JOINT200_MS);
+	if (t200 < 0)
+		printf("n/a (the calibration failed)\n\n");
+	else
+		printf("%.3f ms  %s\n\n", t200 * 1e3,
+		       verdict(t200 * 1e3 <= T_JOINT200_MS));
 }
 
 /*
@@ -1453,12 +1564,17 @@ static void lens_points(const lens_row *L, cc_corr *pts, size_t n)
 	tu_points(&r, &cam, 1, n, 0.2, pts);
 }
 
+#define T_LENS_RATIO 1.5 /* a pinhole model's time / brown k1 k2's */
+
 static void section_lens(void)
 {
 	static const lens_row rows[] = {
-		{ "fp q=2", CC_DIST_FP, 0, 0 },
 		{ "brown k1 k2", CC_DIST_BROWN, 0, 0 },
+		{ "fp q=2", CC_DIST_FP, 0, 0 },
 		{ "brown k1 k2 p1 p2 k3", CC_DIST_BROWN, 0, 0 },
+		{ "brown + thin prism (12)", CC_DIST_BROWN, CC_DIST_THIN_PRISM, 0 },
+		{ "brown + prism + tilt (14)", CC_DIST_BROWN,
+		  CC_DIST_THIN_PRISM | CC_DIST_TILT, 0 },
 		{ "rational (8)", CC_DIST_RATIONAL, 0, 0 },
 		{ "rational + thin prism (12)", CC_DIST_RATIONAL,
 		  CC_DIST_THIN_PRISM, 0 },
@@ -1467,33 +1583,63 @@ static void section_lens(void)
 		{ "fisheye, 160 deg", CC_DIST_FISHEYE, 0, 160 },
 		{ "fisheye, 190 deg", CC_DIST_FISHEYE, 0, 190 },
 	};
-	enum { N = 500 };
+	enum { N = 500, NR = sizeof rows / sizeof rows[0] };
 	cc_corr *pts = xmalloc(N * sizeof *pts);
+	cell ce[NR];
+	double ref;
+	int pass = 0, judged = 0;
 
 	printf("== 7. Time per calibration of each lens model: one rig of %d "
 	       "points, 0.2 px noise,\n   skew fixed (wide-angle pinhole rig "
-	       "for OpenCV's models, a fisheye rig for the fisheye)\n\n", N);
+	       "for OpenCV's models, a fisheye rig for the fisheye).\n", N);
+	printf("   ratio = the model's time / brown k1 k2's, both measured "
+	       "here (brown k1 k2 is timed\n   first and again last, its "
+	       "figure the mean of both medians).  Target: the pinhole\n"
+	       "   models within %.1fx of brown k1 k2; the fisheye rows (another "
+	       "rig, another start)\n   have no target.\n\n", T_LENS_RATIO);
 	printf("   model                          free   runs   time/calib   "
-	       "iter   rms_px\n");
-	for (size_t i = 0; i < sizeof rows / sizeof rows[0]; i++) {
-		const lens_row *L = &rows[i];
+	       "iter   rms_px   ratio  target\n");
+	for (size_t i = 0; i <= NR; i++) {
+		const lens_row *L = &rows[i % NR]; /* brown k1 k2 again, last */
 		cc_calib_opts o = cc_calib_default_opts();
-		char buf[32];
-		cell ce;
+		cell again, *c = i < NR ? &ce[i] : &again;
 		cc_calib_opts_dist(&o, L->dist);
-		if (i == 2)
+		if (strcmp(L->name, "brown k1 k2 p1 p2 k3") == 0)
 			o.nrad = 3, o.tangential = 1;
 		o.dist_flags = L->flags;
 		o.fix = CC_FIX_SKEW;
 		lens_points(L, pts, N);
-		time_calib(pts, N, &o, min_time, &ce);
-		if (ce.status != CC_OK)
-			printf("   %-30s failed: %s\n", L->name, ce.msg);
-		else
-			printf("   %-30s %4d %6ld %12s %6d %8.4f\n", L->name, ce.nfree,
-			       ce.runs, fmt_time(ce.med, buf), ce.iterations, ce.rms);
+		time_calib(pts, N, &o, min_time, c);
+		if (i == NR && again.status == CC_OK && ce[0].status == CC_OK)
+			ce[0].med = (ce[0].med + again.med) / 2;
 	}
-	printf("\n");
+	ref = ce[0].status == CC_OK ? ce[0].med : NAN;
+	for (size_t i = 0; i < NR; i++) {
+		const lens_row *L = &rows[i];
+		const cell *c = &ce[i];
+		char buf[32], tg[32] = "-";
+		double ratio = c->med / ref;
+		if (c->status != CC_OK) {
+			printf("   %-30s failed: %s\n", L->name, c->msg);
+			continue;
+		}
+		if (i > 0 && L->fov == 0 && isfinite(ratio)) {
+			int ok = ratio <= T_LENS_RATIO;
+			snprintf(tg, sizeof tg, "<= %.1fx %s", T_LENS_RATIO,
+			         verdict(ok));
+			pass += ok;
+			judged++;
+		} else if (L->fov > 0)
+			snprintf(tg, sizeof tg, "(no target)");
+		else
+			snprintf(tg, sizeof tg, "(reference)");
+		printf("   %-30s %4d %6ld %12s %6d %8.4f %6.2fx  %s\n", L->name,
+		       c->nfree, c->runs, fmt_time(c->med, buf), c->iterations,
+		       c->rms, ratio, tg);
+	}
+	printf("\n   target: pinhole models within %.1fx of brown k1 k2: %d of "
+	       "%d rows  %s\n\n", T_LENS_RATIO, pass, judged,
+	       verdict(judged > 0 && pass == judged));
 	free(pts);
 }
 
@@ -1838,6 +1984,479 @@ static void section_small(void)
 	unlink(cam);
 }
 
+/* ------------------------------------------------------------------ */
+/* l. Limits: the hot loop against the machine                         */
+
+/*
+ * Hardware counters of this thread, user space only, through
+ * perf_event_open(2): instructions and cycles, or why there are none.
+ */
+typedef struct {
+	int fd[2];      /* instructions, cycles; -1 when not open */
+	char why[256];  /* why not, when fd[0] < 0 */
+} hw_counters;
+
+static void hw_open(hw_counters *h)
+{
+	h->fd[0] = h->fd[1] = -1;
+	h->why[0] = '\0';
+#ifdef __linux__
+	{
+		static const uint64_t cfg[2] = { PERF_COUNT_HW_INSTRUCTIONS,
+		                                 PERF_COUNT_HW_CPU_CYCLES };
+		for (int k = 0; k < 2; k++) {
+			struct perf_event_attr a;
+			long fd;
+			memset(&a, 0, sizeof a);
+			a.size = sizeof a;
+			a.type = PERF_TYPE_HARDWARE;
+			a.config = cfg[k];
+			a.disabled = 1;
+			a.exclude_kernel = 1;
+			a.exclude_hv = 1;
+			fd = syscall(SYS_perf_event_open, &a, 0, -1, -1, 0);
+			if (fd >= 0) {
+				h->fd[k] = (int)fd;
+				continue;
+			}
+			if (errno == ENOENT || errno == EOPNOTSUPP || errno == ENODEV) {
+				snprintf(h->why, sizeof h->why, "perf_event_open: %s: the "
+				         "kernel offers no hardware %s counter here (a "
+				         "virtual machine without a virtual PMU, say)",
+				         strerror(errno), k ? "cycle" : "instruction");
+			} else if (errno == EACCES || errno == EPERM) {
+				FILE *f = fopen("/proc/sys/kernel/perf_event_paranoid",
+				                "r");
+				int par = 99;
+				if (f != NULL) {
+					if (fscanf(f, "%d", &par) != 1)
+						par = 99;
+					fclose(f);
+				}
+				snprintf(h->why, sizeof h->why, "perf_event_open: %s: not "
+				         "permitted (kernel.perf_event_paranoid = %d; a "
+				         "process's own user-space counts need <= 2, or "
+				         "CAP_PERFMON)", strerror(errno), par);
+			} else if (errno == ENOSYS)
+				snprintf(h->why, sizeof h->why, "perf_event_open: %s: no "
+				         "kernel support, or a seccomp filter refuses it",
+				         strerror(errno));
+			else
+				snprintf(h->why, sizeof h->why, "perf_event_open: %s",
+				         strerror(errno));
+			if (h->fd[0] >= 0)
+				close(h->fd[0]);
+			h->fd[0] = h->fd[1] = -1;
+			return;
+		}
+	}
+#else
+	snprintf(h->why, sizeof h->why, "perf_event_open(2) is Linux's");
+#endif
+}
+
+static void hw_start(hw_counters *h)
+{
+#ifdef __linux__
+	for (int k = 0; k < 2 && h->fd[0] >= 0; k++) {
+		ioctl(h->fd[k], PERF_EVENT_IOC_RESET, 0);
+		ioctl(h->fd[k], PERF_EVENT_IOC_ENABLE, 0);
+	}
+#else
+	(void)h;
+#endif
+}
+
+/* Counts since hw_start, added to v[0] (instructions), v[1] (cycles). */
+static void hw_stop(hw_counters *h, double v[2])
+{
+#ifdef __linux__
+	for (int k = 0; k < 2 && h->fd[0] >= 0; k++) {
+		uint64_t c = 0;
+		ioctl(h->fd[k], PERF_EVENT_IOC_DISABLE, 0);
+		if (read(h->fd[k], &c, sizeof c) == (ssize_t)sizeof c)
+			v[k] += (double)c;
+	}
+#else
+	(void)h, (void)v;
+#endif
+}
+
+static void hw_close(hw_counters *h)
+{
+	for (int k = 0; k < 2; k++)
+		if (h->fd[k] >= 0)
+			close(h->fd[k]);
+}
+
+/*
+ * The LM's evaluations, counted: the Makefile links the benchmark with
+ * -Wl,--wrap=cc_lm_solve, so that the library's calls of cc_lm_solve come
+ * here: the callback goes through a counter on its way, and the time (and
+ * with lm_hw, the hardware counts) inside the solver are added up.
+ */
+static long lm_evals_j, lm_evals_cost; /* with J (J^T J), cost only */
+static double lm_time;                 /* seconds inside cc_lm_solve */
+static hw_counters *lm_hw;             /* NULL, or counting inside it */
+static double lm_hwv[2];               /* its instructions, cycles */
+
+cc_status __real_cc_lm_solve(const cc_lm_problem *pb, double *p,
+                             const cc_lm_params *par, void *work,
+                             double *cov, cc_lm_info *info);
+cc_status __wrap_cc_lm_solve(const cc_lm_problem *pb, double *p,
+                             const cc_lm_params *par, void *work,
+                             double *cov, cc_lm_info *info);
+
+typedef struct {
+	const cc_lm_problem *pb;
+} lm_count_ctx;
+
+static int count_normal(const double *p, double *sse, double *JtJ,
+                        double *Jtr, void *ctx)
+{
+	const lm_count_ctx *c = ctx;
+
+	if (JtJ != NULL)
+		lm_evals_j++;
+	else
+		lm_evals_cost++;
+	return c->pb->normal(p, sse, JtJ, Jtr, c->pb->ctx);
+}
+
+static int count_residual(const double *p, double *r, double *J, void *ctx)
+{
+	const lm_count_ctx *c = ctx;
+
+	if (J != NULL)
+		lm_evals_j++;
+	else
+		lm_evals_cost++;
+	return c->pb->residual(p, r, J, c->pb->ctx);
+}
+
+cc_status __wrap_cc_lm_solve(const cc_lm_problem *pb, double *p,
+                             const cc_lm_params *par, void *work,
+                             double *cov, cc_lm_info *info)
+{
+	cc_lm_problem q;
+	lm_count_ctx c;
+	cc_status s;
+	double t0;
+
+	if (pb == NULL)
+		return __real_cc_lm_solve(pb, p, par, work, cov, info);
+	q = *pb;
+	c.pb = pb;
+	q.ctx = &c;
+	if (pb->normal != NULL)
+		q.normal = count_normal;
+	if (pb->residual != NULL)
+		q.residual = count_residual;
+	if (lm_hw != NULL)
+		hw_start(lm_hw);
+	t0 = now();
+	s = __real_cc_lm_solve(&q, p, par, work, cov, info);
+	lm_time += now() - t0;
+	if (lm_hw != NULL)
+		hw_stop(lm_hw, lm_hwv);
+	return s;
+}
+
+/*
+ * The peak: NCHAIN independent chains x = x a + b (a multiply and an add
+ * each, 2 flops), kept in registers and vectorised by the compiler with
+ * the flags the library is built with.  a and b are volatile so that the
+ * loop is not folded.
+ */
+enum { NCHAIN = 24 };
+static volatile double peak_a = 0.9999999, peak_b = 1e-7;
+
+static double peak_kernel(long reps)
+{
+	double x[NCHAIN], a = peak_a, b = peak_b, s = 0;
+
+	for (int i = 0; i < NCHAIN; i++)
+		x[i] = 1 + i * 1e-3;
+	for (long r = 0; r < reps; r++)
+		for (int i = 0; i < NCHAIN; i++)
+			x[i] = x[i] * a + b;
+	for (int i = 0; i < NCHAIN; i++)
+		s += x[i];
+	return s;
+}
+
+/* The instruction sets the compiler may use in this file. */
+static const char *isa(void)
+{
+#if defined(__AVX512F__)
+	return "AVX-512";
+#elif defined(__AVX2__) && defined(__FMA__)
+	return "AVX2 + FMA";
+#elif defined(__AVX__)
+	return "AVX";
+#elif defined(__SSE2__)
+	return "SSE2 (2 doubles a vector, no FMA)";
+#elif defined(__ARM_NEON)
+	return "NEON";
+#else
+	return "the target's baseline";
+#endif
+}
+
+/*
+ * The analytic count, brown k1 k2 (five slots computed), zero skew, one
+ * view without warp, mask or loss: the +, -, x, / on doubles per point
+ * of one normal-equation evaluation, counted in the source (see
+ * bench/README.md "l").  m: the view's free columns.
+ */
+typedef struct {
+	const char *what;
+	int flops;
+} flop_row;
+
+static const flop_row MODEL_FLOPS[] = {
+	{ "model.c: P' = s (P - c); Xc = R P' + t", 6 + 18 },
+	{ "model.c: n = Xc / Xc2", 2 },
+	{ "radial.h: r^2, radial factor, its slope, u, du/dn", 64 },
+	{ "radial.h: du/dk for k1..k3, p1, p2", 22 },
+	{ "model.c: residual r = x - K u", 8 },
+	{ "model.c: dXc/dpose, 3 x 3 of -[RP]x Jl", 45 },
+	{ "model.c: J rows: 3 intrinsics, 5 slots, pixel_by_X, 6 pose", 144 },
+	{ "refine.c: loss, |r|^2 into the cost", 4 },
+};
+
+static int model_flops(void)
+{
+	int f = 0;
+
+	for (size_t i = 0; i < sizeof MODEL_FLOPS / sizeof MODEL_FLOPS[0]; i++)
+		f += MODEL_FLOPS[i].flops;
+	return f;
+}
+
+static int accumulation_flops(int m)
+{
+	/* u = w f0, t = w f1: 2m; g += u r0 + t r1: 4m; the upper triangle
+	   A[a][b] += f0[a] u + f1[a] t: 4 m (m + 1) / 2 */
+	return 6 * m + 2 * m * (m + 1);
+}
+
+typedef struct {
+	double med, min;   /* seconds per calibration */
+	long runs;
+	double hw[2];      /* instructions, cycles inside cc_lm_solve, a
+	                      calibration */
+	double lm_med;     /* seconds inside cc_lm_solve, median */
+	int iterations, nfree, status;
+	long evals_j, evals_cost; /* the LM's evaluations, counted */
+	double rms;
+	char msg[512];
+} limits_cell;
+
+static void limits_time(const cc_corr *p, size_t n, const cc_calib_opts *o,
+                        hw_counters *h, limits_cell *lc)
+{
+	cc_calib *c = xmalloc(sizeof *c);
+	double t[256], tl[256], t0 = now();
+	cc_error err;
+
+	memset(lc, 0, sizeof *lc);
+	lm_hw = h->fd[0] >= 0 ? h : NULL;
+	while (lc->runs < 256 && (lc->runs < 3 || now() - t0 < min_time)) {
+		double a;
+		memset(&err, 0, sizeof err);
+		lm_evals_j = lm_evals_cost = 0;
+		lm_time = 0;
+		a = now();
+		lc->status = cc_calibrate(p, n, o, c, &err);
+		t[lc->runs] = now() - a;
+		tl[lc->runs] = lm_time;
+		lc->evals_j = lm_evals_j, lc->evals_cost = lm_evals_cost;
+		if (lc->status != CC_OK) {
+			snprintf(lc->msg, sizeof lc->msg, "%s", err.msg);
+			lm_hw = NULL;
+			free(c);
+			return;
+		}
+		lc->runs++;
+	}
+	lm_hw = NULL;
+	lc->hw[0] = lm_hwv[0] / (double)lc->runs;
+	lc->hw[1] = lm_hwv[1] / (double)lc->runs;
+	lm_hwv[0] = lm_hwv[1] = 0;
+	lc->min = t[0];
+	for (long i = 1; i < lc->runs; i++)
+		lc->min = t[i] < lc->min ? t[i] : lc->min;
+	lc->med = median(t, (size_t)lc->runs);
+	lc->lm_med = median(tl, (size_t)lc->runs);
+	lc->iterations = c->nonlinear ? c->lm.iterations : 0;
+	lc->nfree = c->nonlinear ? c->nfree : 0;
+	lc->rms = c->final.rms;
+	free(c);
+}
+
+/* The calibrations section l and count_ops.py measure, as options. */
+static void limits_opts(cc_calib_opts *lm, cc_calib_opts *lin)
+{
+	*lm = cc_calib_default_opts();
+	lm->dist = CC_DIST_BROWN, lm->nrad = 2, lm->tangential = 0;
+	lm->fix = CC_FIX_SKEW;
+	lm->quick = 1;
+	*lin = *lm;
+	lin->nonlinear = 0;
+}
+
+/*
+ * --limits-one lm|lin N: one such calibration of the first N points of
+ * section 1's stream, nothing timed; section l runs it under valgrind
+ * when the CPU's counters are not there.  Prints the LM's trial steps.
+ */
+static int limits_one(const char *which, long n)
+{
+	cc_calib_opts lm, lin;
+	cc_calib *c = xmalloc(sizeof *c);
+	cc_corr *pts;
+	cc_error err;
+	int lmrun = strcmp(which, "lm") == 0;
+
+	if ((!lmrun && strcmp(which, "lin") != 0) || n < 100) {
+		fprintf(stderr, "bench: --limits-one lm|lin N (N >= 100)\n");
+		return 2;
+	}
+	limits_opts(&lm, &lin);
+	pts = bench_points((size_t)n);
+	memset(&err, 0, sizeof err);
+	lm_evals_j = lm_evals_cost = 0;
+	if (cc_calibrate(pts, (size_t)n, lmrun ? &lm : &lin, c, &err) != CC_OK) {
+		fprintf(stderr, "bench: %s\n", err.msg);
+		return 1;
+	}
+	printf("limits_one which=%s n=%ld iterations=%d nfree=%d evals_j=%ld "
+	       "evals_cost=%ld analytic_flops=%d\n", which, n,
+	       c->nonlinear ? c->lm.iterations : 0, c->nonlinear ? c->nfree : 0,
+	       lm_evals_j, lm_evals_cost,
+	       c->nonlinear ? model_flops() + accumulation_flops(c->nfree) : 0);
+	free(pts);
+	free(c);
+	return 0;
+}
+
+static void section_limits(void)
+{
+	enum { N = 100000, PEAK_ROUNDS = 7 };
+	cc_corr *pts = bench_points(N);
+	cc_calib_opts lm, lin;
+	hw_counters h;
+	limits_cell full;
+	double gf[PEAK_ROUNDS], peak, peak_med, sink = 0, t_lm, per, flops;
+	double ach;
+	long reps = 1000;
+	int L, m, fl = 0;
+	char b1[32], b2[32];
+
+	printf("== l. Limits: the calibration's hot loop against the machine "
+	       "(one core)\n");
+	printf("   (a) brown k1 k2, zero skew, %d points (section 1's camera "
+	       "and stream), cc_calibrate\n   with quick = 1 (no linearity "
+	       "probe).  The benchmark wraps cc_lm_solve (-Wl,--wrap): it\n"
+	       "   counts the LM's evaluations and times the solver (its "
+	       "evaluations, its small\n   solves, the covariance) apart from "
+	       "the linear start.  Median of >= 3 runs and\n   >= %.2f s.\n",
+	       N, min_time);
+	limits_opts(&lm, &lin);
+	hw_open(&h);
+	limits_time(pts, N, &lm, &h, &full);
+	hw_close(&h);
+	free(pts);
+	if (full.status != CC_OK) {
+		printf("   n/a: the calibration failed: %s\n\n", full.msg);
+		return;
+	}
+	L = (int)full.evals_j;
+	m = full.nfree; /* one view: all its columns are free */
+	if (L < 1) {
+		printf("   n/a: no LM evaluation was counted (is the benchmark "
+		       "linked with -Wl,--wrap=cc_lm_solve?)\n\n");
+		return;
+	}
+	t_lm = full.lm_med;
+	per = t_lm / ((double)N * L);
+	printf("\n   LM: %d trial steps, L = %d normal-equation evaluations with "
+	       "J^T J (%ld of the cost\n   alone), m = %d free columns, rms "
+	       "%.4f px\n", full.iterations, L, full.evals_cost, m, full.rms);
+	printf("   time: calibration %s, of which in cc_lm_solve %s (%ld "
+	       "runs)\n", fmt_time(full.med, b1), fmt_time(t_lm, b2), full.runs);
+	printf("   per point and evaluation: %.2f ns (the solver's time / "
+	       "(n L))\n", per * 1e9);
+	if (h.fd[0] >= 0) {
+		double in = full.hw[0] / ((double)N * L);
+		double cy = full.hw[1] / ((double)N * L);
+		printf("   hardware counters (perf_event_open, user space, inside "
+		       "cc_lm_solve): %.1f\n   instructions and %.1f cycles per "
+		       "point and evaluation, %.2f instructions\n   a cycle; clock "
+		       "%.2f GHz (cycles / time)\n", in, cy, in / cy,
+		       cy / (per * 1e9));
+	} else
+		printf("   hardware counters: n/a:\n      %s;\n      without "
+		       "them bench/count_ops.py counts instructions and flops "
+		       "under valgrind\n      (make bench runs it)\n", h.why);
+	printf("   FP-operation counters: n/a: there is no generic perf event "
+	       "for them (they are\n   model-specific raw events): "
+	       "bench/count_ops.py counts them from the code run\n\n");
+	printf("   analytic count, from the code (+ - x / on doubles per point "
+	       "of one evaluation,\n   as written; the compiler may merge a "
+	       "few common subexpressions):\n");
+	for (size_t i = 0; i < sizeof MODEL_FLOPS / sizeof MODEL_FLOPS[0]; i++) {
+		printf("     %-62s %5d\n", MODEL_FLOPS[i].what, MODEL_FLOPS[i].flops);
+		fl += MODEL_FLOPS[i].flops;
+	}
+	printf("     %-62s %5d\n", "refine.c view_normal: J^T J, J^T r over "
+	       "the m free columns,", accumulation_flops(m));
+	printf("       6m + 2m(m+1) with m = %d (2 rows x m(m+1)/2 "
+	       "multiply-adds: %d flops)\n", m, 2 * m * (m + 1));
+	fl += accumulation_flops(m);
+	printf("     %-62s %5d\n", "total per point and evaluation", fl);
+	flops = (double)fl * N * L;
+	if (full.evals_cost > 0) { /* residuals, radial part and loss only */
+		int fc = 24 + 2 + 64 + 8 + 4;
+		printf("     and %d a point for each of the %ld cost-only "
+		       "evaluations\n", fc, full.evals_cost);
+		flops += (double)fc * N * (double)full.evals_cost;
+	}
+	if (h.fd[0] >= 0)
+		printf("     = %.2f flops per instruction, %.2f per cycle\n",
+		       fl / (full.hw[0] / ((double)N * L)),
+		       fl / (full.hw[1] / ((double)N * L)));
+
+	/* (b) the peak: about 0.1 s a round */
+	for (double tk = 0; tk < 0.05; reps *= 2) {
+		double a = now();
+		sink += peak_kernel(reps);
+		tk = now() - a;
+	}
+	for (int k = 0; k < PEAK_ROUNDS; k++) {
+		double a = now(), dt;
+		sink += peak_kernel(reps);
+		dt = now() - a;
+		gf[k] = 2.0 * NCHAIN * (double)reps / dt * 1e-9;
+	}
+	peak_med = median(gf, PEAK_ROUNDS);
+	peak = gf[PEAK_ROUNDS - 1]; /* median() sorted them */
+	ach = flops / t_lm * 1e-9;
+	printf("\n   (b) peak: %d independent chains x = x a + b (a multiply "
+	       "and an add), in registers,\n   vectorised by the compiler with "
+	       "the library's flags (%s),\n   %ld steps a round, %d rounds: "
+	       "%.2f GFLOP/s fastest, %.2f median (checksum %.3g)\n", NCHAIN,
+	       isa(), reps, PEAK_ROUNDS, peak, peak_med, sink);
+	printf("   the calibration's LM: %d flops x %d points x %d evaluations "
+	       "/ %s = %.2f GFLOP/s\n", fl, N, L, fmt_time(t_lm, b1), ach);
+	if (full.evals_cost > 0)
+		printf("   (with the cost-only evaluations' flops)\n");
+	printf("   = %.1f %% of the peak; at the peak an evaluation would take "
+	       "%.2f ns a point (%.2f ns now)\n\n", 100 * ach / peak,
+	       fl / peak, per * 1e9);
+}
+
 static void print_load(const char *when, double own)
 {
 	FILE *f = fopen("/proc/loadavg", "r");
@@ -1855,15 +2474,18 @@ static void print_load(const char *when, double own)
 static void usage(FILE *f)
 {
 	fprintf(f, "usage: bench [--camcal PATH] [--sample FILE] "
-	           "[--min-time SECONDS] [--only 123456789r]\n"
+	           "[--min-time SECONDS] [--only 123456789rl]\n"
 	           "             [--static CAMCAL_STATIC]\n"
 	           "             [--release OLD_CAMCAL OLD_BENCH]\n"
-	           "       bench --one FILE [--min-time SECONDS]\n");
+	           "       bench --one FILE [--min-time SECONDS]\n"
+	           "       bench --one-joint FILE... [--min-time SECONDS]\n");
 }
 
 int main(int argc, char **argv)
 {
 	const char *onefile = NULL, *td;
+	char **jointfiles = NULL;
+	int njoint = 0;
 	double t0 = now();
 
 	for (int i = 1; i < argc; i++) {
@@ -1873,6 +2495,13 @@ int main(int argc, char **argv)
 			sample_path = argv[++i];
 		else if (strcmp(argv[i], "--one") == 0 && i + 1 < argc)
 			onefile = argv[++i];
+		else if (strcmp(argv[i], "--limits-one") == 0 && i + 2 < argc)
+			return limits_one(argv[i + 1], atol(argv[i + 2]));
+		else if (strcmp(argv[i], "--one-joint") == 0 && i + 1 < argc) {
+			jointfiles = argv + i + 1;
+			while (i + 1 < argc && strncmp(argv[i + 1], "--", 2) != 0)
+				i++, njoint++;
+		}
 		else if (strcmp(argv[i], "--min-time") == 0 && i + 1 < argc)
 			min_time = atof(argv[++i]);
 		else if (strcmp(argv[i], "--only") == 0 && i + 1 < argc)
@@ -1894,6 +2523,13 @@ int main(int argc, char **argv)
 	}
 	if (onefile != NULL)
 		return one(onefile);
+	if (jointfiles != NULL) {
+		if (njoint == 0) {
+			usage(stderr);
+			return 2;
+		}
+		return one_joint(jointfiles, njoint);
+	}
 	/* section 6 reruns this binary's --one: a bare name came from PATH */
 	self_path = strchr(argv[0], '/') ? argv[0] : "/proc/self/exe";
 
@@ -1909,16 +2545,15 @@ int main(int argc, char **argv)
 	       sysconf(_SC_NPROCESSORS_ONLN));
 	print_load("at start", 0);
 	printf("\n");
+	/*
+	 * The sections that report other processes' peak RSS come first,
+	 * while this process is small: a child's ru_maxrss includes its
+	 * forked copy of this process before the exec, which carries the
+	 * heap the in-process sections leave behind (12 MB after them).
+	 * Section 1 runs each size in a child of its own.
+	 */
 	if (want(1))
 		section_inprocess();
-	if (want(5))
-		section_joint();
-	if (only == NULL || strchr(only, 'r') != NULL)
-		section_rig();
-	if (want(7))
-		section_lens();
-	if (want(8))
-		section_ransac();
 	if (!want(2) && !want(3) && !want(4))
 		;
 	else if (!exists_exec(camcal_path))
@@ -1932,10 +2567,20 @@ int main(int argc, char **argv)
 		if (want(4))
 			section_million();
 	}
-	if (want(6))
-		release_dispatch();
 	if (want(9))
 		section_small();
+	if (want(5))
+		section_joint();
+	if (only == NULL || strchr(only, 'r') != NULL)
+		section_rig();
+	if (want(7))
+		section_lens();
+	if (want(8))
+		section_ransac();
+	if (want(6))
+		release_dispatch();
+	if (only == NULL || strchr(only, 'l') != NULL)
+		section_limits();
 	rmdir(tmpdir);
 	print_load("at the end", 1);
 	printf("total benchmark time %.1f s\n", now() - t0);
