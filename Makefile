@@ -365,10 +365,10 @@ uninstall:
 	    $(DESTDIR)$(MANDIR)/man1/camcal.1 $(DESTDIR)$(MANDIR)/man5/camcal.5
 
 # The benchmark (bench/README.md); not part of check.  It wraps
-# cc_lm_solve to count the LM's evaluations (section l).
+# the solver (cci_lm_solve) to count the LM's evaluations (section l).
 $(B)/bench: bench/bench.c tests/testutil.c tests/testutil.h $(B)/libinternal.a
 	@mkdir -p $(B)
-	$(CC) $(TEST_CFLAGS) $(LDFLAGS) -Wl,--wrap=cc_lm_solve -o $@ \
+	$(CC) $(TEST_CFLAGS) $(LDFLAGS) -Wl,--wrap=cci_lm_solve -o $@ \
 	    bench/bench.c tests/testutil.c $(B)/libinternal.a $(LDLIBS)
 
 # bench/release.sh builds the previous release (CAMCAL_RELEASE=REV) and

@@ -2091,8 +2091,8 @@ static void hw_close(hw_counters *h)
 
 /*
  * The LM's evaluations, counted: the Makefile links the benchmark with
- * -Wl,--wrap=cc_lm_solve, so that the library's calls of cc_lm_solve come
- * here: the callback goes through a counter on its way, and the time (and
+ * -Wl,--wrap=cci_lm_solve, so that the refinement's calls of the solver
+ * (cci_lm_solve, lm.h: cc_lm_solve with the final J^T J) come here: the callback goes through a counter on its way, and the time (and
  * with lm_hw, the hardware counts) inside the solver are added up.
  */
 static long lm_evals_j, lm_evals_cost; /* with J (J^T J), cost only */
@@ -2100,12 +2100,12 @@ static double lm_time;                 /* seconds inside cc_lm_solve */
 static hw_counters *lm_hw;             /* NULL, or counting inside it */
 static double lm_hwv[2];               /* its instructions, cycles */
 
-cc_status __real_cc_lm_solve(const cc_lm_problem *pb, double *p,
-                             const cc_lm_params *par, void *work,
-                             double *cov, cc_lm_info *info);
-cc_status __wrap_cc_lm_solve(const cc_lm_problem *pb, double *p,
-                             const cc_lm_params *par, void *work,
-                             double *cov, cc_lm_info *info);
+cc_status __real_cci_lm_solve(const cc_lm_problem *pb, double *p,
+                              const cc_lm_params *par, void *work,
+                              double *cov, double *A, cc_lm_info *info);
+cc_status __wrap_cci_lm_solve(const cc_lm_problem *pb, double *p,
+                              const cc_lm_params *par, void *work,
+                              double *cov, double *A, cc_lm_info *info);
 
 typedef struct {
 	const cc_lm_problem *pb;
@@ -2134,9 +2134,9 @@ static int count_residual(const double *p, double *r, double *J, void *ctx)
 	return c->pb->residual(p, r, J, c->pb->ctx);
 }
 
-cc_status __wrap_cc_lm_solve(const cc_lm_problem *pb, double *p,
-                             const cc_lm_params *par, void *work,
-                             double *cov, cc_lm_info *info)
+cc_status __wrap_cci_lm_solve(const cc_lm_problem *pb, double *p,
+                              const cc_lm_params *par, void *work,
+                              double *cov, double *A, cc_lm_info *info)
 {
 	cc_lm_problem q;
 	lm_count_ctx c;
@@ -2144,7 +2144,7 @@ cc_status __wrap_cc_lm_solve(const cc_lm_problem *pb, double *p,
 	double t0;
 
 	if (pb == NULL)
-		return __real_cc_lm_solve(pb, p, par, work, cov, info);
+		return __real_cci_lm_solve(pb, p, par, work, cov, A, info);
 	q = *pb;
 	c.pb = pb;
 	q.ctx = &c;
@@ -2155,7 +2155,7 @@ cc_status __wrap_cc_lm_solve(const cc_lm_problem *pb, double *p,
 	if (lm_hw != NULL)
 		hw_start(lm_hw);
 	t0 = now();
-	s = __real_cc_lm_solve(&q, p, par, work, cov, info);
+	s = __real_cci_lm_solve(&q, p, par, work, cov, A, info);
 	lm_time += now() - t0;
 	if (lm_hw != NULL)
 		hw_stop(lm_hw, lm_hwv);
@@ -2215,14 +2215,13 @@ typedef struct {
 } flop_row;
 
 static const flop_row MODEL_FLOPS[] = {
-	{ "model.c: P' = s (P - c); Xc = R P' + t", 6 + 18 },
-	{ "model.c: n = Xc / Xc2", 2 },
-	{ "radial.h: r^2, radial factor, its slope, u, du/dn", 64 },
-	{ "radial.h: du/dk for k1..k3, p1, p2", 22 },
-	{ "model.c: residual r = x - K u", 8 },
-	{ "model.c: dXc/dpose, 3 x 3 of -[RP]x Jl", 45 },
-	{ "model.c: J rows: 3 intrinsics, 5 slots, pixel_by_X, 6 pose", 144 },
-	{ "refine.c: loss, |r|^2 into the cost", 4 },
+	{ "normal.c: P' = s (P - c); Xc = R P' + t", 6 + 18 },
+	{ "normal.c: 1 / Xc2, n = Xc / Xc2", 3 },
+	{ "normal.c: r^2, radial factor, its slope, xd, dxd/dn", 64 },
+	{ "normal.c: dxd/dk for k1..k3, p1, p2", 18 },
+	{ "normal.c: residual r = x - K xd", 8 },
+	{ "normal.c: 2 J rows: 3 intrinsics 7, 5 slots 15, pose 37", 118 },
+	{ "normal.c: |r|^2 into the cost", 4 },
 };
 
 static int model_flops(void)
@@ -2236,9 +2235,12 @@ static int model_flops(void)
 
 static int accumulation_flops(int m)
 {
-	/* u = w f0, t = w f1: 2m; g += u r0 + t r1: 4m; the upper triangle
-	   A[a][b] += f0[a] u + f1[a] t: 4 m (m + 1) / 2 */
-	return 6 * m + 2 * m * (m + 1);
+	/* g += f0 r0 + f1 r1: 4m; A by 4 x 4 tiles of the upper block
+	   triangle (t(t + 1) / 2 tiles, t = ceil(m / 4), the diagonal
+	   tiles whole), each entry f0[a] f0[b] + f1[a] f1[b]: 4 flops */
+	int t = (m + 3) / 4;
+
+	return 4 * m + 4 * 16 * (t * (t + 1) / 2);
 }
 
 typedef struct {
@@ -2358,7 +2360,7 @@ static void section_limits(void)
 	       "(one core)\n");
 	printf("   (a) brown k1 k2, zero skew, %d points (section 1's camera "
 	       "and stream), cc_calibrate\n   with quick = 1 (no linearity "
-	       "probe).  The benchmark wraps cc_lm_solve (-Wl,--wrap): it\n"
+	       "probe).  The benchmark wraps the solver (-Wl,--wrap): it\n"
 	       "   counts the LM's evaluations and times the solver (its "
 	       "evaluations, its small\n   solves, the covariance) apart from "
 	       "the linear start.  Median of >= 3 runs and\n   >= %.2f s.\n",
@@ -2376,7 +2378,7 @@ static void section_limits(void)
 	m = full.nfree; /* one view: all its columns are free */
 	if (L < 1) {
 		printf("   n/a: no LM evaluation was counted (is the benchmark "
-		       "linked with -Wl,--wrap=cc_lm_solve?)\n\n");
+		       "linked with -Wl,--wrap=cci_lm_solve?)\n\n");
 		return;
 	}
 	t_lm = full.lm_med;
@@ -2410,10 +2412,10 @@ static void section_limits(void)
 		printf("     %-62s %5d\n", MODEL_FLOPS[i].what, MODEL_FLOPS[i].flops);
 		fl += MODEL_FLOPS[i].flops;
 	}
-	printf("     %-62s %5d\n", "refine.c view_normal: J^T J, J^T r over "
+	printf("     %-62s %5d\n", "normal.c accumulate: J^T J, J^T r over "
 	       "the m free columns,", accumulation_flops(m));
-	printf("       6m + 2m(m+1) with m = %d (2 rows x m(m+1)/2 "
-	       "multiply-adds: %d flops)\n", m, 2 * m * (m + 1));
+	printf("       4m + 64 t(t+1)/2, t = ceil(m/4), m = %d (the exact "
+	       "upper triangle would be %d)\n", m, 4 * m + 2 * m * (m + 1));
 	fl += accumulation_flops(m);
 	printf("     %-62s %5d\n", "total per point and evaluation", fl);
 	flops = (double)fl * N * L;

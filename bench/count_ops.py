@@ -7,7 +7,7 @@ floating-point operations of the LM's normal-equation evaluations
 
 valgrind's callgrind (--dump-instr=yes) counts how many times each
 instruction of `BENCH --limits-one lm N` ran inside the LM (collection
-toggled on in __wrap_cc_lm_solve, the benchmark's wrapper of cc_lm_solve):
+toggled on in __wrap_cci_lm_solve, the benchmark's wrapper of cc_lm_solve):
 brown k1 k2, zero skew, the first N points of section 1's stream, quick.
 objdump's disassembly of BENCH tells which instructions are arithmetic on
 doubles and how many operations each does (addsd, mulsd, subsd, divsd,
@@ -144,7 +144,7 @@ def parse_callgrind(path, bench, first):
 def run(bench, n, tmp):
     out = os.path.join(tmp, "cg.out")
     cmd = ["valgrind", "--tool=callgrind", "--dump-instr=yes",
-           "--toggle-collect=__wrap_cc_lm_solve",
+           "--toggle-collect=__wrap_cci_lm_solve",
            "--callgrind-out-file=" + out, bench, "--limits-one", "lm", str(n)]
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                        text=True)
@@ -171,15 +171,15 @@ def main():
         print("   n/a: %s is not an executable\n" % args.bench)
         return 0
     ops = classify(args.bench)
-    wrap = symbol(args.bench, "__wrap_cc_lm_solve")
+    wrap = symbol(args.bench, "__wrap_cci_lm_solve")
     if wrap is None:
-        print("   n/a: %s has no __wrap_cc_lm_solve (it is linked with "
-              "-Wl,--wrap=cc_lm_solve)\n" % args.bench)
+        print("   n/a: %s has no __wrap_cci_lm_solve (it is linked with "
+              "-Wl,--wrap=cci_lm_solve)\n" % args.bench)
         return 0
     with tempfile.TemporaryDirectory() as tmp:
         path, kv = run(args.bench, args.n, tmp)
         own, other, low = parse_callgrind(path, args.bench,
-                                          "__wrap_cc_lm_solve")
+                                          "__wrap_cci_lm_solve")
     # callgrind's addresses against the file's: the load offset
     off = low - wrap if low is not None else 0
     ir = sum(own.values())
@@ -200,7 +200,7 @@ def main():
     print("   `%s --limits-one lm %d`: brown k1 k2, zero skew, quick, the "
           "first %d points" % (args.bench, n, n))
     print("   of section 1's stream; callgrind collects inside "
-          "__wrap_cc_lm_solve (the LM alone).")
+          "__wrap_cci_lm_solve (the LM alone).")
     print("   LM: %s trial steps, L = %d evaluations with J^T J (%s of the "
           "cost alone), m = %s" % (kv["iterations"], L, kv["evals_cost"],
                                    kv["nfree"]))
