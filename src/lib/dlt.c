@@ -3,7 +3,8 @@
  * chapter, design §2).
  *
  * The 2n x 12 system (1.24) is never stored: its rows are folded, a block
- * at a time, into a 12 x 12 upper triangle R by Householder QR (linalg.c).
+ * at a time, into a 12 x 12 upper triangle R by Householder QR (linalg.c;
+ * each of the two kinds of row apart, reduce()).
  * R has the singular values and right singular vectors of the whole
  * system, so the SVD of R gives m, and memory stays constant in n.
  */
@@ -25,31 +26,49 @@
 enum { NP = 12 };
 
 
-/* The two rows of (1.24) for one (normalised) point. */
-static int put_rows(cci_reducer *r, const double P[4], double x, double y)
-{
-	double a[NP], b[NP];
-
-	for (int j = 0; j < 4; j++) {
-		a[j] = P[j], a[4 + j] = 0, a[8 + j] = -x * P[j];
-		b[j] = 0, b[4 + j] = P[j], b[8 + j] = -y * P[j];
-	}
-	return cci_red_add(r, a) != 0 || cci_red_add(r, b) != 0;
-}
-
-/* Fold the (normalised) system into R. */
+/*
+ * Fold the (normalised) system into R.  The rows of (1.24) are of two
+ * kinds, (P, 0, -x P) and (0, P, -y P), each with 8 columns that are
+ * not zero: each kind is folded apart, two QRs of n x 8 rows (4/9 of the
+ * work of one of 2n x 12), and the two 8 x 8 triangles, put back in their
+ * columns, are 16 rows whose fold has the R of the whole system: their
+ * R^T R is the system's (orthogonal steps only, nothing squared).
+ */
 static int reduce(const cc_corr *pts, size_t n, const unsigned char *mask,
                   const cci_hartley *h, cci_reducer *r)
 {
-	cci_red_init(r, NP);
+	cci_reducer rx, ry;
+	double Rx[64], Ry[64];
+
+	cci_red_init(&rx, 8);
+	cci_red_init(&ry, 8);
 	for (size_t i = 0; i < n; i++) {
+		double x, y, a[8], b[8];
 		if (mask && !mask[i])
 			continue;
-		double P[4] = { h->s3 * (pts[i].X - h->c3[0]),
-		                h->s3 * (pts[i].Y - h->c3[1]),
-		                h->s3 * (pts[i].Z - h->c3[2]), 1 };
-		if (put_rows(r, P, h->s2 * (pts[i].x - h->c2[0]),
-		             h->s2 * (pts[i].y - h->c2[1])) != 0)
+		x = h->s2 * (pts[i].x - h->c2[0]);
+		y = h->s2 * (pts[i].y - h->c2[1]);
+		a[0] = b[0] = h->s3 * (pts[i].X - h->c3[0]);
+		a[1] = b[1] = h->s3 * (pts[i].Y - h->c3[1]);
+		a[2] = b[2] = h->s3 * (pts[i].Z - h->c3[2]);
+		a[3] = b[3] = 1;
+		for (int j = 0; j < 4; j++) {
+			a[4 + j] = -x * a[j];
+			b[4 + j] = -y * b[j];
+		}
+		if (cci_red_add(&rx, a) != 0 || cci_red_add(&ry, b) != 0)
+			return -1;
+	}
+	if (cci_red_triangle(&rx, Rx) != 0 || cci_red_triangle(&ry, Ry) != 0)
+		return -1;
+	cci_red_init(r, NP);
+	for (int i = 0; i < 8; i++) {
+		double a[NP] = { 0 }, b[NP] = { 0 };
+		for (int j = 0; j < 4; j++) {
+			a[j] = Rx[i + 8 * j], a[8 + j] = Rx[i + 8 * (4 + j)];
+			b[4 + j] = Ry[i + 8 * j], b[8 + j] = Ry[i + 8 * (4 + j)];
+		}
+		if (cci_red_add(r, a) != 0 || cci_red_add(r, b) != 0)
 			return -1;
 	}
 	return cci_red_triangle(r, NULL);
