@@ -34,6 +34,13 @@ enum { FX, SK, FY, CX, CY };
 #ifndef CCI_CLONES
 #define CCI_CLONES
 #endif
+/* The helpers are inlined into each clone, so that they are compiled for
+   its instruction set too (a helper left out of line is the default's). */
+#if defined(__GNUC__)
+#define HOT static inline __attribute__((always_inline))
+#else
+#define HOT static inline
+#endif
 
 int cci_normal_fast(const cci_model_view *mv)
 {
@@ -63,7 +70,7 @@ typedef struct {
 
 /* The pose: R P + t, and the normalised point; 0 when every point of the
    block is in front of the camera. */
-static inline int pose(const cci_model_view *mv, block *B, int nb)
+HOT int pose(const cci_model_view *mv, block *B, int nb)
 {
 	int bad = 0;
 
@@ -91,7 +98,7 @@ static inline int pose(const cci_model_view *mv, block *B, int nb)
  * Called with constant jac and rational (radial()), so that each case
  * is a loop without branches.
  */
-static inline int radial_loops(const cci_model_view *mv, block *B, int nb,
+HOT int radial_loops(const cci_model_view *mv, block *B, int nb,
                                const int jac, const int rational)
 {
 	const double *k = mv->d.k;
@@ -152,7 +159,7 @@ static inline int radial_loops(const cci_model_view *mv, block *B, int nb,
 	return 0;
 }
 
-static inline int radial(const cci_model_view *mv, block *B, int nb, int jac)
+HOT int radial(const cci_model_view *mv, block *B, int nb, int jac)
 {
 	if (mv->d.desc->model == CC_DIST_RATIONAL)
 		return jac ? radial_loops(mv, B, nb, 1, 1)
@@ -162,7 +169,7 @@ static inline int radial(const cci_model_view *mv, block *B, int nb, int jac)
 
 /* The fp model (model.c's fp()): xd = n / lambda, lambda of the observed
    pixel's normalised radius, which moves with K; jac constant (fp()). */
-static inline void fp_loop(const cci_model_view *mv, block *B, int nb,
+HOT void fp_loop(const cci_model_view *mv, block *B, int nb,
                            const int jac)
 {
 	const double *kap = mv->d.k, *k5 = mv->k5;
@@ -201,7 +208,7 @@ static inline void fp_loop(const cci_model_view *mv, block *B, int nb,
 	}
 }
 
-static inline void fp(const cci_model_view *mv, block *B, int nb, int jac)
+HOT void fp(const cci_model_view *mv, block *B, int nb, int jac)
 {
 	if (jac)
 		fp_loop(mv, B, nb, 1);
@@ -215,7 +222,7 @@ static inline void fp(const cci_model_view *mv, block *B, int nb, int jac)
  * distortion and, through d Xc = -[R P]x Jl dw + dt, the pose (model.c's
  * jacobian()).  Separate loops, each without branches.
  */
-static inline void row(const cci_model_view *mv, block *B, int nb,
+HOT void row(const cci_model_view *mv, block *B, int nb,
                        const int i, const int isfp)
 {
 	const double *k5 = mv->k5;
@@ -261,7 +268,7 @@ static inline void row(const cci_model_view *mv, block *B, int nb,
 }
 
 /* The pixel, the residuals and (jac) the Jacobian rows of the block. */
-static inline void chain(const cci_model_view *mv, block *B, int nb, int jac)
+HOT void chain(const cci_model_view *mv, block *B, int nb, int jac)
 {
 	const double *k5 = mv->k5;
 
@@ -284,11 +291,29 @@ static inline void chain(const cci_model_view *mv, block *B, int nb, int jac)
 /*
  * The block's points into A and g over the columns col (model.c's
  * layout).  Each point's two rows are gathered into rows of F0, F1 (zero
- * past m); A's upper triangle is formed by tiles of 4 x 4 entries, each
- * summing the block's points in registers before it is added to A.
- * Entries below the diagonal of the diagonal tiles are scratch.
+ * past m); A's upper triangle is formed by tiles of 4 rows x nj <= 4
+ * columns (the last group of columns may be short), each summing the
+ * block's points in registers before it is added to A.  Entries below
+ * the diagonal of the diagonal tiles are scratch.
  */
-static inline void accumulate(const block *B, int nb, int m, const int *col,
+HOT void tile(double (*F0)[32], double (*F1)[32],
+                        int nb, int a0, int b0, const int nj, int lda,
+                        double *Ab)
+{
+	double t[4][4] = { { 0 } };
+
+	for (int q = 0; q < nb; q++)
+		for (int jb = 0; jb < nj; jb++) {
+			double u = F0[q][b0 + jb], w = F1[q][b0 + jb];
+			for (int ja = 0; ja < 4; ja++)
+				t[jb][ja] += F0[q][a0 + ja] * u + F1[q][a0 + ja] * w;
+		}
+	for (int jb = 0; jb < nj; jb++)
+		for (int ja = 0; ja < 4; ja++)
+			Ab[a0 + ja + (size_t)lda * jb] += t[jb][ja];
+}
+
+HOT void accumulate(const block *B, int nb, int m, const int *col,
                               int lda, double *A, double *g)
 {
 	double F0[KB][32], F1[KB][32];
@@ -311,18 +336,13 @@ static inline void accumulate(const block *B, int nb, int m, const int *col,
 			g[b0 + j] += s[j];
 	}
 	for (int b0 = 0; b0 < m4; b0 += 4)
-		for (int a0 = 0; a0 <= b0; a0 += 4) {
-			double t[4][4] = { { 0 } };
-			for (int q = 0; q < nb; q++)
-				for (int jb = 0; jb < 4; jb++) {
-					double u = F0[q][b0 + jb], w = F1[q][b0 + jb];
-					for (int ja = 0; ja < 4; ja++)
-						t[jb][ja] += F0[q][a0 + ja] * u + F1[q][a0 + ja] * w;
-				}
-			for (int jb = 0; jb < 4 && b0 + jb < m; jb++)
-				for (int ja = 0; ja < 4; ja++)
-					A[a0 + ja + (size_t)lda * (b0 + jb)] += t[jb][ja];
-		}
+		for (int a0 = 0; a0 <= b0; a0 += 4)
+			switch (m - b0 < 4 ? m - b0 : 4) { /* the columns in A */
+			case 1: tile(F0, F1, nb, a0, b0, 1, lda, A + (size_t)lda * b0); break;
+			case 2: tile(F0, F1, nb, a0, b0, 2, lda, A + (size_t)lda * b0); break;
+			case 3: tile(F0, F1, nb, a0, b0, 3, lda, A + (size_t)lda * b0); break;
+			default: tile(F0, F1, nb, a0, b0, 4, lda, A + (size_t)lda * b0);
+			}
 }
 
 CCI_CLONES

@@ -536,9 +536,19 @@ static void view_frame(const cci_view *vw, double f[4])
 	for (int i = 0; i < 3; i++)
 		f[i] = m > 0 ? sum[i] / (double)m : 0;
 	for (size_t k = 0; k < vw->n; k++)
-		if (!vw->mask || vw->mask[k])
-			dist += hypot(hypot(vw->pts[k].X - f[0],
-			                    vw->pts[k].Y - f[1]), vw->pts[k].Z - f[2]);
+		if (!vw->mask || vw->mask[k]) {
+			double d[3] = { vw->pts[k].X - f[0], vw->pts[k].Y - f[1],
+			                vw->pts[k].Z - f[2] };
+			dist += sqrt(cci_dot3(d, d));
+		}
+	/* squares that overflowed or underflowed (units of 1e200, 1e-200):
+	   hypot does neither */
+	if (!isfinite(dist) || !(dist >= 1e-140 * (double)m))
+		for (size_t k = dist = 0; k < vw->n; k++)
+			if (!vw->mask || vw->mask[k])
+				dist += hypot(hypot(vw->pts[k].X - f[0],
+				                    vw->pts[k].Y - f[1]),
+				              vw->pts[k].Z - f[2]);
 	f[3] = 1;
 	if (m > 0 && dist > 0 && isfinite(dist)) {
 		frexp(dist / (double)m, &e);

@@ -86,8 +86,10 @@ int cci_spread_of(const cc_corr *pts, size_t n, const unsigned char *mask,
 		coords(&pts[i], which, T, q);
 		for (int k = 0; k < 3; k++) {
 			sum[k] += q[k];
-			lo[k] = s->n == 0 ? q[k] : fmin(lo[k], q[k]);
-			hi[k] = s->n == 0 ? q[k] : fmax(hi[k], q[k]);
+			/* comparisons, not fmin/fmax: those are calls, and the
+			   coordinates are finite (checked before) */
+			lo[k] = s->n == 0 || q[k] < lo[k] ? q[k] : lo[k];
+			hi[k] = s->n == 0 || q[k] > hi[k] ? q[k] : hi[k];
 		}
 		s->n++;
 	}
