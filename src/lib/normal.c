@@ -1,7 +1,7 @@
 /*
  * normal.c - the refinement's hot loop: one view's points through the
  * camera model and into the normal equations, by blocks of points laid
- * out as structure of arrays (design §4.14).
+ * out as structure of arrays (design §4.16).
  *
  * model.c evaluates one point at a time through the general chain of
  * design §3; here the same chain is written for the models most
