@@ -462,7 +462,7 @@ END_TEST
 /*
  * normal.c's blocks against the per-point model: J^T J, J^T r and the
  * cost of a view's points, for each lens the blocks take (fp with one to
- * three terms, brown, rational; mirrored, in a shifted and scaled view
+ * three terms, brown, rational, both with the thin prism; mirrored, in a shifted and scaled view
  * frame, some points masked, a last block part full).  model.c's
  * Jacobian is checked against central differences above, so this checks
  * the blocks' against them too.
@@ -470,8 +470,10 @@ END_TEST
 START_TEST(test_normal_blocks)
 {
 	static const lens lenses[] = { { CC_DIST_FP, 0 }, { CC_DIST_BROWN, 0 },
-	                               { CC_DIST_RATIONAL, 0 } };
-	lens L = lenses[_i % 3];
+	                               { CC_DIST_RATIONAL, 0 },
+	                               { CC_DIST_BROWN, CC_DIST_THIN_PRISM },
+	                               { CC_DIST_RATIONAL, CC_DIST_THIN_PRISM } };
+	lens L = lenses[_i % 5];
 	enum { N = 37, LD = 32 };
 	cc_corr pts[N];
 	unsigned char mask[N];
@@ -484,8 +486,8 @@ START_TEST(test_normal_blocks)
 
 	tu_seed(&r, 900 + (unsigned)_i);
 	random_params(&r, L, v, v + CC_NI, v + CC_NI + CC_ND, R0, _i % 2);
-	if (L.dm == CC_DIST_FP && _i >= 3)
-		v[CC_NI + 2] = 0, v[CC_NI + 1] *= _i >= 6 ? 0 : 1;
+	if (L.dm == CC_DIST_FP && _i >= 5)
+		v[CC_NI + 2] = 0, v[CC_NI + 1] *= _i >= 10 ? 0 : 1;
 	for (int k = 0; k < N; k++) {
 		ck_assert_int_eq(random_point(&r, L, v, v + CC_NI,
 		                              v + CC_NI + CC_ND, R0, &pts[k]), 0);
@@ -561,7 +563,7 @@ START_TEST(test_normal_models)
 {
 	double v[CC_NVIEW] = { 800, 800, 3.14159265358979323846 / 2, 320, 240 };
 	double R0[9] = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
-	static const lens no[] = { { CC_DIST_BROWN, CC_DIST_THIN_PRISM },
+	static const lens no[] = { { CC_DIST_BROWN, CC_DIST_TILT },
 	                           { CC_DIST_RATIONAL, CC_DIST_TILT },
 	                           { CC_DIST_FISHEYE, 0 }, { CC_DIST_NONE, 0 } };
 	cci_model_view mv;
@@ -587,7 +589,7 @@ static Suite *model_suite(void)
 	tcase_add_loop_test(j, test_jacobian_rational, 0, 16);
 	tcase_add_loop_test(j, test_jacobian_fisheye, 0, 20);
 	tcase_add_test(j, test_jacobian_zero_rotation);
-	tcase_add_loop_test(j, test_normal_blocks, 0, 12);
+	tcase_add_loop_test(j, test_normal_blocks, 0, 20);
 	tcase_add_test(j, test_normal_models);
 	tcase_add_test(p, test_behind);
 	tcase_add_loop_test(p, test_project_consistent, 0, 8);

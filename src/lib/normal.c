@@ -5,8 +5,8 @@
  *
  * model.c evaluates one point at a time through the general chain of
  * design §3; here the same chain is written for the models most
- * calibrations use (fp, and brown and rational without the thin prism
- * and the tilt) as straight loops over the points of a block, which the
+ * calibrations use (fp, and brown and rational with or without the thin
+ * prism, not the tilt) as straight loops over the points of a block, which the
  * compiler turns into vector instructions.  The results are those of
  * cci_model_residual_v up to rounding; tests/test_model.c compares the two
  * on every model this file takes.
@@ -51,7 +51,7 @@ int cci_normal_fast(const cci_model_view *mv)
 	if (t->model == CC_DIST_FP)
 		return 1;
 	return (t->model == CC_DIST_BROWN || t->model == CC_DIST_RATIONAL) &&
-	       !(mv->d.flags & (CC_DIST_TILT | CC_DIST_THIN_PRISM));
+	       !(mv->d.flags & CC_DIST_TILT);
 }
 
 /* One block: the model's quantities of each point, lane k. */
@@ -61,7 +61,7 @@ typedef struct {
 	double RP[3][KB], X[3][KB]; /* R P, and the camera point R P + t */
 	double iz[KB], n0[KB], n1[KB];
 	double xd0[KB], xd1[KB];    /* distorted normalised point */
-	double a[KB], b[KB], c[KB]; /* d xd / d n = [a b; b c] */
+	double a[KB], b[KB], d[KB], c[KB]; /* d xd / d n = [a b; d c] */
 	double dk[2][CC_ND][KB];    /* d xd / d k, the model's nk columns */
 	double dl[5][KB];           /* fp: d lambda / d k5, times -1 / lambda */
 	double r0[KB], r1[KB];      /* residuals */
@@ -94,17 +94,18 @@ HOT int pose(const cci_model_view *mv, block *B, int nb)
 }
 
 /*
- * Brown's and the rational model's polynomial (radial.h), jac: dk too.
- * Called with constant jac and rational (radial()), so that each case
- * is a loop without branches.
+ * Brown's and the rational model's polynomial, and the thin prism
+ * (radial.h), jac: dk too.  Called with constant rational and prism
+ * (radial()), so that each case is a loop without branches.
  */
-HOT int radial_loops(const cci_model_view *mv, block *B, int nb,
-                               const int jac, const int rational)
+HOT int radial_loops(const cci_model_view *mv, block *B, int nb, int jac,
+                     const int rational, const int prism)
 {
 	const double *k = mv->d.k;
 	double k1 = k[CCI_K1], k2 = k[CCI_K2], k3 = k[CCI_K3];
 	double p1 = k[CCI_P1], p2 = k[CCI_P2];
 	double k4 = k[CCI_K4], k5 = k[CCI_K5], k6 = k[CCI_K6];
+	double s1 = k[CCI_S1], s2 = k[CCI_S2], s3 = k[CCI_S3], s4 = k[CCI_S4];
 	int bad = 0;
 	double den[KB], rad[KB], r2v[KB];
 
@@ -124,6 +125,14 @@ HOT int radial_loops(const cci_model_view *mv, block *B, int nb,
 		B->a[q] = ra + 2 * x * x * drad + 2 * p1 * y + 6 * p2 * x;
 		B->b[q] = 2 * x * y * drad + 2 * p1 * x + 2 * p2 * y;
 		B->c[q] = ra + 2 * y * y * drad + 6 * p1 * y + 2 * p2 * x;
+		B->d[q] = B->b[q];
+		if (prism) {
+			double gx = s1 + 2 * s2 * r2, gy = s3 + 2 * s4 * r2;
+			B->xd0[q] += s1 * r2 + s2 * (r2 * r2);
+			B->xd1[q] += s3 * r2 + s4 * (r2 * r2);
+			B->a[q] += 2 * x * gx, B->b[q] += 2 * y * gx;
+			B->d[q] += 2 * x * gy, B->c[q] += 2 * y * gy;
+		}
 		den[q] = de, rad[q] = ra, r2v[q] = r2;
 	}
 	if (bad)
@@ -156,15 +165,26 @@ HOT int radial_loops(const cci_model_view *mv, block *B, int nb,
 	for (int j = CCI_K4; !rational && j < mv->d.nk && j <= CCI_K6; j++)
 		for (int q = 0; q < nb; q++)
 			B->dk[0][j][q] = B->dk[1][j][q] = 0;
+	if (prism)
+		for (int q = 0; q < nb; q++) {
+			double r2 = r2v[q];
+			B->dk[0][CCI_S1][q] = r2, B->dk[0][CCI_S2][q] = r2 * r2;
+			B->dk[0][CCI_S3][q] = B->dk[0][CCI_S4][q] = 0;
+			B->dk[1][CCI_S1][q] = B->dk[1][CCI_S2][q] = 0;
+			B->dk[1][CCI_S3][q] = r2, B->dk[1][CCI_S4][q] = r2 * r2;
+		}
 	return 0;
 }
 
 HOT int radial(const cci_model_view *mv, block *B, int nb, int jac)
 {
-	if (mv->d.desc->model == CC_DIST_RATIONAL)
-		return jac ? radial_loops(mv, B, nb, 1, 1)
-		           : radial_loops(mv, B, nb, 0, 1);
-	return jac ? radial_loops(mv, B, nb, 1, 0) : radial_loops(mv, B, nb, 0, 0);
+	int rational = mv->d.desc->model == CC_DIST_RATIONAL;
+
+	if (mv->d.flags & CC_DIST_THIN_PRISM)
+		return rational ? radial_loops(mv, B, nb, jac, 1, 1)
+		                : radial_loops(mv, B, nb, jac, 0, 1);
+	return rational ? radial_loops(mv, B, nb, jac, 1, 0)
+	                : radial_loops(mv, B, nb, jac, 0, 0);
 }
 
 /* The fp model (model.c's fp()): xd = n / lambda, lambda of the observed
@@ -185,7 +205,7 @@ HOT void fp_loop(const cci_model_view *mv, block *B, int nb,
 		B->xd0[q] = B->n0[q] * il;
 		B->xd1[q] = B->n1[q] * il;
 		B->a[q] = B->c[q] = il;
-		B->b[q] = 0;
+		B->b[q] = B->d[q] = 0;
 		if (!jac)
 			continue;
 		/* d xd / d kappa_j = -xd / lambda d2^(j + 1) */
@@ -250,7 +270,7 @@ HOT void row(const cci_model_view *mv, block *B, int nb,
 			J[CC_J_DIST + j][q] = -(e0 * B->dk[0][j][q] +
 			                        e1 * B->dk[1][j][q]);
 	for (int q = 0; q < nb; q++) {
-		double dn0 = e0 * B->a[q] + e1 * B->b[q];
+		double dn0 = e0 * B->a[q] + e1 * B->d[q];
 		double dn1 = e0 * B->b[q] + e1 * B->c[q];
 		double v0 = dn0 * B->iz[q], v1 = dn1 * B->iz[q];
 		double v2 = -(dn0 * B->X[0][q] + dn1 * B->X[1][q]) * B->iz[q] *

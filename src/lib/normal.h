@@ -8,7 +8,7 @@
 #include "model.h"
 
 /* Whether cci_normal_view takes the view's lens model: fp, and brown and
-   rational without the thin prism and the tilt. */
+   rational with or without the thin prism, not the tilt. */
 int cci_normal_fast(const cci_model_view *mv);
 
 /*
