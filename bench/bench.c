@@ -24,7 +24,9 @@
  *       9. small machines: the static binary's start-up, memory, streams.
  *       l. limits: the LM's time, instructions and cycles per point and
  *          evaluation (brown k1 k2, 10^5 points), the analytic flop count,
- *          a peak kernel and the share of it the LM reaches.
+ *          a peak kernel built with the library's flags and for AVX2,
+ *          and the share of the peak of the hot loop's clone the LM
+ *          reaches.
  *   build/bench --one FILE [--min-time S]
  *       in-process median time and RMS of one calibration of FILE with
  *       brown k1 k2, zero skew (the model OpenCV's calibrateCamera fits);
@@ -2092,11 +2094,12 @@ static void hw_close(hw_counters *h)
 /*
  * The LM's evaluations, counted: the Makefile links the benchmark with
  * -Wl,--wrap=cci_lm_solve, so that the refinement's calls of the solver
- * (cci_lm_solve, lm.h: cc_lm_solve with the final J^T J) come here: the callback goes through a counter on its way, and the time (and
- * with lm_hw, the hardware counts) inside the solver are added up.
+ * (cci_lm_solve, lm.h: cc_lm_solve with the final J^T J) come here: the
+ * callback goes through a counter on its way, and the time (and with
+ * lm_hw, the hardware counts) inside the solver are added up.
  */
 static long lm_evals_j, lm_evals_cost; /* with J (J^T J), cost only */
-static double lm_time;                 /* seconds inside cc_lm_solve */
+static double lm_time;                 /* seconds inside cci_lm_solve */
 static hw_counters *lm_hw;             /* NULL, or counting inside it */
 static double lm_hwv[2];               /* its instructions, cycles */
 
@@ -2163,26 +2166,51 @@ cc_status __wrap_cci_lm_solve(const cc_lm_problem *pb, double *p,
 }
 
 /*
- * The peak: NCHAIN independent chains x = x a + b (a multiply and an add
- * each, 2 flops), kept in registers and vectorised by the compiler with
- * the flags the library is built with.  a and b are volatile so that the
- * loop is not folded.
+ * The peak: independent chains x = x a + b (a multiply and an add each,
+ * 2 flops), kept in registers and vectorised by the compiler.  a and b
+ * are volatile so that the loop is not folded.  The same source is built
+ * twice: with the flags the library is built with, and, where
+ * src/lib/normal.c builds its loops for AVX2 too (its CCI_CLONES: GCC's
+ * target_clones on x86-64 Linux), for AVX2, whose clone the hot loop runs
+ * on a CPU that has it.  Enough chains to cover the multiply's and the
+ * add's latency in every vector unit: 24 (12 vectors of 2 doubles, of
+ * the 16 SSE registers) and 48 (12 of 4, of the 16 AVX registers).
  */
-enum { NCHAIN = 24 };
 static volatile double peak_a = 0.9999999, peak_b = 1e-7;
 
-static double peak_kernel(long reps)
-{
-	double x[NCHAIN], a = peak_a, b = peak_b, s = 0;
+#define PEAK_KERNEL(name, nchain, attr)                                   \
+	attr static double name(long reps)                                    \
+	{                                                                     \
+		double x[nchain], a = peak_a, b = peak_b, s = 0;                  \
+		for (int i = 0; i < (nchain); i++)                                \
+			x[i] = 1 + i * 1e-3;                                          \
+		for (long r = 0; r < reps; r++)                                   \
+			for (int i = 0; i < (nchain); i++)                            \
+				x[i] = x[i] * a + b;                                      \
+		for (int i = 0; i < (nchain); i++)                                \
+			s += x[i];                                                    \
+		return s;                                                         \
+	}
 
-	for (int i = 0; i < NCHAIN; i++)
-		x[i] = 1 + i * 1e-3;
-	for (long r = 0; r < reps; r++)
-		for (int i = 0; i < NCHAIN; i++)
-			x[i] = x[i] * a + b;
-	for (int i = 0; i < NCHAIN; i++)
-		s += x[i];
-	return s;
+enum { NCHAIN = 24, NCHAIN_AVX2 = 48 };
+PEAK_KERNEL(peak_kernel, NCHAIN, )
+
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && \
+	!defined(__clang__) && __GNUC__ >= 6 && !defined(CCI_NO_CLONES)
+#define PEAK_AVX2 1
+PEAK_KERNEL(peak_kernel_avx2, NCHAIN_AVX2, __attribute__((target("avx2"))))
+#endif
+
+/* The build of cci_normal_view that runs here: "avx2" or "default", the
+   target_clones resolver's choice, or "none" without clones. */
+static const char *hot_clone(void)
+{
+#ifdef PEAK_AVX2
+	__builtin_cpu_init();
+	return __builtin_cpu_supports("avx2") ? "avx2" : "default";
+#else
+	return "none";
+#endif
 }
 
 /* The instruction sets the compiler may use in this file. */
@@ -2206,49 +2234,73 @@ static const char *isa(void)
 /*
  * The analytic count, brown k1 k2 (five slots computed), zero skew, one
  * view without warp, mask or loss: the +, -, x, / on doubles per point
- * of one normal-equation evaluation, counted in the source (see
- * bench/README.md "l").  m: the view's free columns.
+ * of one normal-equation evaluation, counted in src/lib/normal.c as
+ * written (see bench/README.md "l"); cost: also in the evaluations of the
+ * cost alone.  m: the view's free columns.
  */
 typedef struct {
 	const char *what;
-	int flops;
+	int flops, cost;
 } flop_row;
 
 static const flop_row MODEL_FLOPS[] = {
-	{ "normal.c: P' = s (P - c); Xc = R P' + t", 6 + 18 },
-	{ "normal.c: 1 / Xc2, n = Xc / Xc2", 3 },
-	{ "normal.c: r^2, radial factor, its slope, xd, dxd/dn", 64 },
-	{ "normal.c: dxd/dk for k1..k3, p1, p2", 18 },
-	{ "normal.c: residual r = x - K xd", 8 },
-	{ "normal.c: 2 J rows: 3 intrinsics 7, 5 slots 15, pose 37", 118 },
-	{ "normal.c: |r|^2 into the cost", 4 },
+	{ "cci_normal_view: P' = s (P - c); pose(): Xc = R P' + t", 6 + 18, 1 },
+	{ "pose(): 1 / Xc2, n = Xc / Xc2", 3, 1 },
+	{ "radial_loops(): r^2, radial factor, its slope, xd, dxd/dn", 64, 1 },
+	{ "radial_loops(): dxd/dk for k1..k3, p1, p2", 18, 0 },
+	{ "chain(): residual r = x - K xd", 8, 1 },
+	{ "row() x 2: 3 intrinsics 7, 5 slots 15, pose 37", 118, 0 },
+	{ "cci_normal_view: |r|^2 into the cost", 4, 1 },
 };
 
-static int model_flops(void)
+static int model_flops(int cost_only)
 {
 	int f = 0;
 
 	for (size_t i = 0; i < sizeof MODEL_FLOPS / sizeof MODEL_FLOPS[0]; i++)
-		f += MODEL_FLOPS[i].flops;
+		if (!cost_only || MODEL_FLOPS[i].cost)
+			f += MODEL_FLOPS[i].flops;
 	return f;
 }
 
+/*
+ * accumulate() with m free columns, padded to m4 = 4t, t = ceil(m / 4):
+ * per point, g's sums f0 r0 + f1 r1 over the m4 columns (4 flops each)
+ * and the t(t + 1) / 2 tiles of 4 x 4 entries of A's upper block
+ * triangle, the diagonal tiles whole, f0[a] f0[b] + f1[a] f1[b] each (4
+ * flops): 4 m4 + 64 t(t + 1) / 2.
+ */
 static int accumulation_flops(int m)
 {
-	/* g += f0 r0 + f1 r1: 4m; A by 4 x 4 tiles of the upper block
-	   triangle (t(t + 1) / 2 tiles, t = ceil(m / 4), the diagonal
-	   tiles whole), each entry f0[a] f0[b] + f1[a] f1[b]: 4 flops */
 	int t = (m + 3) / 4;
 
-	return 4 * m + 4 * 16 * (t * (t + 1) / 2);
+	return 16 * t + 64 * (t * (t + 1) / 2);
+}
+
+/* accumulate()'s adds of its sums into g (m) and A (the tiles' rows
+   below m) once a block, per point: over normal.c's KB = 16 points. */
+static double accumulation_block_flops(int m)
+{
+	int f = m;
+
+	for (int b0 = 0; b0 < m; b0 += 4)
+		f += (b0 / 4 + 1) * 4 * (m - b0 < 4 ? m - b0 : 4);
+	return f / 16.0;
+}
+
+/* The analytic flops per point of an evaluation with J^T J. */
+static double analytic_flops(int m)
+{
+	return model_flops(0) + accumulation_flops(m) +
+	       accumulation_block_flops(m);
 }
 
 typedef struct {
 	double med, min;   /* seconds per calibration */
 	long runs;
-	double hw[2];      /* instructions, cycles inside cc_lm_solve, a
+	double hw[2];      /* instructions, cycles inside cci_lm_solve, a
 	                      calibration */
-	double lm_med;     /* seconds inside cc_lm_solve, median */
+	double lm_med;     /* seconds inside cci_lm_solve, median */
 	int iterations, nfree, status;
 	long evals_j, evals_cost; /* the LM's evaluations, counted */
 	double rms;
@@ -2334,26 +2386,62 @@ static int limits_one(const char *which, long n)
 		return 1;
 	}
 	printf("limits_one which=%s n=%ld iterations=%d nfree=%d evals_j=%ld "
-	       "evals_cost=%ld analytic_flops=%d\n", which, n,
+	       "evals_cost=%ld analytic_flops=%.2f analytic_cost_flops=%d "
+	       "clone=%s\n", which, n,
 	       c->nonlinear ? c->lm.iterations : 0, c->nonlinear ? c->nfree : 0,
 	       lm_evals_j, lm_evals_cost,
-	       c->nonlinear ? model_flops() + accumulation_flops(c->nfree) : 0);
+	       c->nonlinear ? analytic_flops(c->nfree) : 0,
+	       c->nonlinear ? model_flops(1) : 0, hot_clone());
 	free(pts);
 	free(c);
 	return 0;
 }
 
+/* One peak kernel: about 0.1 s a round, PEAK_ROUNDS rounds. */
+enum { PEAK_ROUNDS = 7 };
+
+typedef struct {
+	const char *what;
+	int nchain;
+	double peak, med; /* GFLOP/s: the fastest round, the median */
+} peak_run;
+
+static peak_run peak_measure(double (*kernel)(long), int nchain,
+                             const char *what, double *sink)
+{
+	peak_run r;
+	double gf[PEAK_ROUNDS];
+	long reps = 1000;
+
+	for (double tk = 0; tk < 0.05; reps *= 2) {
+		double a = now();
+		*sink += kernel(reps);
+		tk = now() - a;
+	}
+	for (int k = 0; k < PEAK_ROUNDS; k++) {
+		double a = now(), dt;
+		*sink += kernel(reps);
+		dt = now() - a;
+		gf[k] = 2.0 * nchain * (double)reps / dt * 1e-9;
+	}
+	r.what = what;
+	r.nchain = nchain;
+	r.med = median(gf, PEAK_ROUNDS);
+	r.peak = gf[PEAK_ROUNDS - 1]; /* median() sorted them */
+	return r;
+}
+
 static void section_limits(void)
 {
-	enum { N = 100000, PEAK_ROUNDS = 7 };
+	enum { N = 100000 };
 	cc_corr *pts = bench_points(N);
 	cc_calib_opts lm, lin;
 	hw_counters h;
 	limits_cell full;
-	double gf[PEAK_ROUNDS], peak, peak_med, sink = 0, t_lm, per, flops;
-	double ach;
-	long reps = 1000;
-	int L, m, fl = 0;
+	double sink = 0, t_lm, per, flops, ach, fl = 0;
+	peak_run pk[2];
+	int L, m, npk = 0, hot;
+	const char *clone = hot_clone();
 	char b1[32], b2[32];
 
 	printf("== l. Limits: the calibration's hot loop against the machine "
@@ -2386,7 +2474,7 @@ static void section_limits(void)
 	printf("\n   LM: %d trial steps, L = %d normal-equation evaluations with "
 	       "J^T J (%ld of the cost\n   alone), m = %d free columns, rms "
 	       "%.4f px\n", full.iterations, L, full.evals_cost, m, full.rms);
-	printf("   time: calibration %s, of which in cc_lm_solve %s (%ld "
+	printf("   time: calibration %s, of which in cci_lm_solve %s (%ld "
 	       "runs)\n", fmt_time(full.med, b1), fmt_time(t_lm, b2), full.runs);
 	printf("   per point and evaluation: %.2f ns (the solver's time / "
 	       "(n L))\n", per * 1e9);
@@ -2394,7 +2482,7 @@ static void section_limits(void)
 		double in = full.hw[0] / ((double)N * L);
 		double cy = full.hw[1] / ((double)N * L);
 		printf("   hardware counters (perf_event_open, user space, inside "
-		       "cc_lm_solve): %.1f\n   instructions and %.1f cycles per "
+		       "cci_lm_solve): %.1f\n   instructions and %.1f cycles per "
 		       "point and evaluation, %.2f instructions\n   a cycle; clock "
 		       "%.2f GHz (cycles / time)\n", in, cy, in / cy,
 		       cy / (per * 1e9));
@@ -2405,22 +2493,25 @@ static void section_limits(void)
 	printf("   FP-operation counters: n/a: there is no generic perf event "
 	       "for them (they are\n   model-specific raw events): "
 	       "bench/count_ops.py counts them from the code run\n\n");
-	printf("   analytic count, from the code (+ - x / on doubles per point "
-	       "of one evaluation,\n   as written; the compiler may merge a "
-	       "few common subexpressions):\n");
+	printf("   analytic count, from src/lib/normal.c (+ - x / on doubles "
+	       "per point of one\n   evaluation, as written; the compiler "
+	       "hoists or merges a few):\n");
 	for (size_t i = 0; i < sizeof MODEL_FLOPS / sizeof MODEL_FLOPS[0]; i++) {
-		printf("     %-62s %5d\n", MODEL_FLOPS[i].what, MODEL_FLOPS[i].flops);
+		printf("     %-62s %7d\n", MODEL_FLOPS[i].what, MODEL_FLOPS[i].flops);
 		fl += MODEL_FLOPS[i].flops;
 	}
-	printf("     %-62s %5d\n", "normal.c accumulate: J^T J, J^T r over "
-	       "the m free columns,", accumulation_flops(m));
-	printf("       4m + 64 t(t+1)/2, t = ceil(m/4), m = %d (the exact "
-	       "upper triangle would be %d)\n", m, 4 * m + 2 * m * (m + 1));
-	fl += accumulation_flops(m);
-	printf("     %-62s %5d\n", "total per point and evaluation", fl);
-	flops = (double)fl * N * L;
-	if (full.evals_cost > 0) { /* residuals, radial part and loss only */
-		int fc = 24 + 2 + 64 + 8 + 4;
+	printf("     %-62s %7d\n", "accumulate(): J^T r, J^T J over the m "
+	       "free columns,", accumulation_flops(m));
+	printf("       4 m4 + 64 t(t+1)/2, t = ceil(m/4), m4 = 4t, m = %d (the "
+	       "exact\n       upper triangle would be 4m + 2m(m+1) = %d)\n", m,
+	       4 * m + 2 * m * (m + 1));
+	printf("     %-62s %7.2f\n", "accumulate(), once a block of 16 points: "
+	       "its sums into g, A", accumulation_block_flops(m));
+	fl += accumulation_flops(m) + accumulation_block_flops(m);
+	printf("     %-62s %7.2f\n", "total per point and evaluation", fl);
+	flops = fl * N * L;
+	if (full.evals_cost > 0) { /* the rows the cost alone computes */
+		int fc = model_flops(1);
 		printf("     and %d a point for each of the %ld cost-only "
 		       "evaluations\n", fc, full.evals_cost);
 		flops += (double)fc * N * (double)full.evals_cost;
@@ -2430,33 +2521,44 @@ static void section_limits(void)
 		       fl / (full.hw[0] / ((double)N * L)),
 		       fl / (full.hw[1] / ((double)N * L)));
 
-	/* (b) the peak: about 0.1 s a round */
-	for (double tk = 0; tk < 0.05; reps *= 2) {
-		double a = now();
-		sink += peak_kernel(reps);
-		tk = now() - a;
-	}
-	for (int k = 0; k < PEAK_ROUNDS; k++) {
-		double a = now(), dt;
-		sink += peak_kernel(reps);
-		dt = now() - a;
-		gf[k] = 2.0 * NCHAIN * (double)reps / dt * 1e-9;
-	}
-	peak_med = median(gf, PEAK_ROUNDS);
-	peak = gf[PEAK_ROUNDS - 1]; /* median() sorted them */
+	/* (b) the peaks, of the library's flags and of the AVX2 clone */
+	pk[npk++] = peak_measure(peak_kernel, NCHAIN, isa(), &sink);
+#ifdef PEAK_AVX2
+	pk[npk++] = peak_measure(peak_kernel_avx2, NCHAIN_AVX2,
+	                         "AVX2 (4 doubles a vector, no FMA)", &sink);
+#endif
+	hot = strcmp(clone, "avx2") == 0 ? npk - 1 : 0;
 	ach = flops / t_lm * 1e-9;
-	printf("\n   (b) peak: %d independent chains x = x a + b (a multiply "
-	       "and an add), in registers,\n   vectorised by the compiler with "
-	       "the library's flags (%s),\n   %ld steps a round, %d rounds: "
-	       "%.2f GFLOP/s fastest, %.2f median (checksum %.3g)\n", NCHAIN,
-	       isa(), reps, PEAK_ROUNDS, peak, peak_med, sink);
-	printf("   the calibration's LM: %d flops x %d points x %d evaluations "
-	       "/ %s = %.2f GFLOP/s\n", fl, N, L, fmt_time(t_lm, b1), ach);
+	printf("\n   (b) peak: independent chains x = x a + b (a multiply and an "
+	       "add), in registers,\n   vectorised by the compiler; %d rounds "
+	       "of about 0.1 s each, one core:\n", PEAK_ROUNDS);
+	printf("     %-25s %-34s %6s %7s %7s\n", "build", "instructions",
+	       "chains", "fastest", "median");
+	for (int k = 0; k < npk; k++)
+		printf("     %-25s %-34s %6d %7.2f %7.2f GFLOP/s\n",
+		       k == 0 ? "the library's flags" : "target(\"avx2\")",
+		       pk[k].what, pk[k].nchain, pk[k].peak, pk[k].med);
+	printf("   (checksum %.3g)\n", sink);
+	if (strcmp(clone, "none") == 0)
+		printf("   the hot loop, cci_normal_view, has one build here "
+		       "(no target_clones): the\n   library's flags\n");
+	else
+		printf("   the hot loop runs cci_normal_view's %s clone (GCC's "
+		       "target_clones resolver:\n   this CPU %s AVX2): its peak "
+		       "is the %s row\n", clone, hot ? "has" : "lacks",
+		       hot ? "AVX2" : "library's flags'");
+	printf("   the calibration's LM: %.2f flops x %d points x %d "
+	       "evaluations / %s = %.2f GFLOP/s\n", fl, N, L,
+	       fmt_time(t_lm, b1), ach);
 	if (full.evals_cost > 0)
 		printf("   (with the cost-only evaluations' flops)\n");
-	printf("   = %.1f %% of the peak; at the peak an evaluation would take "
-	       "%.2f ns a point (%.2f ns now)\n\n", 100 * ach / peak,
-	       fl / peak, per * 1e9);
+	printf("   = %.1f %% of the peak of the code path that ran", 100 * ach /
+	       pk[hot].peak);
+	if (npk > 1)
+		printf(" (%.1f %% of the %s peak)", 100 * ach / pk[1 - hot].peak,
+		       hot ? "library's flags'" : "AVX2");
+	printf(";\n   at that peak an evaluation would take %.2f ns a point "
+	       "(%.2f ns now)\n\n", fl / pk[hot].peak, per * 1e9);
 }
 
 static void print_load(const char *when, double own)

@@ -7,8 +7,9 @@ floating-point operations of the LM's normal-equation evaluations
 
 valgrind's callgrind (--dump-instr=yes) counts how many times each
 instruction of `BENCH --limits-one lm N` ran inside the LM (collection
-toggled on in __wrap_cci_lm_solve, the benchmark's wrapper of cc_lm_solve):
-brown k1 k2, zero skew, the first N points of section 1's stream, quick.
+toggled on in __wrap_cci_lm_solve, the benchmark's wrapper of the
+refinement's solver cci_lm_solve): brown k1 k2, zero skew, the first N
+points of section 1's stream, quick.
 objdump's disassembly of BENCH tells which instructions are arithmetic on
 doubles and how many operations each does (addsd, mulsd, subsd, divsd,
 sqrtsd: 1; their packed forms: 2 a 128-bit vector, 4 a 256-bit, 8 a
@@ -17,6 +18,15 @@ normal-equation evaluations with J^T J, which the wrapper counts) that is
 the cost of one point in one evaluation.  Min, max, compares, conversions
 and sign flips (xorpd) are not flops, as the analytic count does not count
 them.
+
+The hot loop, src/lib/normal.c's cci_normal_view, is built twice on
+x86-64 Linux (GCC's target_clones: cci_normal_view.avx2 and
+cci_normal_view.default), and the resolver picks one from the CPU's
+features.  Under valgrind they are those of valgrind's virtual CPU, which
+has no AVX-512 and may lack what the real one has: the script says which
+clone ran under valgrind and which runs natively (BENCH --limits-one lin,
+run without valgrind).  The flops are the same in either clone; the
+instructions are not.
 
 Exits 0 with a note when valgrind or objdump is missing.
 """
@@ -81,11 +91,14 @@ GROUPS = {"ob": "ob", "cob": "ob", "fn": "fn", "cfn": "fn", "fl": "fl",
 
 def parse_callgrind(path, bench, first):
     """Exclusive Ir of each (function, instruction) of BENCH's own object,
-    the Ir of the other objects, and the lowest address counted in the
-    function `first` (its entry, to find the load offset)."""
+    the Ir of the other objects, the lowest address counted in the
+    function `first` (its entry, to find the load offset), and the source
+    file of each function."""
     names = {}
     ob = None
     fn = None
+    fl = None
+    files = {}
     addr = 0
     skip = False
     own, other = {}, 0
@@ -136,9 +149,20 @@ def parse_callgrind(path, bench, first):
             name = ref(val, group)
             if key == "ob":
                 ob = name
+            elif key == "fl":
+                fl = name
             elif key == "fn":
                 fn = name
-    return own, other, main_min
+                files.setdefault(fn, fl)
+    return own, other, main_min, files
+
+
+def limits_kv(stdout):
+    """The key=value pairs of the `limits_one ...` line."""
+    for line in stdout.splitlines():
+        if line.startswith("limits_one "):
+            return dict(t.split("=", 1) for t in line.split()[1:])
+    return None
 
 
 def run(bench, n, tmp):
@@ -148,11 +172,39 @@ def run(bench, n, tmp):
            "--callgrind-out-file=" + out, bench, "--limits-one", "lm", str(n)]
     r = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                        text=True)
-    if r.returncode != 0 or "limits_one" not in r.stdout:
+    kv = limits_kv(r.stdout)
+    if r.returncode != 0 or kv is None:
         sys.exit("count_ops: %s failed: %s" % (" ".join(cmd),
                                                r.stderr.strip()[-500:]))
-    kv = dict(t.split("=", 1) for t in r.stdout.split()[1:])
     return out, kv
+
+
+def native_clone(bench):
+    """The clone of cci_normal_view the benchmark's resolver picks when it
+    runs natively (a linear calibration of 1000 points, the same binary),
+    or None."""
+    r = subprocess.run([bench, "--limits-one", "lin", "1000"],
+                       stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                       text=True)
+    kv = limits_kv(r.stdout) if r.returncode == 0 else None
+    return kv.get("clone") if kv else None
+
+
+HOT = "cci_normal_view"
+
+
+def group(fn, files):
+    """The row of the by-function table that function fn belongs to."""
+    if fn == HOT or fn.startswith(HOT + "."):
+        return fn
+    if fn in ("normal_eq", "cci_scatter_sums"):
+        return fn
+    f = files.get(fn) or ""
+    if fn == "cci_lm_solve" or os.path.basename(f) in ("lm.c", "linalg.c"):
+        return "the LM's own (lm.c, linalg.c)"
+    if fn.endswith("_") or fn.startswith("LAPACKE_") or f in ("", "???"):
+        return "LAPACK, BLAS (the LM's solves)"
+    return "the rest (the model's set-up, the wrapper)"
 
 
 def main():
@@ -178,8 +230,9 @@ def main():
         return 0
     with tempfile.TemporaryDirectory() as tmp:
         path, kv = run(args.bench, args.n, tmp)
-        own, other, low = parse_callgrind(path, args.bench,
-                                          "__wrap_cci_lm_solve")
+        own, other, low, files = parse_callgrind(path, args.bench,
+                                                 "__wrap_cci_lm_solve")
+    native = native_clone(args.bench)
     # callgrind's addresses against the file's: the load offset
     off = low - wrap if low is not None else 0
     ir = sum(own.values())
@@ -189,11 +242,12 @@ def main():
         d, sgl = ops.get(a - off, (0, 0))
         fd += c * d
         fs += c * sgl
-        t = byfn.setdefault(f, [0, 0])
+        t = byfn.setdefault(group(f or "", files), [0, 0])
         t[0] += c
         t[1] += c * d
     n = args.n
     L = int(kv["evals_j"])  # counted by the benchmark's wrapper
+    Lc = int(kv["evals_cost"])
     if L < 1:
         print("   n/a: the LM run counted no evaluation\n")
         return 0
@@ -201,35 +255,56 @@ def main():
           "first %d points" % (args.bench, n, n))
     print("   of section 1's stream; callgrind collects inside "
           "__wrap_cci_lm_solve (the LM alone).")
-    print("   LM: %s trial steps, L = %d evaluations with J^T J (%s of the "
-          "cost alone), m = %s" % (kv["iterations"], L, kv["evals_cost"],
-                                   kv["nfree"]))
+    print("   LM: %s trial steps, L = %d evaluations with J^T J (%d of the "
+          "cost alone), m = %s" % (kv["iterations"], L, Lc, kv["nfree"]))
+    ran = sorted(f for f in byfn if f == HOT or f.startswith(HOT + "."))
+    vg = kv.get("clone", "?")
+    print("   hot loop: %s ran under valgrind (the resolver's choice on "
+          "valgrind's CPU: %s);" % (", ".join(ran) or "no " + HOT, vg))
+    if native is None:
+        print("   natively: unknown (`%s --limits-one lin 1000` failed)"
+              % args.bench)
+    elif native == vg:
+        print("   natively the resolver picks the same (%s)%s" % (
+            native, "" if native == "none" else
+            "; valgrind's CPU has no AVX-512, which no clone uses"))
+    else:
+        print("   natively it picks the %s clone, not this one: valgrind's "
+              "CPU lacks features of the real one\n   (AVX-512 always). The "
+              "flops below are the same; the instructions are the %s "
+              "clone's" % (native, vg))
     print()
     print("   instructions in the LM: %d (%d of them outside the benchmark's "
           "binary: libc, libm)" % (ir + other, other))
     print("   flops on doubles: %d (its binary; on floats: %d)" % (fd, fs))
-    print("   per point and evaluation, / (n L):")
+    print("   per point and evaluation with J^T J, / (n L):")
     print("     instructions  %8.1f" % ((ir + other) / (n * L)))
     print("     flops         %8.1f   (%.2f an instruction)" % (
         fd / (n * L), fd / (ir + other) if ir + other else 0))
     print("   (the solver's small solves and covariance are inside, spread "
-          "over n L)")
-    an = int(kv.get("analytic_flops", 0))
+          "over n L%s)" % (", and the %d cost-only evaluations" % Lc
+                           if Lc else ""))
+    an = float(kv.get("analytic_flops", 0))
+    anc = float(kv.get("analytic_cost_flops", 0))
     if an > 0:
-        r = fd / (n * L) / an
-        print("   section l's analytic count: %d flops; counted / analytic = "
-              "%.3f%s" % (an, r, "" if 0.85 <= r <= 1.15 else
-                          "  (more than 15 %% apart: the code has changed "
-                          "since the count, MODEL_FLOPS in bench.c)"))
+        tot = an * n * L + anc * n * Lc
+        hot = sum(byfn[f][1] for f in ran)
+        r, rh = fd / tot, hot / tot
+        print("   section l's analytic count: %.2f flops a point and "
+              "evaluation%s;" % (an, " (%.0f of the cost alone)" % anc
+                                 if Lc else ""))
+        print("   counted / analytic = %.3f, %s alone %.3f%s" % (
+            r, HOT, rh, "" if 0.85 <= r <= 1.15 else
+            "  (more than 15 %% apart: the code has changed since the count, "
+            "MODEL_FLOPS in bench.c)"))
     print()
     print("   by function (callgrind's, after inlining), per point and "
           "evaluation:")
     print("     %-40s %12s %8s" % ("function", "instructions", "flops"))
     rows = sorted(((v[0] / (n * L), v[1] / (n * L), f)
                    for f, v in byfn.items()), reverse=True)
-    for ins, fl, f in rows[:8]:
-        if ins >= 0.5:
-            print("     %-40s %12.1f %8.1f" % (f[:40], ins, fl))
+    for ins, fl, f in rows:
+        print("     %-40s %12.2f %8.2f" % (f[:40], ins, fl))
     print()
     return 0
 
