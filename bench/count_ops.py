@@ -204,7 +204,7 @@ def group(fn, files):
         return "the LM's own (lm.c, linalg.c)"
     if fn.endswith("_") or fn.startswith("LAPACKE_") or f in ("", "???"):
         return "LAPACK, BLAS (the LM's solves)"
-    return "the rest (the model's set-up, the wrapper)"
+    return "the rest (set-up, the wrapper)"
 
 
 def main():
@@ -259,20 +259,26 @@ def main():
           "cost alone), m = %s" % (kv["iterations"], L, Lc, kv["nfree"]))
     ran = sorted(f for f in byfn if f == HOT or f.startswith(HOT + "."))
     vg = kv.get("clone", "?")
-    print("   hot loop: %s ran under valgrind (the resolver's choice on "
-          "valgrind's CPU: %s);" % (", ".join(ran) or "no " + HOT, vg))
+    if vg == "none":
+        print("   hot loop: %s ran under valgrind (one build, no "
+              "target_clones);" % (", ".join(ran) or "no " + HOT))
+    else:
+        print("   hot loop: %s ran under valgrind (the resolver's choice on "
+              "valgrind's CPU: %s);" % (", ".join(ran) or "no " + HOT, vg))
     if native is None:
         print("   natively: unknown (`%s --limits-one lin 1000` failed)"
               % args.bench)
     elif native == vg:
-        print("   natively the resolver picks the same (%s)%s" % (
-            native, "" if native == "none" else
+        print("   natively %s%s" % (
+            "the same" if native == "none" else
+            "the resolver picks the same (%s)" % native,
+            "" if native == "none" else
             "; valgrind's CPU has no AVX-512, which no clone uses"))
     else:
         print("   natively it picks the %s clone, not this one: valgrind's "
-              "CPU lacks features of the real one\n   (AVX-512 always). The "
-              "flops below are the same; the instructions are the %s "
-              "clone's" % (native, vg))
+              "virtual CPU differs from the\n   real one (it never has "
+              "AVX-512). The flops below are the same; the instructions\n"
+              "   are the %s clone's" % (native, vg))
     print()
     print("   instructions in the LM: %d (%d of them outside the benchmark's "
           "binary: libc, libm)" % (ir + other, other))
