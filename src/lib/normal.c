@@ -195,9 +195,11 @@ HOT void fp_loop(const cci_model_view *mv, block *B, int nb,
 	const double *kap = mv->d.k, *k5 = mv->k5;
 	const double *K = &mv->K[0][0];
 
+	double i0 = 1 / K[0], i4 = 1 / K[4];
+
 	for (int q = 0; q < nb; q++) {
-		double v = (B->oy[q] - K[5]) / K[4];
-		double u = (B->ox[q] - K[1] * v - K[2]) / K[0];
+		double v = (B->oy[q] - K[5]) * i4;
+		double u = (B->ox[q] - K[1] * v - K[2]) * i0;
 		double d2 = u * u + v * v;
 		double lam = 1 + d2 * (kap[0] + d2 * (kap[1] + d2 * kap[2]));
 		double dlam = kap[0] + d2 * (2 * kap[1] + 3 * d2 * kap[2]);
@@ -402,6 +404,39 @@ int cci_normal_view(const cci_model_view *mv, const cc_corr *pts,
 			*cost += B.r0[q] * B.r0[q] + B.r1[q] * B.r1[q];
 		if (jac)
 			accumulate(&B, nb, m, col, lda, A, g);
+	}
+	return 0;
+}
+
+CCI_CLONES
+int cci_normal_residuals(const cci_model_view *mv, const cc_corr *pts,
+                         size_t n, double *r)
+{
+	int isfp = mv->d.desc->model == CC_DIST_FP;
+	const double *c = mv->c, s = mv->s;
+	block B;
+
+	for (size_t i = 0; i < n; i += KB) {
+		int nb = n - i < KB ? (int)(n - i) : KB;
+		for (int q = 0; q < nb; q++) {
+			const cc_corr *p = &pts[i + (size_t)q];
+			B.P[0][q] = s * (p->X - c[0]);
+			B.P[1][q] = s * (p->Y - c[1]);
+			B.P[2][q] = s * (p->Z - c[2]);
+			B.ox[q] = p->x;
+			B.oy[q] = p->y;
+		}
+		if (pose(mv, &B, nb) != 0)
+			return -1;
+		if (isfp)
+			fp(mv, &B, nb, 0);
+		else if (radial(mv, &B, nb, 0) != 0)
+			return -1;
+		chain(mv, &B, nb, 0);
+		for (int q = 0; q < nb; q++) {
+			r[2 * (i + (size_t)q)] = B.r0[q];
+			r[2 * (i + (size_t)q) + 1] = B.r1[q];
+		}
 	}
 	return 0;
 }

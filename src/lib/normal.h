@@ -25,4 +25,12 @@ int cci_normal_view(const cci_model_view *mv, const cc_corr *pts,
                     const int *col, int lda, double *A, double *g,
                     double *cost);
 
+/*
+ * The residuals of the n points pts (all of them), r[2k], r[2k + 1]: those
+ * of cci_model_residual_v up to rounding.  0, or -1 when a point leaves
+ * the model's domain (r is then not all set).
+ */
+int cci_normal_residuals(const cci_model_view *mv, const cc_corr *pts,
+                         size_t n, double *r);
+
 #endif

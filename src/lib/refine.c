@@ -353,12 +353,22 @@ static void collect(const problem *pr, const double *p, const cc_calib_opts *o)
  * w r^2 = c |r| grow with it: under Huber with 20 % outliers the sigma
  * came out 4 times the spread (Cauchy 1.3); now 0.9-1.0 (Cauchy 1.1-1.2).
  */
-static void residual_scale(const problem *pr, const double *p, size_t *used,
-                           double *s2w, int nfree)
+static size_t count_used(const cci_view *views, int nviews);
+
+static void residual_scale(const problem *pr, const double *p, double sse,
+                           size_t *used, double *s2w, int nfree)
 {
 	double wss = 0, dsum = 0, full[NS];
 	cci_model_view sh;
 
+	if (pr->loss == CC_LOSS_NONE) {
+		/* SSE / (2n - p), the SSE the solver found at p: every point
+		   had a residual there */
+		*used = count_used(pr->views, pr->nviews);
+		dsum = (double)*used;
+		*s2w = 2 * dsum > nfree ? sse / (2 * dsum - nfree) : 0;
+		return;
+	}
 	*used = 0;
 	shared_full(pr, p, full);
 	cci_model_prepare_shared(pr->dm, pr->dflags, full, full + CC_NI, &sh);
@@ -393,7 +403,7 @@ static void uncertainty(const problem *pr, const double *p, double *cov,
 	int nf = res->nfree;
 
 	shared_full(pr, p, full);
-	residual_scale(pr, p, &res->used, &s2w, nf);
+	residual_scale(pr, p, res->lm.sse, &res->used, &s2w, nf);
 	res->sigma_hat = sqrt(s2w);
 	for (int i = 0; i < CC_P_COUNT; i++)
 		res->sigma[i] = -1;

@@ -7,7 +7,11 @@
 
 #include "internal.h"
 #include "model.h"
+#include "normal.h"
 #include "reproj.h"
+
+/* Points a block of residuals (cci_normal_residuals) takes at a time. */
+enum { CHUNK = 256 };
 
 /* Point i's error: the sums, and the list of the worst (squared here). */
 static void accumulate(cc_reproj *out, size_t i, double ex, double ey)
@@ -52,16 +56,24 @@ void cci_reprojection_masked(const cc_camera *cam, const cc_corr *pts,
 
 	cci_model_prepare_camera(cam, &v);
 	memset(out, 0, sizeof *out);
-	for (size_t i = 0; i < n; i++) {
-		double r[2];
-		if (mask && !mask[i])
-			continue;
-		out->n++;
-		if (cci_model_residual_v(&v, &pts[i], r, NULL) != 0) {
-			out->failed++;
-			continue;
+	for (size_t i0 = 0; i0 < n; i0 += CHUNK) {
+		size_t m = n - i0 < CHUNK ? n - i0 : CHUNK;
+		double r[2 * CHUNK];
+		/* by blocks for the models normal.c takes; a point outside the
+		   model sends its chunk through the model one point at a time */
+		int fast = cci_normal_fast(&v) &&
+		           cci_normal_residuals(&v, pts + i0, m, r) == 0;
+		for (size_t i = i0; i < i0 + m; i++) {
+			double *ri = r + 2 * (i - i0);
+			if (mask && !mask[i])
+				continue;
+			out->n++;
+			if (!fast && cci_model_residual_v(&v, &pts[i], ri, NULL) != 0) {
+				out->failed++;
+				continue;
+			}
+			accumulate(out, i, ri[0], ri[1]);
 		}
-		accumulate(out, i, r[0], r[1]);
 	}
 	finish(out);
 }
