@@ -20,7 +20,10 @@ void cci_red_init(cci_reducer *r, int nc)
 {
 	r->nc = nc;
 	r->k = 0;
-	memset(r->W, 0, sizeof r->W);
+	/* the triangle starts at zero; the rows below it are written before
+	   they are read */
+	for (int j = 0; j < nc && nc <= CCI_LA_MAX; j++)
+		memset(&r->W[LD * j], 0, (size_t)nc * sizeof r->W[0]);
 }
 
 static int fold(cci_reducer *r)

@@ -172,8 +172,10 @@ static int view_normal(const problem *pr, int v, const double *p,
 
 	prepare(pr, v, sh, p, &mv);
 	m = view_columns(pr, base, col, idx, cf);
-	memset(A, 0, (size_t)LDA * (size_t)m * sizeof *A);
-	memset(g, 0, sizeof g);
+	if (JtJ != NULL) {
+		memset(A, 0, (size_t)LDA * (size_t)m * sizeof *A);
+		memset(g, 0, sizeof g);
+	}
 	if (!pr->warp && pr->loss == CC_LOSS_NONE && cci_normal_fast(&mv)) {
 		if (cci_normal_view(&mv, vw->pts, vw->mask, vw->n, m, col, LDA,
 		                    JtJ ? A : NULL, g, cost) != 0)

@@ -66,6 +66,28 @@ static int vertex_figure(const double *V, double *vertex)
 	return 0;
 }
 
+/*
+ * S (NQ x NQ, upper triangle) += the block's Q^T Q, by tiles of 4 x 4
+ * entries that sum the block's rows before they are added: loops of a
+ * fixed length, which the compiler vectorises.  Entries below the
+ * diagonal of the diagonal tiles are scratch.
+ */
+enum { QB = 32 };
+static void gram_add(double Q[QB][12], int nb, double S[NQ * NQ])
+{
+	for (int b0 = 0; b0 < NQ; b0 += 4)
+		for (int a0 = 0; a0 <= b0; a0 += 4) {
+			double t[4][4] = { { 0 } };
+			for (int q = 0; q < nb; q++)
+				for (int jb = 0; jb < 4; jb++)
+					for (int ja = 0; ja < 4; ja++)
+						t[jb][ja] += Q[q][a0 + ja] * Q[q][b0 + jb];
+			for (int jb = 0; jb < 4 && b0 + jb < NQ; jb++)
+				for (int ja = 0; ja < 4 && a0 + ja < NQ; ja++)
+					S[a0 + ja + NQ * (b0 + jb)] += t[jb][ja];
+		}
+}
+
 int cci_weak_quadric(const cc_corr *pts, size_t n, const unsigned char *mask,
                      double *spread, double *vertex)
 {
@@ -82,16 +104,18 @@ int cci_weak_quadric(const cc_corr *pts, size_t n, const unsigned char *mask,
 	 * nothing that matters here, sigma8/sigma1 being compared with 5e-3,
 	 * far above the 1e-8 that rounding leaves of an exact cubic.
 	 */
-	for (size_t i = 0; i < n; i++) {
-		double P[3] = { w.scale * (pts[i].X - w.c[0]),
-		                w.scale * (pts[i].Y - w.c[1]),
-		                w.scale * (pts[i].Z - w.c[2]) }, q[NQ];
-		if (mask && !mask[i])
-			continue;
-		quadric_row(P, q);
-		for (int b = 0; b < NQ; b++)
-			for (int a = 0; a <= b; a++)
-				S[a + NQ * b] += q[a] * q[b];
+	for (size_t i = 0; i < n;) {
+		double Q[QB][12] = { { 0 } }; /* a block of rows, zero past NQ */
+		int nb = 0;
+		for (; i < n && nb < QB; i++) {
+			double P[3] = { w.scale * (pts[i].X - w.c[0]),
+			                w.scale * (pts[i].Y - w.c[1]),
+			                w.scale * (pts[i].Z - w.c[2]) };
+			if (mask && !mask[i])
+				continue;
+			quadric_row(P, Q[nb++]);
+		}
+		gram_add(Q, nb, S);
 	}
 	/* ascending: the smallest three first, the largest last */
 	if (cci_sym_eig(NQ, S, NQ, ev) != 0 || !(ev[NQ - 1] > 0))
