@@ -93,7 +93,13 @@ int cci_M_error(double M[3][4], const cc_corr *c, double *e)
 		       M[r][3] * P[3];
 	if (!(h[2] > 0))
 		return -1;
-	*e = hypot(c->x - h[0] / h[2], c->y - h[1] / h[2]);
+	{
+		double dx = c->x - h[0] / h[2], dy = c->y - h[1] / h[2];
+		double s = dx * dx + dy * dy;
+		/* hypot only where the squares over- or underflow: it is a
+		   call, and this runs for every point */
+		*e = s < HUGE_VAL && s >= 1e-290 ? sqrt(s) : hypot(dx, dy);
+	}
 	return 0;
 }
 
