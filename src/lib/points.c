@@ -2,11 +2,13 @@
  * points.c - the correspondence reader: `X Y Z x y` a line (design §1),
  * and the table reader underneath it.
  *
- * The input is streamed a line at a time through a buffer that grows to at
- * most CC_LINE_MAX bytes, so neither a long file nor a long line can
- * exhaust memory; the points array doubles as it fills.
+ * The input is streamed a block at a time; a line is parsed where it lies
+ * in the block, or copied into a buffer that grows to at most CC_LINE_MAX
+ * bytes when it spans two blocks, so neither a long file nor a long line
+ * can exhaust memory; the points array doubles as it fills.
  */
 #include <errno.h>
+#include <float.h>
 #include <limits.h>
 #include <stdint.h>
 #include <math.h>
@@ -47,7 +49,8 @@ typedef struct {
 	char *blk;        /* BLOCK bytes read ahead */
 	size_t pos, end;  /* unread part of blk */
 	int eof;
-	char *buf;        /* the current line, NUL-terminated */
+	char *line;       /* the current line, NUL-terminated: in blk or buf */
+	char *buf;        /* a line that spans two blocks */
 	size_t cap;
 } line_reader;
 
@@ -86,6 +89,8 @@ static int refill(line_reader *r)
 		r->end = n;
 	} else {
 		r->end = fread(r->blk, 1, BLOCK, r->f);
+		/* a short block of a file is its last: no read to learn it */
+		r->eof = r->end < BLOCK && feof(r->f) && !ferror(r->f);
 	}
 	if (r->end == 0) {
 		if (ferror(r->f))
@@ -96,22 +101,34 @@ static int refill(line_reader *r)
 }
 
 /*
- * Read one line (without its '\n') into r->buf.  Returns its length, -1 at
- * end of file, -2 on a read error, -3 when the line exceeds CC_LINE_MAX,
- * -4 when out of memory.  Embedded NUL bytes are kept (the length tells).
+ * Read one line (without its '\n') into r->line: in place in the block
+ * when it ends there (its '\n' becomes the NUL), else copied into r->buf.
+ * Returns its length, -1 at end of file, -2 on a read error, -3 when the
+ * line exceeds CC_LINE_MAX, -4 when out of memory.  Embedded NUL bytes
+ * are kept (the length tells).
  */
 static long read_line(line_reader *r)
 {
 	size_t len = 0;
 	int any = 0;
 
+	if (r->pos < r->end) {
+		char *b = r->blk + r->pos;
+		char *nl = memchr(b, '\n', r->end - r->pos);
+		if (nl != NULL) {
+			*nl = '\0';
+			r->line = b;
+			r->pos += (size_t)(nl - b) + 1;
+			return (long)(nl - b);
+		}
+	}
 	for (;;) {
 		char *nl;
 		size_t chunk;
 
 		if (r->pos == r->end) {
 			if (r->eof)
-				return any ? (long)len : -1;
+				break;
 			if (refill(r) != 0)
 				return -2;
 			continue;
@@ -129,9 +146,13 @@ static long read_line(line_reader *r)
 		r->pos += chunk;
 		if (nl != NULL) {
 			r->pos++;
-			return (long)len;
+			break;
 		}
 	}
+	if (!any)
+		return -1;
+	r->line = r->buf;
+	return (long)len;
 }
 
 /* Case-insensitive prefix test for ASCII words. */
@@ -149,59 +170,69 @@ static int is_sep(char c)
 }
 
 /*
- * Clinger's fast path (1990): a decimal of at most 15 significant digits
- * times a power of ten up to 10^22 is a product (or quotient) of two exact
- * doubles, so one correctly rounded operation gives exactly what strtod
- * gives, without strtod's locale and big-number machinery.  Returns the
- * end of the number, or NULL to let strtod decide (more digits, a larger
- * exponent, or not a plain decimal).
+ * Clinger's fast path (1990): a decimal whose significand, its digits read
+ * as an integer w, is at most 2^53, times a power of ten up to 10^22, is a
+ * product (or quotient) of two exact doubles, so one correctly rounded
+ * operation gives exactly what strtod gives, without strtod's locale and
+ * big-number machinery.  Returns the end of the number, or NULL to let
+ * strtod decide (more digits, a larger exponent, or not a plain decimal).
+ * Where doubles are evaluated in a wider format (FLT_EVAL_METHOD != 0, as
+ * on x87), the operation would round twice: strtod decides everything.
  */
-static char *fast_decimal(char *p, double *v)
+static const char *fast_decimal(const char *p, double *v)
 {
 	static const double pow10[23] = {
 		1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
 		1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22
 	};
-	uint64_t m = 0;
-	int neg = 0, digits = 0, any = 0, e = 0;
+	const char *s, *d;
+	uint64_t m = 0; /* wraps past 19 digits, which are refused */
+	long digits, e = 0;
+	int neg = 0, any;
+	double x;
 
+	if (FLT_EVAL_METHOD != 0)
+		return NULL;
 	if (*p == '+' || *p == '-')
 		neg = *p++ == '-';
-	for (; *p >= '0' && *p <= '9'; p++, any = 1)
-		if (m != 0 || *p != '0') {
-			if (++digits > 15)
-				return NULL;
+	s = p;
+	while (*p == '0')
+		p++; /* leading zeros are not significant digits */
+	for (d = p; (unsigned)(*p - '0') < 10; p++)
+		m = 10 * m + (uint64_t)(*p - '0');
+	digits = p - d;
+	any = p > s;
+	if (*p == '.') {
+		const char *f = ++p;
+		if (digits == 0)
+			while (*p == '0')
+				p++; /* 0.00ddd: nor are the zeros after the point */
+		for (d = p; (unsigned)(*p - '0') < 10; p++)
 			m = 10 * m + (uint64_t)(*p - '0');
-		}
-	if (*p == '.')
-		for (p++; *p >= '0' && *p <= '9'; p++, any = 1) {
-			if (m != 0 || *p != '0') {
-				if (++digits > 15)
-					return NULL;
-				m = 10 * m + (uint64_t)(*p - '0');
-			}
-			e--;
-		}
-	if (!any)
+		digits += p - d;
+		e = -(long)(p - f);
+		any |= p > f;
+	}
+	if (!any || digits > 19 || m > (uint64_t)1 << 53)
 		return NULL;
 	if (*p == 'e' || *p == 'E') {
-		int es = 1, x = 0, ed = 0;
-		char *q = p + 1;
+		int es = 1, ex = 0;
+		const char *q = p + 1;
 		if (*q == '+' || *q == '-')
 			es = *q++ == '-' ? -1 : 1;
-		for (; *q >= '0' && *q <= '9'; q++, ed++)
-			if ((x = 10 * x + (*q - '0')) > 400)
-				return NULL;
-		if (ed == 0)
+		if ((unsigned)(*q - '0') >= 10)
 			return NULL; /* "1e": strtod's call */
-		e += es * x;
+		for (; (unsigned)(*q - '0') < 10; q++)
+			if ((ex = 10 * ex + (*q - '0')) > 400)
+				return NULL;
+		e += es * ex;
 		p = q;
 	}
 	if (e < -22 || e > 22)
 		return NULL;
-	*v = e >= 0 ? (double)m * pow10[e] : (double)m / pow10[-e];
-	if (neg)
-		*v = -*v;
+	x = (double)m;
+	x = e >= 0 ? x * pow10[e] : x / pow10[-e];
+	*v = neg ? -x : x;
 	return p;
 }
 
@@ -226,8 +257,8 @@ static const char *parse_number(char **s, double *v)
 			return "NaN or infinity is not a coordinate";
 		return not_number;
 	}
-	if ((end = fast_decimal(p, v)) != NULL) {
-		*s = end;
+	if ((q = fast_decimal(p, v)) != NULL) {
+		*s = p + (q - p);
 		return NULL;
 	}
 	errno = 0;
@@ -599,6 +630,34 @@ static line_kind parse_line(char *s, double *v, int *k, int first,
 	return LINE_DATA;
 }
 
+/*
+ * A data line in its common form: numbers that fast_decimal reads, each
+ * followed by a separator (whitespace, or one comma with optional
+ * whitespace), the line's end or a comment.  1 with the *k values in v;
+ * else 0, and the line is parse_line's, which gives the same values for
+ * every line this one reads, and the messages for the others.
+ */
+static int fast_line(const char *s, double *v, int *k)
+{
+	int n = 0;
+
+	while (is_sep(*s))
+		s++;
+	while (*s != '\0' && *s != '#') {
+		int commas = 0;
+		if (n == CC_TABLE_MAXCOL || (s = fast_decimal(s, &v[n])) == NULL)
+			return 0;
+		n++;
+		if (*s != '\0' && *s != '#' && *s != ',' && !is_sep(*s))
+			return 0; /* "5x" */
+		for (; is_sep(*s) || *s == ','; s++)
+			if (*s == ',' && ++commas > 1)
+				return 0; /* an empty field */
+	}
+	*k = n;
+	return n > 0;
+}
+
 typedef struct {
 	const char *name;
 	int ncol;          /* exact column count, or 0 for any */
@@ -691,7 +750,7 @@ static cc_status read_lines(line_reader *r, const table *t, cc_error *err)
 	while ((len = read_line(r)) >= 0) {
 		double v[CC_TABLE_MAXCOL];
 		bad_line why;
-		char *b = r->buf;
+		char *b = r->line;
 		int k;
 		line_kind kind;
 
@@ -702,7 +761,8 @@ static cc_status read_lines(line_reader *r, const table *t, cc_error *err)
 		if (count == 1 && len >= 3 && (unsigned char)b[0] == 0xEF &&
 		    (unsigned char)b[1] == 0xBB && (unsigned char)b[2] == 0xBF)
 			b += 3; /* a UTF-8 byte-order mark */
-		kind = parse_line(b, v, &k, !seen_content, &why);
+		kind = seen_content && fast_line(b, v, &k)
+		       ? LINE_DATA : parse_line(b, v, &k, !seen_content, &why);
 		if (kind == LINE_BAD)
 			return refuse(t, lineno, &why, err);
 		if (kind == LINE_BLANK)
