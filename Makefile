@@ -134,7 +134,7 @@ CLI_SRC = src/cli/main.c src/cli/cli.c src/cli/output.c \
 LIB_OBJ = $(LIB_SRC:src/%.c=$(B)/%.o) $(FMT_SRC:src/%.c=$(B)/%.o)
 CLI_OBJ = $(CLI_SRC:src/%.c=$(B)/%.o)
 
-TESTS   = test_io test_points test_dlt test_decompose test_model test_distort test_lm \
+TESTS   = test_io test_points test_emit test_dlt test_decompose test_model test_distort test_lm \
           test_calib test_ransac test_weak test_affine test_planar \
           test_joint test_warp test_yaml test_nist test_api test_sizes \
           test_cov test_rig test_rectify test_rigyaml

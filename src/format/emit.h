@@ -23,6 +23,8 @@ int cci_ye_end(cci_ye *y);
 void cci_ye_str(cci_ye *y, const char *s);
 void cci_ye_tagged_map(cci_ye *y, const char *tag); /* block map with tag */
 void cci_ye_num(cci_ye *y, double v); /* %.17g */
+/* v as snprintf(b, size, "%.17g", v) writes it, character for character. */
+void cci_fmt_g17(char *b, size_t size, double v);
 void cci_ye_int(cci_ye *y, long v);
 void cci_ye_bool(cci_ye *y, int v);
 void cci_ye_map(cci_ye *y, int flow);
