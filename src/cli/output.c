@@ -163,18 +163,59 @@ static int named_fd(const char *path)
 	return -1;
 }
 
+/* The file descriptor 1 or 2 is open on, or NULL: asked once, since
+   neither is reopened once cli_std_guard has run (a batch asks twice a
+   file). */
+static const struct stat *std_file(int fd)
+{
+	static struct stat st[2];
+	static int known[2]; /* 0: not asked yet; 1: in st; -1: not open */
+
+	if (known[fd - 1] == 0)
+		known[fd - 1] = fstat(fd, &st[fd - 1]) == 0 ? 1 : -1;
+	return known[fd - 1] > 0 ? &st[fd - 1] : NULL;
+}
+
 /* The open standard descriptor (1 or 2) that is the file at path, or -1. */
 static int same_as_std(const char *path)
 {
-	struct stat a, b;
+	struct stat a;
 
 	if (stat(path, &a) != 0)
 		return -1;
-	for (int fd = 1; fd <= 2; fd++)
-		if (fstat(fd, &b) == 0 && a.st_dev == b.st_dev &&
-		    a.st_ino == b.st_ino)
+	for (int fd = 1; fd <= 2; fd++) {
+		const struct stat *b = std_file(fd);
+		if (b != NULL && a.st_dev == b->st_dev && a.st_ino == b->st_ino)
 			return fd;
+	}
 	return -1;
+}
+
+/* The process's umask and effective user, asked once (a batch would ask
+   for every file). */
+static mode_t file_umask(void)
+{
+	static mode_t mask;
+	static int known;
+
+	if (!known) {
+		mask = umask(0);
+		umask(mask);
+		known = 1;
+	}
+	return mask;
+}
+
+static uid_t euid(void)
+{
+	static uid_t me;
+	static int known;
+
+	if (!known) {
+		me = geteuid();
+		known = 1;
+	}
+	return me;
 }
 
 /* dir/name of a link's target (relative targets are from the link's dir) */
@@ -391,6 +432,8 @@ static char *temp_name(const char *path)
 	return t;
 }
 
+enum { IOBUF = 1 << 16 };
+
 /* A temporary file beside o->path, with the mode the file will have. */
 static int open_temp(cli_out *o)
 {
@@ -410,18 +453,21 @@ static int open_temp(cli_out *o)
 		return -1;
 	}
 	track(o->tmp, 0);
-	mask = umask(0); /* mkstemp makes 0600: give 0666 less the umask */
-	umask(mask);
+	/* the owner first: chown clears the set-id bits the mode may have */
+	if (o->keep && euid() == 0)
+		(void)!fchown(fd, o->old.st_uid, o->old.st_gid);
+	mask = file_umask(); /* mkstemp makes 0600: give 0666 less the umask */
 	fchmod(fd, o->keep ? o->old.st_mode & 07777 : 0666 & ~mask);
-	if (o->keep && geteuid() == 0 &&
-	    fchown(fd, o->old.st_uid, o->old.st_gid) == 0)
-		fchmod(fd, o->old.st_mode & 07777); /* chown clears set-id */
 	o->f = fdopen(fd, "w");
 	if (o->f == NULL) {
 		cli_msg("%s: %s", o->path, strerror(errno));
 		close(fd);
 		return -1;
 	}
+	/* one buffer of our size: a camera file is then one write(2), and
+	   stdio need not stat the file to size its own */
+	if ((o->iobuf = malloc(IOBUF)) != NULL)
+		setvbuf(o->f, o->iobuf, _IOFBF, IOBUF);
 	return 0;
 }
 
@@ -445,7 +491,7 @@ static int sticky_other(const char *path, const struct stat *st)
 	char *dir = slash ? strndup(path, (size_t)(slash - path) + 1)
 	                  : strdup(".");
 	struct stat ds;
-	uid_t me = geteuid();
+	uid_t me = euid();
 	int bad;
 
 	if (dir == NULL)
@@ -459,7 +505,7 @@ static int sticky_other(const char *path, const struct stat *st)
 int cli_out_open(cli_out *o, const char *path)
 {
 	struct stat st;
-	int fd;
+	int fd, exists;
 
 	memset(o, 0, sizeof *o);
 	o->fd = -1;
@@ -477,7 +523,8 @@ int cli_out_open(cli_out *o, const char *path)
 		cli_out_abort(o);
 		return -1;
 	}
-	if (stat(o->path, &st) == 0 && !S_ISREG(st.st_mode)) {
+	exists = stat(o->path, &st) == 0;
+	if (exists && !S_ISREG(st.st_mode)) {
 		/* a device or a FIFO is written directly */
 		o->f = fopen(o->path, "w");
 		free(o->path);
@@ -490,7 +537,7 @@ int cli_out_open(cli_out *o, const char *path)
 		o->direct = 1;
 		return 0;
 	}
-	if (stat(o->path, &st) == 0) {
+	if (exists) {
 		/* rename would replace a file we may not write, as cp and
 		   a shell's > would not */
 		if (access(o->path, W_OK) != 0 && errno == EACCES) {
@@ -561,6 +608,8 @@ static int finish_file(cli_out *o)
 	o->f = NULL;
 	if (bad)
 		cli_msg("%s: write error: %s", o->path, strerror(errno));
+	free(o->iobuf);
+	o->iobuf = NULL;
 	return bad ? -1 : 0;
 }
 
@@ -632,6 +681,7 @@ void cli_out_abort(cli_out *o)
 {
 	if (o->f != NULL)
 		fclose(o->f);
+	free(o->iobuf);
 	free(o->mem);
 	if (o->tmp != NULL) {
 		unlink(o->tmp);

@@ -32,6 +32,7 @@ typedef struct {
 	int nosync;   /* set by the caller: rename without fsync (batch) */
 	int keep;     /* the replaced file's mode (and owner) are in old */
 	char *name;   /* the path as given, for messages (NULL: stdout) */
+	char *iobuf;  /* the temporary's stdio buffer, freed after fclose */
 	struct stat old;
 } cli_out;
 
