@@ -111,7 +111,11 @@ static int fast_g17(char *b, double v)
 			memcpy(b + o, d + 1, (size_t)last);
 			o += last;
 		}
-		o += sprintf(b + o, "e%c%02d", x < 0 ? '-' : '+', x < 0 ? -x : x);
+		b[o++] = 'e'; /* x is -11 to -5, or 17: two digits */
+		b[o++] = x < 0 ? '-' : '+';
+		b[o++] = (char)('0' + (x < 0 ? -x : x) / 10);
+		b[o++] = (char)('0' + (x < 0 ? -x : x) % 10);
+		b[o] = '\0';
 		return 0;
 	}
 	if (x < 0) {

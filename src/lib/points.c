@@ -633,11 +633,12 @@ static line_kind parse_line(char *s, double *v, int *k, int first,
 /*
  * A data line in its common form: numbers that fast_decimal reads, each
  * followed by a separator (whitespace, or one comma with optional
- * whitespace), the line's end or a comment.  1 with the *k values in v;
- * else 0, and the line is parse_line's, which gives the same values for
- * every line this one reads, and the messages for the others.
+ * whitespace), the line's end or a comment.  Where it stopped (its NUL or
+ * a '#') with the *k values in v; else NULL, and the line is parse_line's,
+ * which gives the same values for every line this one reads, and the
+ * messages for the others.
  */
-static int fast_line(const char *s, double *v, int *k)
+static const char *fast_line(const char *s, double *v, int *k)
 {
 	int n = 0;
 
@@ -646,16 +647,16 @@ static int fast_line(const char *s, double *v, int *k)
 	while (*s != '\0' && *s != '#') {
 		int commas = 0;
 		if (n == CC_TABLE_MAXCOL || (s = fast_decimal(s, &v[n])) == NULL)
-			return 0;
+			return NULL;
 		n++;
 		if (*s != '\0' && *s != '#' && *s != ',' && !is_sep(*s))
-			return 0; /* "5x" */
+			return NULL; /* "5x" */
 		for (; is_sep(*s) || *s == ','; s++)
 			if (*s == ',' && ++commas > 1)
-				return 0; /* an empty field */
+				return NULL; /* an empty field */
 	}
 	*k = n;
-	return n > 0;
+	return n > 0 ? s : NULL;
 }
 
 typedef struct {
@@ -751,18 +752,22 @@ static cc_status read_lines(line_reader *r, const table *t, cc_error *err)
 		double v[CC_TABLE_MAXCOL];
 		bad_line why;
 		char *b = r->line;
+		const char *e;
 		int k;
 		line_kind kind;
 
 		lineno = cci_line_number(++count);
-		if (memchr(b, '\0', (size_t)len) != NULL)
+		/* a line the fast path reads to its end has no NUL before it */
+		e = seen_content ? fast_line(b, v, &k) : NULL;
+		if ((e == NULL || e != b + len) &&
+		    memchr(e ? e : b, '\0', (size_t)(b + len - (e ? e : b))) != NULL)
 			return cci_fail(err, CC_ERR_PARSE, t->name, lineno,
 			               "binary data (a NUL byte)");
 		if (count == 1 && len >= 3 && (unsigned char)b[0] == 0xEF &&
 		    (unsigned char)b[1] == 0xBB && (unsigned char)b[2] == 0xBF)
 			b += 3; /* a UTF-8 byte-order mark */
-		kind = seen_content && fast_line(b, v, &k)
-		       ? LINE_DATA : parse_line(b, v, &k, !seen_content, &why);
+		kind = e != NULL ? LINE_DATA
+		                 : parse_line(b, v, &k, !seen_content, &why);
 		if (kind == LINE_BAD)
 			return refuse(t, lineno, &why, err);
 		if (kind == LINE_BLANK)
