@@ -210,6 +210,26 @@ rc=$?
 check "[P17] -O with DIR/a.yaml a link to DIR/b.yaml: refused" \
     "$([ $rc -eq 2 ] && [ ! -e d/b.yaml ]; echo $?)" "$(what)"
 
+# [P32] the same, among many inputs (the check sorts rather than compares
+# every pair): DIR/f150.yaml a link to input 30, then to DIR/f3.yaml
+mkdir d4 big
+i=0
+while [ $i -lt 200 ]; do
+	cp a.txt big/f$i.txt
+	i=$((i + 1))
+done
+ln -s ../big/f30.txt d4/f150.yaml
+W calibrate -O d4 big/f*.txt >out 2>err
+rc=$?
+check "[P32] -O, 200 inputs, DIR/f150.yaml a link to input 30: refused" \
+    "$([ $rc -eq 2 ] && grep -q 'is the input big/f30.txt' err && cmp -s a.txt big/f30.txt && [ ! -e d4/f0.yaml ]; echo $?)" "$(what)"
+rm d4/f150.yaml
+ln -s f3.yaml d4/f199.yaml
+W calibrate -O d4 big/f*.txt >out 2>err
+rc=$?
+check "[P32] -O, 200 inputs, DIR/f199.yaml a link to DIR/f3.yaml: refused" \
+    "$([ $rc -eq 2 ] && grep -q 'name the same file' err && [ ! -e d4/f3.yaml ]; echo $?)" "$(what)"
+
 # [P12] closed standard error: messages never go into the camera file
 # (run directly: valgrind cannot start without its standard error)
 cat "$SAMPLE" "$SAMPLE" >dup.txt

@@ -176,16 +176,12 @@ static const struct stat *std_file(int fd)
 	return known[fd - 1] > 0 ? &st[fd - 1] : NULL;
 }
 
-/* The open standard descriptor (1 or 2) that is the file at path, or -1. */
-static int same_as_std(const char *path)
+/* The open standard descriptor (1 or 2) that is the file a, or -1. */
+static int std_of(const struct stat *a)
 {
-	struct stat a;
-
-	if (stat(path, &a) != 0)
-		return -1;
 	for (int fd = 1; fd <= 2; fd++) {
 		const struct stat *b = std_file(fd);
-		if (b != NULL && a.st_dev == b->st_dev && a.st_ino == b->st_ino)
+		if (b != NULL && a->st_dev == b->st_dev && a->st_ino == b->st_ino)
 			return fd;
 	}
 	return -1;
@@ -236,18 +232,18 @@ static char *join_link(const char *link, const char *target)
 /*
  * The file a path names for replacing: itself, or through symbolic links
  * their final target (which need not exist yet).  NULL with errno set
- * (ELOOP for a loop).
+ * (ELOOP for a loop).  *exists: the target is there, its stat(2) in *st.
  */
-static char *target_of(const char *path)
+static char *target_of(const char *path, struct stat *st, int *exists)
 {
 	char *cur = strdup(path), buf[PATH_MAX];
 
 	for (int depth = 0; cur != NULL; depth++) {
-		struct stat st;
 		ssize_t len;
 		char *next;
-		if (lstat(cur, &st) != 0 || !S_ISLNK(st.st_mode))
-			return cur;
+		*exists = lstat(cur, st) == 0;
+		if (!*exists || !S_ISLNK(st->st_mode))
+			return cur; /* not a link: lstat is stat */
 		if (depth == 40) {
 			free(cur);
 			errno = ELOOP;
@@ -266,23 +262,49 @@ static char *target_of(const char *path)
 	return NULL;
 }
 
+/*
+ * The absolute name of directory dir, or NULL.  The last one is kept: a
+ * batch's outputs all lie in one directory, which realpath would walk
+ * (a system call a component) for each.
+ */
+static const char *real_dir(const char *dir)
+{
+	static char *last, *real;
+	char *r, *d;
+
+	if (last != NULL && strcmp(last, dir) == 0)
+		return real;
+	r = realpath(dir, NULL);
+	d = strdup(dir);
+	if (r == NULL || d == NULL) {
+		free(r);
+		free(d);
+		return NULL;
+	}
+	free(last);
+	free(real);
+	last = d;
+	real = r;
+	return real;
+}
+
 /* "dir/name" with dir made absolute: a name for files not there yet. */
 static char *canonical(const char *path)
 {
 	const char *slash = strrchr(path, '/');
-	char *dir, *real, *out;
+	const char *real;
+	char *dir, *out;
 
 	dir = slash ? strndup(path, (size_t)(slash - path) + 1) : strdup(".");
 	if (dir == NULL)
 		return NULL;
-	real = realpath(dir, NULL);
+	real = real_dir(dir);
 	free(dir);
 	if (real == NULL)
 		return NULL;
 	out = malloc(strlen(real) + strlen(path) + 2);
 	if (out != NULL)
 		sprintf(out, "%s/%s", real, slash ? slash + 1 : path);
-	free(real);
 	return out;
 }
 
@@ -306,10 +328,23 @@ static int ident_of(const char *path, int out, ident *d)
 
 	memset(d, 0, sizeof *d);
 	d->fd = -1;
-	if (strcmp(path, "-") == 0)
+	if (strcmp(path, "-") == 0) {
 		d->fd = out ? STDOUT_FILENO : STDIN_FILENO;
-	else if (out && (d->fd = named_fd(path)) < 0)
-		d->fd = same_as_std(path);
+	} else if (out && (d->fd = named_fd(path)) < 0) {
+		/* the file the path names, through links: a standard
+		   descriptor's, an existing file, or a name */
+		if ((t = target_of(path, &d->st, &d->known)) == NULL) {
+			d->known = 0;
+			return 0;
+		}
+		if (!d->known || (d->fd = std_of(&d->st)) < 0) {
+			if (!d->known)
+				d->name = canonical(t);
+			free(t);
+			return 0;
+		}
+		free(t);
+	}
 	if (d->fd >= 0) {
 		int fl = fcntl(d->fd, F_GETFL);
 		d->known = fstat(d->fd, &d->st) == 0;
@@ -321,17 +356,7 @@ static int ident_of(const char *path, int out, ident *d)
 			              stdout is a write error, as in any tool) */
 		return out && !d->known ? -1 : 0;
 	}
-	if (!out) {
-		d->known = stat(path, &d->st) == 0; /* /dev/stdin too */
-		return 0;
-	}
-	if ((t = target_of(path)) == NULL)
-		return 0;
-	if (stat(t, &d->st) == 0)
-		d->known = 1;
-	else
-		d->name = canonical(t);
-	free(t);
+	d->known = stat(path, &d->st) == 0; /* an input; /dev/stdin too */
 	return 0;
 }
 
@@ -383,6 +408,68 @@ static int conflicts(const ident *o, const char *const *outs,
 	return 0;
 }
 
+/* What two identities share when ident_same finds them one file: a
+   descriptor, a file (device and inode), a name; or both are "-" inputs. */
+typedef struct {
+	int kind;        /* 0 descriptor, 1 file, 2 name, 3 standard input */
+	int fd;
+	dev_t dev;
+	ino_t ino;
+	const char *name;
+} share_key;
+
+static int key_cmp(const void *pa, const void *pb)
+{
+	const share_key *a = pa, *b = pb;
+
+	if (a->kind != b->kind)
+		return a->kind < b->kind ? -1 : 1;
+	if (a->kind == 0 && a->fd != b->fd)
+		return a->fd < b->fd ? -1 : 1;
+	if (a->kind == 1 && a->dev != b->dev)
+		return a->dev < b->dev ? -1 : 1;
+	if (a->kind == 1 && a->ino != b->ino)
+		return a->ino < b->ino ? -1 : 1;
+	return a->kind == 2 ? strcmp(a->name, b->name) : 0;
+}
+
+/*
+ * 0 when no two of the outputs and inputs share anything that could make
+ * them one file, so that conflicts has nothing to find: a batch's
+ * thousand files, sorted, rather than a million pairs compared.  1 (let
+ * conflicts look) otherwise, or when out of memory.
+ */
+static int maybe_shared(const ident *o, const char *const *outs, int nout,
+                        const ident *in, const char *const *ins, int nin)
+{
+	size_t m = 0, total = (size_t)nout + (size_t)nin;
+	share_key *k = malloc(3 * total * sizeof *k + 1);
+	int dup = 0;
+
+	if (k == NULL)
+		return 1;
+	for (size_t i = 0; i < total; i++) {
+		const ident *d = i < (size_t)nout ? &o[i] : &in[i - (size_t)nout];
+		share_key z = { 0, 0, 0, 0, NULL };
+		if (i < (size_t)nout && outs[i] == NULL)
+			continue;
+		if (i >= (size_t)nout && strcmp(ins[i - (size_t)nout], "-") == 0)
+			z.kind = 3, k[m++] = z;
+		if (d->fd >= 0)
+			z.kind = 0, z.fd = d->fd, k[m++] = z;
+		if (d->known)
+			z.kind = 1, z.dev = d->st.st_dev, z.ino = d->st.st_ino,
+			k[m++] = z;
+		if (d->name != NULL)
+			z.kind = 2, z.name = d->name, k[m++] = z;
+	}
+	qsort(k, m, sizeof *k, key_cmp);
+	for (size_t i = 1; i < m && !dup; i++)
+		dup = key_cmp(&k[i - 1], &k[i]) == 0;
+	free(k);
+	return dup;
+}
+
 int cli_out_paths(const char *const *outs, const char *const *names,
                   int nout, const char *const *ins, int nin)
 {
@@ -404,7 +491,7 @@ int cli_out_paths(const char *const *outs, const char *const *names,
 	}
 	for (int i = 0; i < nin && rc == 0; i++)
 		(void)ident_of(ins[i], 0, &in[i]);
-	if (rc == 0)
+	if (rc == 0 && maybe_shared(o, outs, nout, in, ins, nin))
 		rc = conflicts(o, outs, names, nout, in, ins, nin);
 	for (int i = 0; i < nout + nin; i++)
 		free(o[i].name);
@@ -516,14 +603,18 @@ int cli_out_open(cli_out *o, const char *path)
 		cli_msg("out of memory");
 		return -1;
 	}
-	if ((fd = named_fd(path)) >= 0 || (fd = same_as_std(path)) >= 0)
+	if ((fd = named_fd(path)) >= 0)
 		return open_held(o, fd);
-	if ((o->path = target_of(path)) == NULL) {
+	if ((o->path = target_of(path, &st, &exists)) == NULL) {
 		cli_msg("%s: %s", path, strerror(errno));
 		cli_out_abort(o);
 		return -1;
 	}
-	exists = stat(o->path, &st) == 0;
+	if (exists && (fd = std_of(&st)) >= 0) {
+		free(o->path);
+		o->path = NULL;
+		return open_held(o, fd);
+	}
 	if (exists && !S_ISREG(st.st_mode)) {
 		/* a device or a FIFO is written directly */
 		o->f = fopen(o->path, "w");
