@@ -41,12 +41,7 @@ cc_status cci_count_check(size_t n, cc_error *err)
 	                "the %zu one calibration takes", n, CC_MAX_POINTS);
 }
 
-/*
- * BLOCK bytes are read at a time.  PAD zero bytes follow the data in the
- * block and every line copied out of it, so that the number reader may
- * load 8 bytes at any character of a line, its NUL included.
- */
-enum { BLOCK = 1 << 16, PAD = 8 };
+enum { BLOCK = 1 << 16 };
 
 typedef struct {
 	FILE *f;
@@ -97,7 +92,6 @@ static int refill(line_reader *r)
 		/* a short block of a file is its last: no read to learn it */
 		r->eof = r->end < BLOCK && feof(r->f) && !ferror(r->f);
 	}
-	memset(r->blk + r->end, 0, PAD);
 	if (r->end == 0) {
 		if (ferror(r->f))
 			return -2;
@@ -144,11 +138,11 @@ static long read_line(line_reader *r)
 		chunk = nl ? (size_t)(nl - (r->blk + r->pos)) : r->end - r->pos;
 		if (len + chunk > CC_LINE_MAX)
 			return -3;
-		if (grow(r, len + chunk + 1 + PAD) != 0)
+		if (grow(r, len + chunk + 1) != 0)
 			return -4;
 		memcpy(r->buf + len, r->blk + r->pos, chunk);
 		len += chunk;
-		memset(r->buf + len, 0, 1 + PAD); /* the NUL and the pad */
+		r->buf[len] = '\0';
 		r->pos += chunk;
 		if (nl != NULL) {
 			r->pos++;
@@ -176,62 +170,6 @@ static int is_sep(char c)
 }
 
 /*
- * The ASCII digits at p, at most 8: their count, and their value in *v.
- * The 8 bytes at p are read at once (the reader's PAD makes them
- * readable): the first that is not a digit is the lowest byte whose
- * difference from '0' is above 9, and the digits' values are summed in
- * pairs, fours and eights by three multiplications.
- */
-static int digit_run(const char *p, uint64_t *v)
-{
-	const uint64_t ones = 0x0101010101010101u;
-	uint64_t w = 0, x, bad;
-	int n = 0;
-
-	for (int i = 7; i >= 0; i--)
-		w = w << 8 | (unsigned char)p[i]; /* p[0] the lowest byte */
-	x = w - 0x30 * ones; /* a byte below '0' borrows: its top bit set */
-	bad = ((x + 0x76 * ones) | x) & 0x80 * ones; /* above 9, or below 0 */
-	/* the bytes below the first bad one are digits */
-#if defined(__GNUC__)
-	n = bad == 0 ? 8 : __builtin_ctzll(bad) / 8;
-#else
-	while (n < 8 && !(bad >> (8 * n + 7) & 1))
-		n++;
-#endif
-	if (n == 0) {
-		*v = 0;
-		return 0;
-	}
-	x <<= 8 * (8 - n); /* the digits at the top, zeros before them */
-	x = x * 10 + (x >> 8);
-	x = ((x & 0x000000FF000000FFu) * (100 + (1000000ull << 32)) +
-	     ((x >> 16) & 0x000000FF000000FFu) * (1 + (10000ull << 32))) >> 32;
-	*v = x & 0xFFFFFFFFu;
-	return n;
-}
-
-/* The digits at *p, on: m times 10 a digit plus each, wrapping past 19
-   digits (which the caller refuses); how many there were. */
-static long digits_into(const char **p, uint64_t *m)
-{
-	static const uint64_t pow10u[9] = { 1, 10, 100, 1000, 10000, 100000,
-	                                    1000000, 10000000, 100000000 };
-	const char *q = *p;
-	uint64_t v;
-	int n;
-
-	do {
-		n = digit_run(q, &v);
-		*m = *m * pow10u[n] + v;
-		q += n;
-	} while (n == 8);
-	n = (int)(q - *p);
-	*p = q;
-	return n;
-}
-
-/*
  * Clinger's fast path (1990): a decimal whose significand, its digits read
  * as an integer w, is at most 2^53, times a power of ten up to 10^22, is a
  * product (or quotient) of two exact doubles, so one correctly rounded
@@ -247,7 +185,7 @@ static const char *fast_decimal(const char *p, double *v)
 		1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
 		1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22
 	};
-	const char *s;
+	const char *s, *d;
 	uint64_t m = 0; /* wraps past 19 digits, which are refused */
 	long digits, e = 0;
 	int neg = 0, any;
@@ -260,14 +198,18 @@ static const char *fast_decimal(const char *p, double *v)
 	s = p;
 	while (*p == '0')
 		p++; /* leading zeros are not significant digits */
-	digits = digits_into(&p, &m);
+	for (d = p; (unsigned)(*p - '0') < 10; p++)
+		m = 10 * m + (uint64_t)(*p - '0');
+	digits = p - d;
 	any = p > s;
 	if (*p == '.') {
 		const char *f = ++p;
 		if (digits == 0)
 			while (*p == '0')
 				p++; /* 0.00ddd: nor are the zeros after the point */
-		digits += digits_into(&p, &m);
+		for (d = p; (unsigned)(*p - '0') < 10; p++)
+			m = 10 * m + (uint64_t)(*p - '0');
+		digits += p - d;
 		e = -(long)(p - f);
 		any |= p > f;
 	}
@@ -875,7 +817,7 @@ cc_status cc_table_read(FILE *f, const char *name, int ncol,
 		int fd = fileno(f);
 		r.lines = fd >= 0 && fstat(fd, &st) == 0 && !S_ISREG(st.st_mode);
 	}
-	r.blk = malloc(BLOCK + PAD);
+	r.blk = malloc(BLOCK);
 	if (r.blk == NULL)
 		return cci_fail(err, CC_ERR_NOMEM, t.name, 0, "out of memory");
 	s = read_lines(&r, &t, err);
