@@ -111,7 +111,7 @@ LIB_SRC = src/lib/status.c src/lib/points.c src/lib/text.c src/lib/corr.c \
           src/lib/spread.c src/lib/rotation.c src/lib/camera.c \
           src/lib/poly.c src/lib/radial.c src/lib/fisheye.c \
           src/lib/distort.c src/lib/model.c src/lib/reproj.c src/lib/dlt.c \
-          src/lib/decompose.c src/lib/lm.c src/lib/refine.c \
+          src/lib/decompose.c src/lib/lm.c src/lib/normal.c src/lib/refine.c \
           src/lib/ransac.c src/lib/reject.c src/lib/affine.c \
           src/lib/planar.c src/lib/fisheye_init.c src/lib/calib.c \
           src/lib/joint.c src/lib/board.c src/lib/weak.c src/lib/cov.c \
@@ -364,11 +364,12 @@ uninstall:
 	    $(DESTDIR)$(INCDIR)/camcal.h $(DESTDIR)$(PCDIR)/camcal.pc \
 	    $(DESTDIR)$(MANDIR)/man1/camcal.1 $(DESTDIR)$(MANDIR)/man5/camcal.5
 
-# The benchmark (bench/README.md); not part of check.
+# The benchmark (bench/README.md); not part of check.  It wraps
+# the solver (cci_lm_solve) to count the LM's evaluations (section l).
 $(B)/bench: bench/bench.c tests/testutil.c tests/testutil.h $(B)/libinternal.a
 	@mkdir -p $(B)
-	$(CC) $(TEST_CFLAGS) $(LDFLAGS) -o $@ bench/bench.c tests/testutil.c \
-	    $(B)/libinternal.a $(LDLIBS)
+	$(CC) $(TEST_CFLAGS) $(LDFLAGS) -Wl,--wrap=cci_lm_solve -o $@ \
+	    bench/bench.c tests/testutil.c $(B)/libinternal.a $(LDLIBS)
 
 # bench/release.sh builds the previous release (CAMCAL_RELEASE=REV) and
 # compares; when it cannot, it says so and the rest still runs.
@@ -379,6 +380,7 @@ bench: deps
 	-sh bench/release.sh ./camcal ./$(B)/bench
 	python3 bench/compare_opencv.py --camcal ./camcal --bench ./$(B)/bench \
 	    data/sample.txt
+	python3 bench/count_ops.py --bench ./$(B)/bench
 
 # libFuzzer targets (clang): make fuzz FUZZ_SECONDS=600
 FUZZ_SECONDS = 60
