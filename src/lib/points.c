@@ -179,7 +179,7 @@ static int is_sep(char c)
  * Where doubles are evaluated in a wider format (FLT_EVAL_METHOD != 0, as
  * on x87), the operation would round twice: strtod decides everything.
  */
-static const char *fast_decimal(const char *p, double *v)
+static inline const char *fast_decimal(const char *p, double *v)
 {
 	static const double pow10[23] = {
 		1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11,
