@@ -204,12 +204,18 @@ END_TEST
  * Joint: the shared block of the kept covariance (formed by blocks from
  * J^T J) is the solver's (its Schur complement's inverse).
  */
+/*
+ * The kept covariance of a joint calibration: of 4 views, and of 335
+ * (2025 free parameters: past the linearity probe's limit, where the
+ * refinement does not keep the solver's J^T J and makes it again).
+ */
 START_TEST(test_joint_block)
 {
-	enum { V = 4, N = 150 };
-	cc_corr *pts = malloc(V * N * sizeof *pts);
-	cc_view_data d[V];
-	cc_view_result vr[V];
+	enum { VMAX = 335 };
+	int V = _i == 0 ? 4 : VMAX, N = _i == 0 ? 150 : 10;
+	cc_corr *pts = malloc((size_t)V * (size_t)N * sizeof *pts);
+	cc_view_data *d = malloc(VMAX * sizeof *d);
+	cc_view_result *vr = malloc(VMAX * sizeof *vr);
 	cc_camera cam;
 	cc_calib c;
 	cc_calib_opts o = cc_calib_default_opts();
@@ -232,9 +238,12 @@ START_TEST(test_joint_block)
 	}
 	cc_calib_opts_dist(&o, CC_DIST_BROWN);
 	ck_assert_int_eq(cc_calibrate_joint(d, V, &o, &c, vr, NULL), CC_OK);
+	ck_assert_int_eq(c.nfree, 7 + 6 * V); /* fx fy skew cx cy k1 k2, poses */
 	same_sigma(&c);
 	ck_assert_int_eq(c.cov.idx[c.cov.n - 1], CC_P_TZ);
 	free(pts);
+	free(d);
+	free(vr);
 }
 END_TEST
 
@@ -700,7 +709,7 @@ static Suite *cov_suite(void)
 	tcase_add_loop_test(t, test_jacobian, 0, 6);
 	tcase_add_test(t, test_single_view);
 	tcase_add_test(t, test_unit_aspect);
-	tcase_add_test(t, test_joint_block);
+	tcase_add_loop_test(t, test_joint_block, 0, 2);
 	tcase_add_test(t, test_round_trip);
 	tcase_add_test(t, test_validate_repair);
 	tcase_add_test(t, test_monte_carlo_single);

@@ -44,6 +44,19 @@ void cci_warn(cc_error *err, const char *fmt, ...)
 #endif
 	;
 
+/*
+ * A hot loop compiled for the baseline and for AVX2, the processor's
+ * chosen when the program starts (GCC's target_clones, an ifunc: x86-64
+ * Linux only; design §4.16).  Its helpers must be inlined into it to be
+ * compiled for AVX2 too.  -DCCI_NO_CLONES builds the baseline alone.
+ */
+#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && \
+	!defined(__clang__) && __GNUC__ >= 6 && !defined(CCI_NO_CLONES)
+#define CCI_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define CCI_CLONES
+#endif
+
 /* Degrees <-> radians, exact at the right angle so zero skew stays zero. */
 static inline double cci_rad(double deg)
 {

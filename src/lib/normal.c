@@ -27,13 +27,6 @@
 enum { KB = 16 };
 enum { FX, SK, FY, CX, CY };
 
-#if defined(__x86_64__) && defined(__linux__) && defined(__GNUC__) && \
-	!defined(__clang__) && __GNUC__ >= 6 && !defined(CCI_NO_CLONES)
-#define CCI_CLONES __attribute__((target_clones("avx2", "default")))
-#endif
-#ifndef CCI_CLONES
-#define CCI_CLONES
-#endif
 /* The helpers are inlined into each clone, so that they are compiled for
    its instruction set too (a helper left out of line is the default's). */
 #if defined(__GNUC__)

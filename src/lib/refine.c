@@ -32,6 +32,8 @@ enum { NS = CC_NI + CC_ND };
 /* A view's sums have a power-of-two leading dimension: the per-point
    loop indexes them with a shift (5% of a brown calibration at 25). */
 enum { LDA = 32 };
+/* The most free parameters the linearity probe (design §4.7) takes. */
+enum { LIN_MAX_NF = 2000 };
 /* A view's columns: the model's, then the warp's two. */
 enum { NCOL = CC_NVIEW + 2 };
 typedef char cci_lda_fits[(int)LDA >= (int)NCOL ? 1 : -1];
@@ -486,15 +488,23 @@ static void stored_cov(const problem *pr, const double *p, double *H,
                        cci_refine_result *res)
 {
 	int nf = res->nfree, nr;
-	size_t nb = (size_t)nf * CC_P_ALL;
+	size_t nb = (size_t)nf * CC_P_ALL, nn = (size_t)nf * (size_t)nf;
 	cc_covariance *cv = &res->cov;
-	double *B = calloc(2 * nb, sizeof *B), *X = B + nb;
+	double *B = calloc(2 * nb + (H == NULL ? nn + (size_t)nf : 0),
+	                   sizeof *B), *X = B + nb, sse;
 	double s2 = res->sigma_hat * res->sigma_hat;
 
 	cv->n = 0;
 	if (B == NULL || !res->lm.cov_ok) {
 		free(B);
 		return;
+	}
+	if (H == NULL) { /* not kept (solve()): made again */
+		H = X + nb;
+		if (normal_eq(p, &sse, H, H + nn, (void *)pr) != 0) {
+			free(B);
+			return;
+		}
 	}
 	nr = cov_map(pr, p, nf, cv, B);
 	memcpy(X, B, (size_t)nf * (size_t)nr * sizeof *X);
@@ -746,7 +756,7 @@ static void linearity(const problem *pr, const double *p, const double *H,
 	res->lin_param = -1;
 	res->lin_cond = 0;
 	*found = 0;
-	if (pr->ns == 0 || m <= (size_t)nf || nf > 2000)
+	if (H == NULL || pr->ns == 0 || m <= (size_t)nf || nf > LIN_MAX_NF)
 		return;
 	s2 = sse / (double)(m - (size_t)nf);
 	A = malloc((nn + 3 * (size_t)nf) * sizeof *A);
@@ -840,10 +850,12 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 	}
 	lower = malloc(((size_t)nf * (size_t)nf + (size_t)nf) * sizeof *lower);
 	/* J^T J at the solution, as the solver made it: for the linearity
-	   probe and the stored covariance */
-	if (lower != NULL)
+	   probe and the stored covariance.  Kept only where the probe runs:
+	   beside the solver's own matrices it would raise the peak of a
+	   thousand views by a third; there the covariance remakes it */
+	if (lower != NULL && nf <= LIN_MAX_NF)
 		H = malloc((size_t)nf * (size_t)nf * sizeof *H);
-	if (lower == NULL || H == NULL) {
+	if (lower == NULL || (H == NULL && nf <= LIN_MAX_NF)) {
 		free(lower);
 		free(cov);
 		return cci_fail(err, CC_ERR_NOMEM, NULL, 0, "out of memory");
@@ -869,9 +881,11 @@ static cc_status solve(problem *pr, double *p, const cc_calib_opts *o,
 		if (cci_lm_solve(&pb, lower, &o->lm, NULL, cv[1 - cur], H, &li) !=
 		    CC_OK || !li.converged || !(li.sse < res->lm.sse)) {
 			/* H is the refused point's: remake p's */
-			memset(H, 0, (size_t)nf * (size_t)nf * sizeof *H);
-			if (normal_eq(p, &sse, H, lower, pr) != 0)
-				res->lm.cov_ok = 0;
+			if (H != NULL) {
+				memset(H, 0, (size_t)nf * (size_t)nf * sizeof *H);
+				if (normal_eq(p, &sse, H, lower, pr) != 0)
+					res->lm.cov_ok = 0;
+			}
 			break;
 		}
 		memcpy(p, lower, (size_t)nf * sizeof *p);

@@ -73,6 +73,7 @@ static int vertex_figure(const double *V, double *vertex)
  * diagonal of the diagonal tiles are scratch.
  */
 enum { QB = 32 };
+CCI_CLONES
 static void gram_add(double Q[QB][12], int nb, double S[NQ * NQ])
 {
 	for (int b0 = 0; b0 < NQ; b0 += 4)
