@@ -874,6 +874,11 @@ START_TEST(test_fisheye_world_origin)
 	double Rw[3][3], d = off[_i % 3];
 	cc_error err;
 
+	/* both to the bottom of the minimum: the default tolerances stop
+	   where the last steps are too small to matter, and two frames of
+	   the same data stop at two such points (fisheye coefficients of
+	   pinhole data, a flat direction, 1e-6 apart on arm64) */
+	o.lm.xtol = o.lm.ftol = o.lm.gtol = 0;
 	tu_seed(&r, 1250 + (unsigned)_i);
 	if (_i < 3) {
 		tu_fisheye_camera(&r, &cam);
@@ -894,6 +899,10 @@ START_TEST(test_fisheye_world_origin)
 	memset(&err, 0, sizeof err);
 	ck_assert_msg(cc_calibrate(p, 300, &o, c0, &err) == CC_OK, "%s", err.msg);
 	ck_assert_msg(cc_calibrate(q, 300, &o, c, &err) == CC_OK, "%s", err.msg);
+	fprintf(stderr, "world origin %d: dk %.3g dfx %.3g drms %.3g\n", _i,
+	        fabs(c->cam.dist.k[0] - c0->cam.dist.k[0]),
+	        fabs(c->cam.in.alpha - c0->cam.in.alpha) / c0->cam.in.alpha,
+	        rel(c->final.rms, c0->final.rms));
 	ck_assert_msg(rel(c->final.rms, c0->final.rms) < 1e-6, "rms %.17g vs "
 	              "%.17g", c->final.rms, c0->final.rms);
 	assert_intrinsics(&c->cam, &c0->cam, 1e-6);
