@@ -21,8 +21,8 @@ void cci_red_init(cci_reducer *r, int nc)
 	r->nc = nc;
 	r->k = 0;
 	/* the triangle starts at zero; the rows below it are written before
-	   they are read */
-	for (int j = 0; j < nc && nc <= CCI_LA_MAX; j++)
+	   they are read (fold() refuses an nc out of range) */
+	for (int j = 0; j < nc && j < CCI_LA_MAX; j++)
 		memset(&r->W[LD * j], 0, (size_t)nc * sizeof r->W[0]);
 }
 

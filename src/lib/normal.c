@@ -183,7 +183,7 @@ HOT int radial(const cci_model_view *mv, block *B, int nb, int jac)
 /* The fp model (model.c's fp()): xd = n / lambda, lambda of the observed
    pixel's normalised radius, which moves with K; jac constant (fp()). */
 HOT void fp_loop(const cci_model_view *mv, block *B, int nb,
-                           const int jac)
+                 const int jac)
 {
 	const double *kap = mv->d.k, *k5 = mv->k5;
 	const double *K = &mv->K[0][0];
@@ -237,8 +237,8 @@ HOT void fp(const cci_model_view *mv, block *B, int nb, int jac)
  * distortion and, through d Xc = -[R P]x Jl dw + dt, the pose (model.c's
  * jacobian()).  Separate loops, each without branches.
  */
-HOT void row(const cci_model_view *mv, block *B, int nb,
-                       const int i, const int isfp)
+HOT void row(const cci_model_view *mv, block *B, int nb, const int i,
+             const int isfp)
 {
 	const double *k5 = mv->k5;
 	const double (*dk5)[3] = mv->dk5;
@@ -311,9 +311,8 @@ HOT void chain(const cci_model_view *mv, block *B, int nb, int jac)
  * block's points in registers before it is added to A.  Entries below
  * the diagonal of the diagonal tiles are scratch.
  */
-HOT void tile(double (*F0)[32], double (*F1)[32],
-                        int nb, int a0, int b0, const int nj, int lda,
-                        double *Ab)
+HOT void tile(double (*F0)[32], double (*F1)[32], int nb, int a0, int b0,
+              const int nj, int lda, double *Ab)
 {
 	double t[4][4] = { { 0 } };
 
@@ -329,7 +328,7 @@ HOT void tile(double (*F0)[32], double (*F1)[32],
 }
 
 HOT void accumulate(const block *B, int nb, int m, const int *col,
-                              int lda, double *A, double *g)
+                    int lda, double *A, double *g)
 {
 	double F0[KB][32], F1[KB][32];
 	int m4 = (m + 3) & ~3;
@@ -360,42 +359,51 @@ HOT void accumulate(const block *B, int nb, int m, const int *col,
 			}
 }
 
+/* Point p into lane q of the block: in the view's frame, P' = s (P - c). */
+HOT void load(const cci_model_view *mv, block *B, int q, const cc_corr *p)
+{
+	B->P[0][q] = mv->s * (p->X - mv->c[0]);
+	B->P[1][q] = mv->s * (p->Y - mv->c[1]);
+	B->P[2][q] = mv->s * (p->Z - mv->c[2]);
+	B->ox[q] = p->x;
+	B->oy[q] = p->y;
+}
+
+/* The block's nb points through the model: residuals and (jac) the
+   Jacobian rows; -1 when one leaves the model's domain. */
+HOT int evaluate(const cci_model_view *mv, block *B, int nb, int jac)
+{
+	if (pose(mv, B, nb) != 0)
+		return -1;
+	if (mv->d.desc->model == CC_DIST_FP)
+		fp(mv, B, nb, jac);
+	else if (radial(mv, B, nb, jac) != 0)
+		return -1;
+	chain(mv, B, nb, jac);
+	return 0;
+}
+
 CCI_CLONES
 int cci_normal_view(const cci_model_view *mv, const cc_corr *pts,
                     const unsigned char *mask, size_t n, int m,
                     const int *col, int lda, double *A, double *g,
                     double *cost)
 {
-	int jac = A != NULL, isfp = mv->d.desc->model == CC_DIST_FP;
-	const double *c = mv->c, s = mv->s;
 	block B;
 	size_t i = 0;
 
 	while (i < n) {
 		int nb = 0;
-		for (; i < n && nb < KB; i++) {
-			const cc_corr *p = &pts[i];
-			if (mask != NULL && !mask[i])
-				continue;
-			B.P[0][nb] = s * (p->X - c[0]);
-			B.P[1][nb] = s * (p->Y - c[1]);
-			B.P[2][nb] = s * (p->Z - c[2]);
-			B.ox[nb] = p->x;
-			B.oy[nb] = p->y;
-			nb++;
-		}
+		for (; i < n && nb < KB; i++)
+			if (mask == NULL || mask[i])
+				load(mv, &B, nb++, &pts[i]);
 		if (nb == 0)
 			break;
-		if (pose(mv, &B, nb) != 0)
+		if (evaluate(mv, &B, nb, A != NULL) != 0)
 			return -1;
-		if (isfp)
-			fp(mv, &B, nb, jac);
-		else if (radial(mv, &B, nb, jac) != 0)
-			return -1;
-		chain(mv, &B, nb, jac);
 		for (int q = 0; q < nb; q++)
 			*cost += B.r0[q] * B.r0[q] + B.r1[q] * B.r1[q];
-		if (jac)
+		if (A != NULL)
 			accumulate(&B, nb, m, col, lda, A, g);
 	}
 	return 0;
@@ -405,27 +413,14 @@ CCI_CLONES
 int cci_normal_residuals(const cci_model_view *mv, const cc_corr *pts,
                          size_t n, double *r)
 {
-	int isfp = mv->d.desc->model == CC_DIST_FP;
-	const double *c = mv->c, s = mv->s;
 	block B;
 
 	for (size_t i = 0; i < n; i += KB) {
 		int nb = n - i < KB ? (int)(n - i) : KB;
-		for (int q = 0; q < nb; q++) {
-			const cc_corr *p = &pts[i + (size_t)q];
-			B.P[0][q] = s * (p->X - c[0]);
-			B.P[1][q] = s * (p->Y - c[1]);
-			B.P[2][q] = s * (p->Z - c[2]);
-			B.ox[q] = p->x;
-			B.oy[q] = p->y;
-		}
-		if (pose(mv, &B, nb) != 0)
+		for (int q = 0; q < nb; q++)
+			load(mv, &B, q, &pts[i + (size_t)q]);
+		if (evaluate(mv, &B, nb, 0) != 0)
 			return -1;
-		if (isfp)
-			fp(mv, &B, nb, 0);
-		else if (radial(mv, &B, nb, 0) != 0)
-			return -1;
-		chain(mv, &B, nb, 0);
 		for (int q = 0; q < nb; q++) {
 			r[2 * (i + (size_t)q)] = B.r0[q];
 			r[2 * (i + (size_t)q) + 1] = B.r1[q];

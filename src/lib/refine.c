@@ -357,7 +357,15 @@ static void collect(const problem *pr, const double *p, const cc_calib_opts *o)
  * w r^2 = c |r| grow with it: under Huber with 20 % outliers the sigma
  * came out 4 times the spread (Cauchy 1.3); now 0.9-1.0 (Cauchy 1.1-1.2).
  */
-static size_t count_used(const cci_view *views, int nviews);
+static size_t count_used(const cci_view *views, int nviews)
+{
+	size_t m = 0;
+
+	for (int v = 0; v < nviews; v++)
+		for (size_t k = 0; k < views[v].n; k++)
+			m += !views[v].mask || views[v].mask[k];
+	return m;
+}
 
 static void residual_scale(const problem *pr, const double *p, double sse,
                            size_t *used, double *s2w, int nfree)
@@ -392,8 +400,7 @@ static void residual_scale(const problem *pr, const double *p, double sse,
 			/* psi' of the point error: Huber 1 inside, 0 beyond;
 			   Cauchy w^2 (1 - q / c^2) */
 			dsum += pr->loss == CC_LOSS_HUBER ? (q <= pr->c2 ? 1 : 0)
-			      : pr->loss == CC_LOSS_CAUCHY ? w * w * (1 - q / pr->c2)
-			      : 1;
+			      : w * w * (1 - q / pr->c2);
 			(*used)++;
 		}
 	}
@@ -578,15 +585,6 @@ static void view_frame(const cci_view *vw, double f[4])
 	}
 }
 
-static size_t count_used(const cci_view *views, int nviews)
-{
-	size_t m = 0;
-
-	for (int v = 0; v < nviews; v++)
-		for (size_t k = 0; k < views[v].n; k++)
-			m += !views[v].mask || views[v].mask[k];
-	return m;
-}
 
 /* A parameter's name as the camera file's uncertainty writes it. */
 static const char *param_name(cc_dist_model dm, int k)
