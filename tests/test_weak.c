@@ -10,6 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <lapacke.h>
+
+#include "spread.h"
+#include "weak.h"
 #include "testutil.h"
 #include "suite_main.h"
 
@@ -411,6 +415,53 @@ START_TEST(test_joint_boards_quiet)
 }
 END_TEST
 
+/*
+ * The quadric spread against a plain computation of its definition
+ * (design §2.4): the scatter of the terms (x^2, y^2, z^2, sqrt 2 xy,
+ * sqrt 2 xz, sqrt 2 yz, x, y, z, 1) of the normalised points, its third
+ * smallest over its largest eigenvalue, square-rooted; 100 points, some
+ * masked (the scatter goes by blocks of 32).
+ */
+START_TEST(test_quadric_spread_value)
+{
+	enum { N = 100, Q = 10 };
+	cc_corr pts[N];
+	unsigned char mask[N];
+	double S[Q * Q] = { 0 }, ev[Q], spread, vertex, want;
+	const double r2 = 1.4142135623730951;
+	cci_spread w;
+	tu_rng r;
+
+	tu_seed(&r, 31 + (uint64_t)_i);
+	for (int i = 0; i < N; i++) {
+		pts[i].X = tu_uniform(&r, -2, 3);
+		pts[i].Y = tu_uniform(&r, -1, 1);
+		pts[i].Z = tu_uniform(&r, 5, 6);
+		pts[i].x = pts[i].y = 0;
+		mask[i] = i % 9 != 4;
+	}
+	ck_assert_int_eq(cci_weak_quadric(pts, N, mask, &spread, &vertex), 0);
+	ck_assert_int_eq(cci_spread_of(pts, N, mask, CCI_WORLD, NULL, &w), 0);
+	for (int i = 0; i < N; i++) {
+		double x = w.scale * (pts[i].X - w.c[0]);
+		double y = w.scale * (pts[i].Y - w.c[1]);
+		double z = w.scale * (pts[i].Z - w.c[2]);
+		double q[Q] = { x * x, y * y, z * z, r2 * x * y, r2 * x * z,
+		                r2 * y * z, x, y, z, 1 };
+		if (!mask[i])
+			continue;
+		for (int a = 0; a < Q; a++)
+			for (int b = 0; b < Q; b++)
+				S[a + Q * b] += q[a] * q[b];
+	}
+	ck_assert_int_eq(LAPACKE_dsyev(LAPACK_COL_MAJOR, 'N', 'U', Q, S, Q, ev),
+	                 0);
+	want = sqrt(fmax(ev[2], 0) / ev[Q - 1]);
+	ck_assert_msg(fabs(spread - want) <= 1e-9 * want,
+	              "spread %.17g, from its definition %.17g", spread, want);
+}
+END_TEST
+
 static Suite *weak_suite(void)
 {
 	Suite *s = suite_create("weak");
@@ -425,6 +476,7 @@ static Suite *weak_suite(void)
 	tcase_add_loop_test(t, test_good_rigs_quiet, 0, 300);
 	tcase_add_test(t, test_sample_quiet);
 	tcase_add_loop_test(t, test_joint_boards_quiet, 0, 5);
+	tcase_add_loop_test(t, test_quadric_spread_value, 0, 4);
 	suite_add_tcase(s, t);
 	return s;
 }
